@@ -1,0 +1,5 @@
+file(GLOB SINEW_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(sinew_cli ${SINEW_APP_SOURCES})
+set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew)
+target_link_libraries(sinew_cli PRIVATE sinew::sinew CLI11::CLI11 sinew_warnings)
+install(TARGETS sinew_cli RUNTIME DESTINATION bin)

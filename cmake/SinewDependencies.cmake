@@ -1,0 +1,12 @@
+# Every dependency comes from Debian's packages (see scripts/install-dependencies.sh).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CHOLMOD REQUIRED)
+if(SINEW_BUILD_APP)
+  find_package(CLI11 REQUIRED)
+endif()
+if(SINEW_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()

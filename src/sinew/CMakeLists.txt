@@ -1,0 +1,18 @@
+# One library; each folder is a module and a namespace (sinew::<module>). The dependency order
+# (docs/architecture.md) is checked by tests/architecture/check_dependencies.py.
+set(SINEW_MODULES common mesh fem materials energies optimization time_integration scene output
+    simulation)
+set(SINEW_SOURCES)
+foreach(module IN LISTS SINEW_MODULES)
+  file(GLOB_RECURSE module_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp")
+  list(APPEND SINEW_SOURCES ${module_sources})
+endforeach()
+
+add_library(sinew ${SINEW_SOURCES})
+add_library(sinew::sinew ALIAS sinew)
+target_include_directories(sinew PUBLIC "${PROJECT_SOURCE_DIR}/src")
+target_link_libraries(sinew
+  PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
+  PRIVATE CHOLMOD::CHOLMOD sinew_warnings)
+target_compile_definitions(sinew PUBLIC SINEW_VERSION="${PROJECT_VERSION}")
+set_target_properties(sinew PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,25 @@
+#include <sinew/common/parallel.hpp>
+
+#include <tbb/global_control.h>
+
+namespace sinew {
+
+struct ThreadLimit::Control {
+    tbb::global_control control;
+};
+
+ThreadLimit::ThreadLimit(std::size_t threads)
+{
+    if (threads > 0)
+        m_control = std::make_unique<Control>(
+            Control{tbb::global_control(tbb::global_control::max_allowed_parallelism, threads)});
+}
+
+ThreadLimit::~ThreadLimit() = default;
+
+std::size_t max_threads()
+{
+    return tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+}
+
+}  // namespace sinew

@@ -1,0 +1,20 @@
+# One test binary; every case is its own ctest entry, labelled by the folder it lives in.
+file(GLOB_RECURSE SINEW_TEST_SOURCES CONFIGURE_DEPENDS
+  "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+
+add_executable(sinew_tests ${SINEW_TEST_SOURCES})
+target_link_libraries(sinew_tests PRIVATE sinew::sinew GTest::gtest GTest::gtest_main sinew_warnings)
+target_include_directories(sinew_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(sinew_tests PRIVATE
+  SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SINEW_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  # Real meshes live beside the checkout; tests that need them skip when it is absent.
+  SINEW_SHARED_MESHES_DIR="${PROJECT_SOURCE_DIR}/../shared/meshes"
+  SINEW_CLI_PATH="$<$<TARGET_EXISTS:sinew_cli>:$<TARGET_FILE:sinew_cli>>")
+if(TARGET sinew_cli)
+  add_dependencies(sinew_tests sinew_cli)
+endif()
+
+include(GoogleTest)
+gtest_discover_tests(sinew_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
