@@ -17,6 +17,12 @@ option(SINEW_BUILD_APP "Build the sinew command-line program" ON)
 option(SINEW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SINEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
+set(SINEW_ALL_MODULES common mesh fem materials energies optimization time_integration scene output
+    simulation)
+# Building a subset (e.g. -DSINEW_MODULES="common;mesh") compiles just those modules and their
+# unit tests: handy while one module is under construction.
+set(SINEW_MODULES "${SINEW_ALL_MODULES}" CACHE STRING "Modules to build (default: all)")
+
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(SinewWarnings)
 include(SinewDependencies)
@@ -25,7 +31,7 @@ include(SinewDependencies)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
 add_subdirectory(src/sinew)
-if(SINEW_BUILD_APP)
+if(SINEW_BUILD_APP AND "simulation" IN_LIST SINEW_MODULES)
   add_subdirectory(app)
 endif()
 if(SINEW_BUILD_TESTS)

@@ -1,7 +1,12 @@
 # One test binary; every case is its own ctest entry, labelled by the folder it lives in.
-file(GLOB_RECURSE SINEW_TEST_SOURCES CONFIGURE_DEPENDS
-  "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp"
-  "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+set(test_globs "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+foreach(module IN LISTS SINEW_MODULES)
+  list(APPEND test_globs "${CMAKE_CURRENT_SOURCE_DIR}/unit/${module}/*.cpp")
+endforeach()
+if("simulation" IN_LIST SINEW_MODULES)
+  list(APPEND test_globs "${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp")
+endif()
+file(GLOB_RECURSE SINEW_TEST_SOURCES CONFIGURE_DEPENDS ${test_globs})
 
 add_executable(sinew_tests ${SINEW_TEST_SOURCES})
 target_link_libraries(sinew_tests PRIVATE sinew::sinew GTest::gtest GTest::gtest_main sinew_warnings)

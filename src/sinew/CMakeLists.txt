@@ -1,7 +1,5 @@
 # One library; each folder is a module and a namespace (sinew::<module>). The dependency order
 # (docs/architecture.md) is checked by tests/architecture/check_dependencies.py.
-set(SINEW_MODULES common mesh fem materials energies optimization time_integration scene output
-    simulation)
 set(SINEW_SOURCES)
 foreach(module IN LISTS SINEW_MODULES)
   file(GLOB_RECURSE module_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp")
