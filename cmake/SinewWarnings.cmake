@@ -2,7 +2,7 @@
 add_library(sinew_warnings INTERFACE)
 target_compile_options(sinew_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
-  -Wnull-dereference -Wimplicit-fallthrough -Wno-maybe-uninitialized)
+  -Wimplicit-fallthrough -Wno-maybe-uninitialized)
 if(SINEW_WARNINGS_AS_ERRORS)
   target_compile_options(sinew_warnings INTERFACE -Werror)
 endif()

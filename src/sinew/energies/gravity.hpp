@@ -1,0 +1,30 @@
+#pragma once
+/// @file
+/// Gravity as a potential: V_g(x) = −Σᵢ mᵢ g·xᵢ with the lumped vertex masses (the consistent
+/// mass matrix has the same row sums, so its gravity load is the same).
+
+#include <sinew/energies/potential_term.hpp>
+
+namespace sinew::energies {
+
+class Gravity final : public PotentialTerm {
+public:
+    /// @param vertex_masses  #V lumped masses;  @param g  acceleration of gravity (m/s²)
+    Gravity(VecX vertex_masses, const Vec3& g);
+
+    std::string_view name() const override { return "gravity"; }
+    double value(const VecX& x) const override;
+    void add_gradient(const VecX& x, double weight, VecX& gradient) const override;
+    void add_gradient_hessian(const VecX& x, double weight, VecX& gradient,
+                              const fem::HessianPattern& pattern, std::span<double> values,
+                              PsdProjection projection) const override;
+
+    /// Scales the load (quasi-static load increments). Default 1.
+    void set_scale(double scale) { m_scale = scale; }
+
+private:
+    VecX m_force;  // 3#V nodal gravity forces mᵢ g
+    double m_scale = 1.0;
+};
+
+}  // namespace sinew::energies

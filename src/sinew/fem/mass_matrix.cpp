@@ -1,0 +1,80 @@
+#include <sinew/fem/mass_matrix.hpp>
+
+#include <vector>
+
+#include <sinew/fem/hessian_pattern.hpp>
+
+namespace sinew::fem {
+
+VecX lumped_vertex_masses(const Tets& T, int num_vertices, const VecX& volume, const VecX& density)
+{
+    VecX mass = VecX::Zero(num_vertices);
+    for (Eigen::Index e = 0; e < T.rows(); ++e) {
+        const double share = density[e] * volume[e] / 4;
+        for (int a = 0; a < 4; ++a) mass[T(e, a)] += share;
+    }
+    return mass;
+}
+
+Eigen::SparseMatrix<double> consistent_mass_matrix(const Tets& T, int num_vertices,
+                                                   const VecX& volume, const VecX& density)
+{
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(static_cast<std::size_t>(T.rows()) * 16);
+    for (Eigen::Index e = 0; e < T.rows(); ++e) {
+        const double m = density[e] * volume[e] / 20;
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) triplets.emplace_back(T(e, a), T(e, b), a == b ? 2 * m : m);
+    }
+    Eigen::SparseMatrix<double> M(num_vertices, num_vertices);
+    M.setFromTriplets(triplets.begin(), triplets.end());
+    return M;
+}
+
+Mat12 consistent_element_mass(double density, double volume)
+{
+    const double m = density * volume / 20;
+    Mat12 M = Mat12::Zero();
+    for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) M.block<3, 3>(3 * a, 3 * b) = Mat3::Identity() * (a == b ? 2 * m : m);
+    return M;
+}
+
+Mass::Mass(const Tets& T, int num_vertices, const VecX& volume, const VecX& density,
+           MassLumping lumping)
+    : m_lumping(lumping),
+      m_vertex_masses(lumped_vertex_masses(T, num_vertices, volume, density)),
+      m_total(m_vertex_masses.sum())
+{
+    if (lumping == MassLumping::CONSISTENT) {
+        m_consistent = consistent_mass_matrix(T, num_vertices, volume, density);
+        m_element_mass = density.cwiseProduct(volume);
+    }
+}
+
+VecX Mass::multiply(const VecX& v) const
+{
+    if (m_lumping == MassLumping::LUMPED)
+        return (as_points(v).array().colwise() * m_vertex_masses.array()).reshaped<Eigen::RowMajor>();
+    // M = M_scalar ⊗ I₃ applied to the #V×3 view: each coordinate column separately.
+    Points Mv = m_consistent * as_points(v);
+    return flatten(Mv);
+}
+
+double Mass::kinetic_energy(const VecX& v) const { return 0.5 * v.dot(multiply(v)); }
+
+void Mass::add_to_hessian(const HessianPattern& pattern, double scale, std::span<double> values) const
+{
+    if (m_lumping == MassLumping::LUMPED) {
+        for (Eigen::Index i = 0; i < m_vertex_masses.size(); ++i)
+            pattern.add_vertex_block(static_cast<int>(i), scale * m_vertex_masses[i] * Mat3::Identity(),
+                                     values);
+        return;
+    }
+    const Tets& T = pattern.tets();
+    for (Eigen::Index e = 0; e < T.rows(); ++e)
+        pattern.add_element(static_cast<int>(e), consistent_element_mass(scale * m_element_mass[e], 1.0),
+                            values);
+}
+
+}  // namespace sinew::fem

@@ -1,0 +1,65 @@
+#pragma once
+/// @file
+/// Mass matrices of linear tetrahedra. Both act on each coordinate alike (M = M_scalar ⊗ I₃).
+
+#include <span>
+
+#include <Eigen/SparseCore>
+
+#include <sinew/common/types.hpp>
+
+namespace sinew::fem {
+
+/// How mass is distributed over the vertices.
+enum class MassLumping {
+    LUMPED,      ///< diagonal: each tet gives ρW/4 to each of its vertices (row sums)
+    CONSISTENT,  ///< the P1 Galerkin mass: per tet ρW/20·(1 + δ_ab) between vertices a, b
+};
+
+/// Lumped vertex masses.
+/// @param T  #T×4 tets;  @param num_vertices  #V
+/// @param volume  #T rest volumes;  @param density  #T mass densities ρ (kg/m³)
+/// @return #V masses (vertices in no tet get 0)
+VecX lumped_vertex_masses(const Tets& T, int num_vertices, const VecX& volume, const VecX& density);
+
+/// Consistent scalar mass matrix (#V×#V, symmetric, both triangles stored).
+Eigen::SparseMatrix<double> consistent_mass_matrix(const Tets& T, int num_vertices,
+                                                   const VecX& volume, const VecX& density);
+
+/// The mass matrix of a body, lumped or consistent, with the operations the integrators need.
+/// Vertex masses (lumped) are always available: the stopping test and explicit lumped
+/// integrators use them whichever mass the dynamics uses.
+class Mass {
+public:
+    /// @param T  #T×4 tets;  @param num_vertices  #V
+    /// @param volume  #T rest volumes;  @param density  #T densities (kg/m³)
+    Mass(const Tets& T, int num_vertices, const VecX& volume, const VecX& density,
+         MassLumping lumping);
+
+    MassLumping lumping() const { return m_lumping; }
+    /// #V lumped vertex masses.
+    const VecX& vertex_masses() const { return m_vertex_masses; }
+    double total() const { return m_total; }
+
+    /// M·v for a 3#V vector v.
+    VecX multiply(const VecX& v) const;
+    /// ½ vᵀ M v.
+    double kinetic_energy(const VecX& v) const;
+    /// Adds scale·M restricted to the free DOFs into the Hessian values of `pattern`.
+    void add_to_hessian(const class HessianPattern& pattern, double scale,
+                        std::span<double> values) const;
+    /// The consistent scalar matrix (#V×#V); empty when lumped.
+    const Eigen::SparseMatrix<double>& consistent_matrix() const { return m_consistent; }
+
+private:
+    MassLumping m_lumping;
+    VecX m_vertex_masses;
+    double m_total;
+    Eigen::SparseMatrix<double> m_consistent;
+    VecX m_element_mass;  // ρW per tet, for the consistent element blocks
+};
+
+/// Consistent element mass ρW/20·(1 + δ_ab) ⊗ I₃ as a 12×12 matrix (element DOF order).
+Mat12 consistent_element_mass(double density, double volume);
+
+}  // namespace sinew::fem

@@ -1,0 +1,65 @@
+#include <sinew/optimization/linear_solver.hpp>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
+
+#include <fmt/ranges.h>
+
+#include <sinew/common/error.hpp>
+
+namespace sinew::optimization {
+namespace {
+
+/// CHOLMOD's supernodal Cholesky (the supernodes run on BLAS, so its speed is the BLAS's).
+class CholmodSolver final : public LinearSolver {
+public:
+    CholmodSolver()
+    {
+        m_solver.setMode(Eigen::CholmodSupernodalLLt);
+        // Not-positive-definite is an expected outcome here (handled by the caller), not
+        // something CHOLMOD should print.
+        m_solver.cholmod().print = 0;
+    }
+    std::string_view name() const override { return "cholmod"; }
+    void analyze_pattern(const SparseMatrix& A) override { m_solver.analyzePattern(A); }
+    bool factorize(const SparseMatrix& A) override
+    {
+        m_solver.factorize(A);
+        return m_solver.info() == Eigen::Success;
+    }
+    VecX solve(const VecX& b) const override { return m_solver.solve(b); }
+
+private:
+    Eigen::CholmodDecomposition<SparseMatrix, Eigen::Upper> m_solver;
+};
+
+/// Eigen's simplicial LDLᵀ: no BLAS, the fallback when CHOLMOD is unavailable or unwanted.
+class SimplicialLdltSolver final : public LinearSolver {
+public:
+    std::string_view name() const override { return "eigen_ldlt"; }
+    void analyze_pattern(const SparseMatrix& A) override { m_solver.analyzePattern(A); }
+    bool factorize(const SparseMatrix& A) override
+    {
+        m_solver.factorize(A);
+        // LDLᵀ also factors indefinite matrices; Newton needs positive definite.
+        return m_solver.info() == Eigen::Success && m_solver.vectorD().size() > 0 &&
+               m_solver.vectorD().minCoeff() > 0;
+    }
+    VecX solve(const VecX& b) const override { return m_solver.solve(b); }
+
+private:
+    Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper> m_solver;
+};
+
+}  // namespace
+
+std::vector<std::string> available_linear_solvers() { return {"cholmod", "eigen_ldlt"}; }
+
+std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name)
+{
+    if (name == "cholmod") return std::make_unique<CholmodSolver>();
+    if (name == "eigen_ldlt") return std::make_unique<SimplicialLdltSolver>();
+    fail("unknown linear solver '{}'; available: {}", name, fmt::join(available_linear_solvers(), ", "));
+}
+
+}  // namespace sinew::optimization

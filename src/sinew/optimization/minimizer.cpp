@@ -1,0 +1,201 @@
+#include <sinew/optimization/minimizer.hpp>
+
+#include <chrono>
+#include <cmath>
+
+#include <sinew/common/error.hpp>
+#include <sinew/optimization/line_search.hpp>
+
+namespace sinew::optimization {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start)
+{
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// Adds δ to every diagonal entry of an upper-triangular CSC matrix (the diagonal is the last
+/// stored entry of each column when present).
+void add_to_diagonal(SparseMatrix& H, double delta)
+{
+    for (Eigen::Index j = 0; j < H.outerSize(); ++j) {
+        const int end = H.outerIndexPtr()[j + 1];
+        if (end > H.outerIndexPtr()[j] && H.innerIndexPtr()[end - 1] == j)
+            H.valuePtr()[end - 1] += delta;
+        else
+            H.coeffRef(j, j) += delta;  // rare: inserts and changes the pattern
+    }
+}
+
+}  // namespace
+
+const char* to_string(MinimizeStatus status)
+{
+    switch (status) {
+    case MinimizeStatus::CONVERGED: return "converged";
+    case MinimizeStatus::MAX_ITERATIONS: return "max_iterations";
+    case MinimizeStatus::LINE_SEARCH_FAILED: return "line_search_failed";
+    case MinimizeStatus::NOT_FINITE: return "not_finite";
+    }
+    return "unknown";
+}
+
+void validate(const OptimizerSettings& s)
+{
+    auto require = [](bool ok, const char* name, double value, const char* rule) {
+        if (!ok || std::isnan(value)) fail("solver setting {} = {} is invalid: {}", name, value, rule);
+    };
+    require(s.tolerance > 0, "tolerance", s.tolerance, "must be > 0");
+    require(s.relative_tolerance >= 0 && s.relative_tolerance < 1, "relative_tolerance",
+            s.relative_tolerance, "must be in [0, 1)");
+    require(s.max_iterations >= 1, "max_iterations", s.max_iterations, "must be ≥ 1");
+    const LineSearchSettings& ls = s.line_search;
+    require(ls.alpha_max > 0, "line_search.alpha_max", ls.alpha_max, "must be > 0");
+    require(ls.sufficient_decrease > 0 && ls.sufficient_decrease < 1,
+            "line_search.sufficient_decrease", ls.sufficient_decrease, "must be in (0, 1)");
+    require(ls.shrink > 0 && ls.shrink < 1, "line_search.shrink", ls.shrink, "must be in (0, 1)");
+    require(ls.alpha_min > 0 && ls.alpha_min < ls.alpha_max, "line_search.alpha_min", ls.alpha_min,
+            "must be in (0, alpha_max)");
+    require(ls.roundoff_factor >= 0, "line_search.roundoff_factor", ls.roundoff_factor, "must be ≥ 0");
+}
+
+Minimizer::Minimizer(OptimizerSettings settings) { set_settings(std::move(settings)); }
+
+void Minimizer::set_settings(OptimizerSettings settings)
+{
+    validate(settings);
+    if (!m_solver || m_solver->name() != settings.linear_solver) {
+        m_solver = make_linear_solver(settings.linear_solver);
+        m_analyzed_version = -1;
+    }
+    m_settings = std::move(settings);
+}
+
+bool Minimizer::newton_direction(Objective& objective, const VecX& g, VecX& d, DirectionKind& kind,
+                                 MinimizeReport& report)
+{
+    const auto start = Clock::now();
+    if (objective.pattern_version() != m_analyzed_version || m_H.rows() != m_analyzed_size ||
+        m_H.nonZeros() != m_analyzed_nonzeros) {
+        m_solver->analyze_pattern(m_H);
+        m_analyzed_version = objective.pattern_version();
+        m_analyzed_size = m_H.rows();
+        m_analyzed_nonzeros = m_H.nonZeros();
+    }
+    bool factored = m_solver->factorize(m_H);
+    kind = DirectionKind::NEWTON;
+    if (!factored) {
+        // Not positive definite (a free rigid mode in a quasi-static solve, or round-off in a
+        // projected Hessian): shift the spectrum by δ·I, growing δ from a tiny fraction of the
+        // mean diagonal until the factorization succeeds.
+        double mean_diagonal = 0;
+        for (Eigen::Index j = 0; j < m_H.outerSize(); ++j) mean_diagonal += std::abs(m_H.coeff(j, j));
+        mean_diagonal = std::max(mean_diagonal / std::max<Eigen::Index>(1, m_H.rows()), 1e-300);
+        double delta = 1e-10 * mean_diagonal;
+        double added = 0;
+        for (int attempt = 0; attempt < 6 && !factored; ++attempt) {
+            add_to_diagonal(m_H, delta - added);
+            added = delta;
+            factored = m_solver->factorize(m_H);
+            delta *= 100;
+        }
+        kind = DirectionKind::REGULARIZED_NEWTON;
+        ++report.solve_fallbacks;
+    }
+    bool usable = false;
+    if (factored) {
+        d = m_solver->solve(-g);
+        usable = d.allFinite() && d.dot(g) < 0;
+    }
+    report.solve_seconds += seconds_since(start);
+    return usable;
+}
+
+MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
+{
+    MinimizeReport report;
+    const int n = objective.num_variables();
+    if (x.size() != n) fail("minimize: x has {} entries, the objective has {} variables", x.size(), n);
+
+    VecX g(n), d(n), x_new(n);
+    double E = objective.value(x);
+    double threshold = m_settings.tolerance;
+    for (int iteration = 0;; ++iteration) {
+        const auto assembly_start = Clock::now();
+        if (m_settings.method == DescentMethod::NEWTON)
+            objective.gradient_hessian(x, g, m_H);
+        else
+            objective.gradient(x, g);
+        report.assembly_seconds += seconds_since(assembly_start);
+
+        const double measure = objective.stopping_measure(x, g);
+        report.energy = E;
+        report.measure = measure;
+        if (iteration == 0) {
+            report.initial_measure = measure;
+            threshold = std::max(m_settings.tolerance, m_settings.relative_tolerance * measure);
+            if (!std::isfinite(E) || !std::isfinite(measure)) {
+                report.status = MinimizeStatus::NOT_FINITE;
+                report.message = fmt::format("objective is not finite at the initial guess "
+                                             "(energy {}, gradient measure {})", E, measure);
+                return report;
+            }
+        }
+        if (measure <= threshold) {
+            report.status = MinimizeStatus::CONVERGED;
+            return report;
+        }
+        if (iteration >= m_settings.max_iterations) {
+            report.status = MinimizeStatus::MAX_ITERATIONS;
+            report.message = fmt::format("not converged after {} iterations: gradient measure {:.3e} "
+                                         "> tolerance {:.3e}", iteration, measure, threshold);
+            return report;
+        }
+
+        IterationRecord record;
+        record.energy = E;
+        record.measure = measure;
+        bool have_direction = false;
+        if (m_settings.method == DescentMethod::NEWTON)
+            have_direction = newton_direction(objective, g, d, record.direction, report);
+        if (!have_direction) {
+            if (m_settings.method == DescentMethod::NEWTON) ++report.solve_fallbacks;
+            d = -g;
+            record.direction = DirectionKind::GRADIENT;
+        }
+
+        const auto search_start = Clock::now();
+        LineSearchResult step =
+            backtracking_line_search(objective, x, E, g, measure, d, m_settings.line_search, x_new);
+        if (!step.accepted && record.direction != DirectionKind::GRADIENT) {
+            // A Newton step no α accepts: try steepest descent before giving up.
+            d = -g;
+            record.direction = DirectionKind::GRADIENT;
+            ++report.solve_fallbacks;
+            const int earlier = step.backtracks;
+            step = backtracking_line_search(objective, x, E, g, measure, d, m_settings.line_search, x_new);
+            step.backtracks += earlier;
+        }
+        report.line_search_seconds += seconds_since(search_start);
+        record.backtracks = step.backtracks;
+        report.backtracks += step.backtracks;
+        if (!step.accepted) {
+            report.history.push_back(record);
+            report.status = MinimizeStatus::LINE_SEARCH_FAILED;
+            report.message = fmt::format("line search found no acceptable step at iteration {} "
+                                         "(α < {:.1e}; energy {:.6e}, gradient measure {:.3e})",
+                                         iteration, m_settings.line_search.alpha_min, E, measure);
+            return report;
+        }
+        record.alpha = step.alpha;
+        record.accepted_on_gradient = step.accepted_on_gradient;
+        report.history.push_back(record);
+        x.swap(x_new);
+        E = step.energy;
+        report.iterations = iteration + 1;
+    }
+}
+
+}  // namespace sinew::optimization

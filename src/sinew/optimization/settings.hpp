@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// Every constant of the optimizer, with its default written beside its name.
+
+#include <string>
+
+namespace sinew::optimization {
+
+/// How each iteration picks its search direction.
+enum class DescentMethod {
+    NEWTON,            ///< solve H d = −g (H PSD-projected per element), fall back to −g
+    GRADIENT_DESCENT,  ///< d = −g
+};
+
+/// Backtracking line search: α = min(α_max, objective's max step); accept when
+/// E(x + αd) ≤ E(x) + c·α·dᵀg, else α ← p·α, until α < α_min.
+struct LineSearchSettings {
+    double alpha_max = 1.0;
+    double sufficient_decrease = 1e-4;  ///< c (Armijo constant)
+    double shrink = 0.5;                ///< p
+    double alpha_min = 1e-10;
+    /// Energy changes below roundoff_factor·ε·scale(E) are round-off (ε = machine epsilon).
+    /// When the sufficient-decrease test cannot be resolved there, the step is accepted if
+    /// the gradient's stopping measure decreases instead.
+    double roundoff_factor = 1e3;
+};
+
+struct OptimizerSettings {
+    DescentMethod method = DescentMethod::NEWTON;
+    /// Converged when stopping_measure(g) ≤ max(tolerance, relative_tolerance·initial measure).
+    double tolerance = 1e-8;
+    double relative_tolerance = 0.0;
+    int max_iterations = 100;
+    /// Newton: linear solver name (optimization::available_linear_solvers()).
+    std::string linear_solver = "cholmod";
+    LineSearchSettings line_search;
+};
+
+}  // namespace sinew::optimization

@@ -1,0 +1,39 @@
+#pragma once
+/// @file
+/// The explicit schemes over the same energies, with a = M⁻¹(−∇V(qᵗ)) on the free DOFs:
+///   forward Euler:    qᵗ⁺¹ = qᵗ + h q̇ᵗ,   q̇ᵗ⁺¹ = q̇ᵗ + h a   (unstable for any h on an
+///                     undamped oscillator: its amplitude grows by √(1 + (ωh)²) per step)
+///   symplectic Euler: q̇ᵗ⁺¹ = q̇ᵗ + h a,   qᵗ⁺¹ = qᵗ + h q̇ᵗ⁺¹ (energy bounded for ωh < 2)
+/// With a consistent mass, M_ff is factorized once per pattern. Fixed DOFs follow their
+/// prescribed motion (coupling of prescribed accelerations through a consistent mass is
+/// neglected: exact for fixed DOFs at rest).
+
+#include <memory>
+
+#include <sinew/optimization/linear_solver.hpp>
+#include <sinew/time_integration/time_integrator.hpp>
+
+namespace sinew::time_integration {
+
+class ExplicitEuler final : public TimeIntegrator {
+public:
+    enum class Variant { FORWARD, SYMPLECTIC };
+    explicit ExplicitEuler(Variant variant) : m_variant(variant) {}
+
+    std::string_view name() const override
+    {
+        return m_variant == Variant::FORWARD ? "forward_euler" : "symplectic_euler";
+    }
+    bool is_implicit() const override { return false; }
+    StepReport step(const MechanicalSystem& system, State& state, double h) override;
+
+private:
+    /// a on the free DOFs (3#V, fixed entries 0).
+    VecX acceleration(const MechanicalSystem& system, const VecX& q);
+
+    Variant m_variant;
+    std::unique_ptr<optimization::LinearSolver> m_mass_solver;  // consistent mass only
+    const fem::HessianPattern* m_mass_pattern = nullptr;
+};
+
+}  // namespace sinew::time_integration

@@ -1,0 +1,86 @@
+#include <sinew/time_integration/incremental_potential.hpp>
+
+#include <cmath>
+
+namespace sinew::time_integration {
+
+IncrementalPotential::IncrementalPotential(const MechanicalSystem& system, const VecX& q0,
+                                           const VecX& v_tilde, double c, double w,
+                                           const VecX& q_target, std::span<const double> mass_values)
+    : m_system(system), m_q0(q0), m_v_tilde(v_tilde), m_c(c), m_w(w), m_mass_values(mass_values),
+      m_v(v_tilde)
+{
+    // Fixed DOFs reach their targets exactly: v = (q_target − q₀)/c there.
+    const fem::DofMap& dofs = system.dofs();
+    for (int i = 0; i < dofs.num_full(); ++i)
+        if (dofs.is_fixed(i)) m_v[i] = (q_target[i] - q0[i]) / c;
+}
+
+const VecX& IncrementalPotential::full_velocity(const VecX& v_free)
+{
+    m_system.dofs().scatter_free(v_free, m_v);
+    return m_v;
+}
+
+VecX IncrementalPotential::positions(const VecX& v_free) { return m_q0 + m_c * full_velocity(v_free); }
+
+double IncrementalPotential::value(const VecX& v_free)
+{
+    const VecX& v = full_velocity(v_free);
+    m_x = m_q0 + m_c * v;
+    const VecX dv = v - m_v_tilde;
+    return 0.5 * dv.dot(m_system.mass->multiply(dv)) + m_w * m_system.potential->value(m_x);
+}
+
+void IncrementalPotential::gradient(const VecX& v_free, VecX& g)
+{
+    const VecX& v = full_velocity(v_free);
+    m_x = m_q0 + m_c * v;
+    VecX g_full = m_system.mass->multiply(v - m_v_tilde);
+    m_system.potential->add_gradient(m_x, m_w * m_c, g_full);
+    g = m_system.dofs().restrict_to_free(g_full);
+}
+
+void IncrementalPotential::gradient_hessian(const VecX& v_free, VecX& g, optimization::SparseMatrix& H)
+{
+    const fem::HessianPattern& pattern = *m_system.pattern;
+    if (H.rows() != num_variables() || H.nonZeros() != pattern.num_nonzeros()) H = pattern.make_matrix();
+    std::span<double> values(H.valuePtr(), static_cast<std::size_t>(H.nonZeros()));
+    std::copy(m_mass_values.begin(), m_mass_values.end(), values.begin());
+
+    const VecX& v = full_velocity(v_free);
+    m_x = m_q0 + m_c * v;
+    VecX g_full = m_system.mass->multiply(v - m_v_tilde);
+    // ∇_v V(q₀ + c v) = c ∇V and ∇²_v = c² ∇²V: one assembly pass with weights w c (gradient)
+    // and w c² (Hessian) would need two weights; scale the gradient afterwards instead.
+    VecX g_potential = VecX::Zero(g_full.size());
+    m_system.potential->add_gradient_hessian(m_x, m_w * m_c * m_c, g_potential, pattern, values,
+                                             m_system.projection);
+    g_full += g_potential / m_c;
+    g = m_system.dofs().restrict_to_free(g_full);
+}
+
+double IncrementalPotential::max_step_size(const VecX& v_free, const VecX& dv_free)
+{
+    const VecX x = positions(v_free);
+    VecX dx = VecX::Zero(x.size());
+    m_system.dofs().scatter_free(m_c * dv_free, dx);
+    return m_system.potential->max_step_size(x, dx);
+}
+
+double IncrementalPotential::stopping_measure(const VecX&, const VecX& g)
+{
+    return residual_measure(m_system, g, m_c);
+}
+
+double IncrementalPotential::value_scale(const VecX& v_free, double value)
+{
+    const VecX& v = full_velocity(v_free);
+    m_x = m_q0 + m_c * v;
+    const VecX dv = v - m_v_tilde;
+    double scale = 0.5 * dv.dot(m_system.mass->multiply(dv));
+    for (double term : m_system.potential->term_values(m_x)) scale += m_w * std::abs(term);
+    return std::max(scale, std::abs(value));
+}
+
+}  // namespace sinew::time_integration

@@ -1,0 +1,54 @@
+#pragma once
+/// @file
+/// The objective of an implicit step, in velocity form:
+///
+///     E(v) = ½ (v − ṽ)ᵀ M (v − ṽ) + w·V(q₀ + c·v),   x = q₀ + c·v
+///     ∇E   = M (v − ṽ) + w c ∇V(x),                  ∇²E = M + w c² ∇²V(x)
+///
+/// Backward Euler is (q₀, ṽ, c, w) = (qᵗ, q̇ᵗ, h, 1); BDF2 and Newmark change only these four
+/// (docs/architecture.md). The unknowns are the free velocities; fixed DOFs move to their
+/// prescribed positions. Multiplying E by 1/c² gives the position form ½‖x − x̃‖²_M/c² + w·V(x)
+/// with x̃ = q₀ + c·ṽ: the same minimizer and the same Newton iterates.
+
+#include <span>
+
+#include <sinew/optimization/objective.hpp>
+#include <sinew/time_integration/mechanical_system.hpp>
+
+namespace sinew::time_integration {
+
+class IncrementalPotential final : public optimization::Objective {
+public:
+    /// @param system  the body
+    /// @param q0  3#V base positions;  @param v_tilde  3#V predicted velocities ṽ
+    /// @param c  dx/dv (s), > 0;  @param w  weight of the potential, > 0
+    /// @param q_target  3#V positions whose fixed entries are prescribed at the step's end
+    /// @param mass_values  M's free-DOF entries in the pattern's layout (cached by the caller)
+    IncrementalPotential(const MechanicalSystem& system, const VecX& q0, const VecX& v_tilde, double c,
+                         double w, const VecX& q_target, std::span<const double> mass_values);
+
+    int num_variables() const override { return m_system.dofs().num_free(); }
+    double value(const VecX& v_free) override;
+    void gradient(const VecX& v_free, VecX& g) override;
+    void gradient_hessian(const VecX& v_free, VecX& g, optimization::SparseMatrix& H) override;
+    double max_step_size(const VecX& v_free, const VecX& dv_free) override;
+    double stopping_measure(const VecX& v_free, const VecX& g) override;
+    double value_scale(const VecX& v_free, double value) override;
+
+    /// 3#V velocities: the free entries from v_free, the fixed ones prescribed.
+    const VecX& full_velocity(const VecX& v_free);
+    /// 3#V positions q₀ + c·v.
+    VecX positions(const VecX& v_free);
+
+private:
+    const MechanicalSystem& m_system;
+    const VecX& m_q0;
+    const VecX& m_v_tilde;
+    double m_c;
+    double m_w;
+    std::span<const double> m_mass_values;
+    VecX m_v;  // full velocity work vector, fixed entries prescribed
+    VecX m_x;  // full positions work vector
+};
+
+}  // namespace sinew::time_integration

@@ -1,0 +1,44 @@
+#pragma once
+/// @file
+/// What a time integrator advances: the potential, the mass, the free/fixed DOFs with their
+/// Hessian pattern, prescribed motion, and the scales that make tolerances dimensionless.
+
+#include <functional>
+
+#include <sinew/energies/potential.hpp>
+#include <sinew/fem/hessian_pattern.hpp>
+#include <sinew/fem/mass_matrix.hpp>
+
+namespace sinew::time_integration {
+
+/// Non-owning view of a discretized body. Every pointer must outlive the integrator's use.
+struct MechanicalSystem {
+    const energies::Potential* potential = nullptr;
+    const fem::Mass* mass = nullptr;
+    const fem::HessianPattern* pattern = nullptr;  ///< also holds the DofMap
+    const VecX* rest_positions = nullptr;          ///< 3#V rest positions X
+    /// L, the diagonal of the rest shape's bounding box (m).
+    double length_scale = 1.0;
+    /// E_ref, the largest small-strain P-wave modulus K + 4G/3 over the elements (Pa).
+    double stiffness_scale = 1.0;
+    /// ρ̄, the mean density (total mass / rest volume, kg/m³).
+    double density_scale = 1.0;
+    materials::PsdProjection projection = materials::PsdProjection::CLAMP;
+    /// Writes the positions prescribed at time t into the fixed DOFs of q (others untouched).
+    std::function<void(double t, VecX& q)> prescribe;
+    /// Scales the external loads (gravity, nodal forces) for quasi-static load increments.
+    std::function<void(double scale)> set_load_scale;
+
+    const fem::DofMap& dofs() const { return pattern->dofs(); }
+    /// ω² = E_ref / (ρ̄ L²): the squared angular frequency scale of the body (1/s²).
+    double frequency_scale_squared() const;
+};
+
+/// Dimensionless size of a residual: the mass-weighted RMS of the position correction it
+/// implies, over the body size L. With g a gradient with respect to free velocities (units of
+/// momentum) and c the step's dx/dv (s), the correction is c·M⁻¹g; for a quasi-static
+/// gradient (force), it is M⁻¹g/ω². See docs/solver.md.
+/// @param g  gradient over the free DOFs;  @param factor  c (dynamic) or 1/ω² (quasi-static)
+double residual_measure(const MechanicalSystem& system, const VecX& g, double factor);
+
+}  // namespace sinew::time_integration

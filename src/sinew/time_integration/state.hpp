@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// The state a time integrator advances, and what one step reports.
+
+#include <string>
+
+#include <sinew/optimization/report.hpp>
+#include <sinew/common/types.hpp>
+
+namespace sinew::time_integration {
+
+/// Positions and velocities at time t (3#V each, interleaved, docs/conventions.md).
+struct State {
+    VecX q;
+    VecX v;
+    double t = 0;
+};
+
+enum class StepStatus {
+    OK,             ///< the step's solve converged (or the scheme is explicit)
+    NOT_CONVERGED,  ///< the solve stopped early; the state holds its last iterate
+    DIVERGED,       ///< the state became non-finite or ran away; the state is unchanged
+};
+
+const char* to_string(StepStatus status);
+
+struct StepReport {
+    StepStatus status = StepStatus::OK;
+    optimization::MinimizeReport solve;  ///< empty for explicit schemes
+    double wall_seconds = 0;
+    std::string message;                 ///< why, when status is not OK
+
+    bool ok() const { return status == StepStatus::OK; }
+};
+
+}  // namespace sinew::time_integration

@@ -1,0 +1,32 @@
+#pragma once
+/// @file
+/// The objective of a quasi-static solve: V(x) over the free positions, the fixed DOFs at
+/// their prescribed positions. Equilibrium is its minimizer (∇V = 0 on the free DOFs).
+
+#include <sinew/optimization/objective.hpp>
+#include <sinew/time_integration/mechanical_system.hpp>
+
+namespace sinew::time_integration {
+
+class StaticPotential final : public optimization::Objective {
+public:
+    /// @param system  the body;  @param q_fixed  3#V positions, fixed entries prescribed
+    StaticPotential(const MechanicalSystem& system, const VecX& q_fixed);
+
+    int num_variables() const override { return m_system.dofs().num_free(); }
+    double value(const VecX& x_free) override;
+    void gradient(const VecX& x_free, VecX& g) override;
+    void gradient_hessian(const VecX& x_free, VecX& g, optimization::SparseMatrix& H) override;
+    double max_step_size(const VecX& x_free, const VecX& dx_free) override;
+    double stopping_measure(const VecX& x_free, const VecX& g) override;
+    double value_scale(const VecX& x_free, double value) override;
+
+    /// 3#V positions with the free entries from x_free.
+    const VecX& positions(const VecX& x_free);
+
+private:
+    const MechanicalSystem& m_system;
+    VecX m_x;
+};
+
+}  // namespace sinew::time_integration

@@ -1,0 +1,47 @@
+#include <sinew/time_integration/time_integrator.hpp>
+
+#include <fmt/ranges.h>
+
+#include <sinew/common/error.hpp>
+#include <sinew/time_integration/backward_euler.hpp>
+#include <sinew/time_integration/explicit_euler.hpp>
+#include <sinew/time_integration/quasi_static.hpp>
+
+namespace sinew::time_integration {
+
+const char* to_string(StepStatus status)
+{
+    switch (status) {
+    case StepStatus::OK: return "ok";
+    case StepStatus::NOT_CONVERGED: return "not_converged";
+    case StepStatus::DIVERGED: return "diverged";
+    }
+    return "unknown";
+}
+
+std::vector<std::string> available_integrators()
+{
+    return {"backward_euler", "quasi_static", "forward_euler", "symplectic_euler"};
+}
+
+std::unique_ptr<TimeIntegrator> make_integrator(std::string_view name, const IntegratorOptions& options)
+{
+    if (name == "backward_euler")
+        return std::make_unique<BackwardEuler>(options.optimizer, options.initial_guess);
+    if (name == "quasi_static")
+        return std::make_unique<QuasiStatic>(options.optimizer, options.load_increments);
+    if (name == "forward_euler") return std::make_unique<ExplicitEuler>(ExplicitEuler::Variant::FORWARD);
+    if (name == "symplectic_euler")
+        return std::make_unique<ExplicitEuler>(ExplicitEuler::Variant::SYMPLECTIC);
+    fail("unknown integrator '{}'; available: {}", name, fmt::join(available_integrators(), ", "));
+}
+
+bool state_is_sane(const MechanicalSystem& system, const State& state)
+{
+    if (!state.q.allFinite() || !state.v.allFinite()) return false;
+    if (!system.rest_positions) return true;
+    const double limit = 1e3 * system.length_scale;
+    return ((state.q - *system.rest_positions).cwiseAbs().maxCoeff() <= limit);
+}
+
+}  // namespace sinew::time_integration
