@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include <sinew/common/error.hpp>
 
 namespace sinew::fem {
