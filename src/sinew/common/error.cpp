@@ -16,9 +16,10 @@ InputError::InputError(const std::filesystem::path& file, long line, const std::
 {
 }
 
-SceneError::SceneError(const std::string& json_path, const std::string& problem)
-    : Error(fmt::format("{}: {}", json_path.empty() ? "/" : json_path, problem)),
-      m_json_path(json_path)
+SceneError::SceneError(const std::string& json_path, const std::string& problem, const std::string& source)
+    : Error(source.empty() ? fmt::format("{}: {}", json_path.empty() ? "/" : json_path, problem)
+                           : fmt::format("{}: {}: {}", source, json_path.empty() ? "/" : json_path, problem)),
+      m_json_path(json_path), m_problem(problem)
 {
 }
 

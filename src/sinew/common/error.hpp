@@ -40,12 +40,17 @@ private:
 class SceneError : public Error {
 public:
     /// @param json_path  JSON pointer of the offending value, e.g. "/materials/0/poisson_ratio"
-    SceneError(const std::string& json_path, const std::string& problem);
+    /// @param source  the scene file (or "" when unknown)
+    SceneError(const std::string& json_path, const std::string& problem, const std::string& source = "");
 
     const std::string& json_path() const { return m_json_path; }
+    const std::string& problem() const { return m_problem; }
+    /// The same error, naming the scene file it came from.
+    SceneError with_source(const std::string& source) const { return {m_json_path, m_problem, source}; }
 
 private:
     std::string m_json_path;
+    std::string m_problem;
 };
 
 /// Throws Error with a fmt-formatted message.

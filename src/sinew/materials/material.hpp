@@ -22,15 +22,9 @@
 #include <vector>
 
 #include <sinew/common/types.hpp>
+#include <sinew/materials/psd_projection.hpp>  // PsdProjection
 
 namespace sinew::materials {
-
-/// How ∂²ψ/∂F² is made positive semi-definite for Newton's method.
-enum class PsdProjection {
-    NONE,   ///< exact Hessian (may be indefinite)
-    CLAMP,  ///< negative eigenvalues set to zero
-    ABS,    ///< negative eigenvalues replaced by their absolute value
-};
 
 /// Shear modulus G and bulk modulus K of a model's small-strain (linearized) limit.
 struct SmallStrainModuli {
@@ -41,11 +35,11 @@ struct SmallStrainModuli {
 /// One batched evaluation: n deformation gradients and their parameter rows in; whatever
 /// outputs are non-empty get filled. Outputs that are requested must have size n.
 struct MaterialBatch {
-    std::span<const Mat3> F;        ///< n deformation gradients
-    const double* parameters;       ///< n × num_parameters(), row-major (row e for F[e])
-    std::span<double> psi;          ///< out: n energy densities (+∞ where the model forbids F)
-    std::span<Mat3> P;              ///< out: n first Piola–Kirchhoff stresses ∂ψ/∂F
-    std::span<Mat9> d2psi_dF2;      ///< out: n Hessians ∂²ψ/∂F², projected as asked
+    std::span<const Mat3> F{};          ///< n deformation gradients
+    const double* parameters = nullptr; ///< n × num_parameters(), row-major (row e for F[e])
+    std::span<double> psi{};            ///< out: n energy densities (+∞ where the model forbids F)
+    std::span<Mat3> P{};                ///< out: n first Piola–Kirchhoff stresses ∂ψ/∂F
+    std::span<Mat9> d2psi_dF2{};        ///< out: n Hessians ∂²ψ/∂F², projected as asked
     PsdProjection projection = PsdProjection::NONE;
 };
 
@@ -85,7 +79,10 @@ public:
                    PsdProjection projection = PsdProjection::NONE) const;
 };
 
-/// Names accepted by make_material(), in a stable order.
+/// Names accepted by make_material(), in a stable order: "linear", "corotated", "stvk",
+/// "neo_hookean", "neo_hookean_isochoric", "stable_neo_hookean" (each model's formula and
+/// parameters are documented in its header: linear_elasticity.hpp, corotated.hpp,
+/// st_venant_kirchhoff.hpp, neo_hookean.hpp, neo_hookean_isochoric.hpp, stable_neo_hookean.hpp).
 std::vector<std::string> available_materials();
 
 /// The model registered under `name`. Throws Error listing the available names if unknown.

@@ -73,8 +73,8 @@ void Minimizer::set_settings(OptimizerSettings settings)
     m_settings = std::move(settings);
 }
 
-bool Minimizer::newton_direction(Objective& objective, const VecX& g, VecX& d, DirectionKind& kind,
-                                 MinimizeReport& report)
+bool Minimizer::newton_direction(Objective& objective, const VecX& x, const VecX& g, VecX& d,
+                                 DirectionKind& kind, MinimizeReport& report)
 {
     const auto start = Clock::now();
     if (objective.pattern_version() != m_analyzed_version || m_H.rows() != m_analyzed_size ||
@@ -86,6 +86,11 @@ bool Minimizer::newton_direction(Objective& objective, const VecX& g, VecX& d, D
     }
     bool factored = m_solver->factorize(m_H);
     kind = DirectionKind::NEWTON;
+    if (!factored && objective.convexified_hessian(x, m_H)) {
+        factored = m_solver->factorize(m_H);
+        kind = DirectionKind::CONVEXIFIED_NEWTON;
+        ++report.convexified;
+    }
     if (!factored) {
         // Not positive definite (a free rigid mode in a quasi-static solve, or round-off in a
         // projected Hessian): shift the spectrum by δ·I, growing δ from a tiny fraction of the
@@ -159,7 +164,7 @@ MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
         record.measure = measure;
         bool have_direction = false;
         if (m_settings.method == DescentMethod::NEWTON)
-            have_direction = newton_direction(objective, g, d, record.direction, report);
+            have_direction = newton_direction(objective, x, g, d, record.direction, report);
         if (!have_direction) {
             if (m_settings.method == DescentMethod::NEWTON) ++report.solve_fallbacks;
             d = -g;

@@ -35,8 +35,8 @@ public:
 private:
     /// Newton direction d from H d = −g; regularizes H when it does not factorize.
     /// Returns false when no usable direction came out (the caller then uses −g).
-    bool newton_direction(Objective& objective, const VecX& g, VecX& d, DirectionKind& kind,
-                          MinimizeReport& report);
+    bool newton_direction(Objective& objective, const VecX& x, const VecX& g, VecX& d,
+                          DirectionKind& kind, MinimizeReport& report);
 
     OptimizerSettings m_settings;
     std::unique_ptr<LinearSolver> m_solver;

@@ -31,6 +31,11 @@ public:
     /// may reuse its symbolic analysis.
     virtual void gradient_hessian(const VecX& x, VecX& g, SparseMatrix& H) = 0;
 
+    /// A positive semi-definite Hessian at x when the one gradient_hessian() gave does not
+    /// factorize (e.g. the exact Hessian first, then one with each element's Hessian projected
+    /// to PSD). Same pattern as gradient_hessian(). Returns false when there is nothing safer.
+    virtual bool convexified_hessian(const VecX& /*x*/, SparseMatrix& /*H*/) { return false; }
+
     /// Changes whenever the Hessian's sparsity pattern changes.
     virtual int pattern_version() const { return 0; }
 

@@ -20,6 +20,7 @@ const char* to_string(MinimizeStatus status);
 /// Which direction an iteration used.
 enum class DirectionKind {
     NEWTON,              ///< H d = −g solved as is
+    CONVEXIFIED_NEWTON,  ///< the objective's convexified (projected) Hessian was needed
     REGULARIZED_NEWTON,  ///< H + δI needed to factorize
     GRADIENT,            ///< −g (by choice, or because the solve failed)
 };
@@ -40,6 +41,7 @@ struct MinimizeReport {
     double energy = 0;        ///< E at the returned x
     double measure = 0;       ///< stopping measure at the returned x
     double initial_measure = 0;
+    int convexified = 0;      ///< iterations that needed the convexified Hessian
     int solve_fallbacks = 0;  ///< iterations that regularized or fell back to −g
     double assembly_seconds = 0;
     double solve_seconds = 0;  ///< factorization and solves

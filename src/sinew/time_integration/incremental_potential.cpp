@@ -43,6 +43,20 @@ void IncrementalPotential::gradient(const VecX& v_free, VecX& g)
 
 void IncrementalPotential::gradient_hessian(const VecX& v_free, VecX& g, optimization::SparseMatrix& H)
 {
+    assemble(v_free, g, H, m_system.first_projection());
+}
+
+bool IncrementalPotential::convexified_hessian(const VecX& v_free, optimization::SparseMatrix& H)
+{
+    if (!m_system.can_convexify()) return false;
+    VecX g;
+    assemble(v_free, g, H, m_system.projection);
+    return true;
+}
+
+void IncrementalPotential::assemble(const VecX& v_free, VecX& g, optimization::SparseMatrix& H,
+                                    materials::PsdProjection projection)
+{
     const fem::HessianPattern& pattern = *m_system.pattern;
     if (H.rows() != num_variables() || H.nonZeros() != pattern.num_nonzeros()) H = pattern.make_matrix();
     std::span<double> values(H.valuePtr(), static_cast<std::size_t>(H.nonZeros()));
@@ -54,8 +68,7 @@ void IncrementalPotential::gradient_hessian(const VecX& v_free, VecX& g, optimiz
     // ∇_v V(q₀ + c v) = c ∇V and ∇²_v = c² ∇²V: one assembly pass with weights w c (gradient)
     // and w c² (Hessian) would need two weights; scale the gradient afterwards instead.
     VecX g_potential = VecX::Zero(g_full.size());
-    m_system.potential->add_gradient_hessian(m_x, m_w * m_c * m_c, g_potential, pattern, values,
-                                             m_system.projection);
+    m_system.potential->add_gradient_hessian(m_x, m_w * m_c * m_c, g_potential, pattern, values, projection);
     g_full += g_potential / m_c;
     g = m_system.dofs().restrict_to_free(g_full);
 }

@@ -31,6 +31,7 @@ public:
     double value(const VecX& v_free) override;
     void gradient(const VecX& v_free, VecX& g) override;
     void gradient_hessian(const VecX& v_free, VecX& g, optimization::SparseMatrix& H) override;
+    bool convexified_hessian(const VecX& v_free, optimization::SparseMatrix& H) override;
     double max_step_size(const VecX& v_free, const VecX& dv_free) override;
     double stopping_measure(const VecX& v_free, const VecX& g) override;
     double value_scale(const VecX& v_free, double value) override;
@@ -41,6 +42,8 @@ public:
     VecX positions(const VecX& v_free);
 
 private:
+    void assemble(const VecX& free, VecX& g, optimization::SparseMatrix& H, materials::PsdProjection projection);
+
     const MechanicalSystem& m_system;
     const VecX& m_q0;
     const VecX& m_v_tilde;

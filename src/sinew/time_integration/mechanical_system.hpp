@@ -23,7 +23,22 @@ struct MechanicalSystem {
     double stiffness_scale = 1.0;
     /// ρ̄, the mean density (total mass / rest volume, kg/m³).
     double density_scale = 1.0;
+    /// How element Hessians are made PSD when the exact Hessian does not factorize.
     materials::PsdProjection projection = materials::PsdProjection::CLAMP;
+    /// True: Newton uses the exact Hessian while it is positive definite (quadratic
+    /// convergence) and projects only on iterations where it is not. False: always project.
+    bool project_on_demand = true;
+
+    /// The projection for a first Hessian evaluation (NONE when projecting on demand).
+    materials::PsdProjection first_projection() const
+    {
+        return project_on_demand ? materials::PsdProjection::NONE : projection;
+    }
+    /// Whether a convexified retry can differ from the first evaluation.
+    bool can_convexify() const
+    {
+        return project_on_demand && projection != materials::PsdProjection::NONE;
+    }
     /// Writes the positions prescribed at time t into the fixed DOFs of q (others untouched).
     std::function<void(double t, VecX& q)> prescribe;
     /// Scales the external loads (gravity, nodal forces) for quasi-static load increments.

@@ -26,13 +26,26 @@ void StaticPotential::gradient(const VecX& x_free, VecX& g)
 
 void StaticPotential::gradient_hessian(const VecX& x_free, VecX& g, optimization::SparseMatrix& H)
 {
+    assemble(x_free, g, H, m_system.first_projection());
+}
+
+bool StaticPotential::convexified_hessian(const VecX& x_free, optimization::SparseMatrix& H)
+{
+    if (!m_system.can_convexify()) return false;
+    VecX g;
+    assemble(x_free, g, H, m_system.projection);
+    return true;
+}
+
+void StaticPotential::assemble(const VecX& x_free, VecX& g, optimization::SparseMatrix& H,
+                               materials::PsdProjection projection)
+{
     const fem::HessianPattern& pattern = *m_system.pattern;
     if (H.rows() != num_variables() || H.nonZeros() != pattern.num_nonzeros()) H = pattern.make_matrix();
     std::span<double> values(H.valuePtr(), static_cast<std::size_t>(H.nonZeros()));
     std::fill(values.begin(), values.end(), 0.0);
     VecX g_full = VecX::Zero(m_x.size());
-    m_system.potential->add_gradient_hessian(positions(x_free), 1.0, g_full, pattern, values,
-                                             m_system.projection);
+    m_system.potential->add_gradient_hessian(positions(x_free), 1.0, g_full, pattern, values, projection);
     g = m_system.dofs().restrict_to_free(g_full);
 }
 

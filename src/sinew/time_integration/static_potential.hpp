@@ -17,6 +17,7 @@ public:
     double value(const VecX& x_free) override;
     void gradient(const VecX& x_free, VecX& g) override;
     void gradient_hessian(const VecX& x_free, VecX& g, optimization::SparseMatrix& H) override;
+    bool convexified_hessian(const VecX& x_free, optimization::SparseMatrix& H) override;
     double max_step_size(const VecX& x_free, const VecX& dx_free) override;
     double stopping_measure(const VecX& x_free, const VecX& g) override;
     double value_scale(const VecX& x_free, double value) override;
@@ -25,6 +26,8 @@ public:
     const VecX& positions(const VecX& x_free);
 
 private:
+    void assemble(const VecX& free, VecX& g, optimization::SparseMatrix& H, materials::PsdProjection projection);
+
     const MechanicalSystem& m_system;
     VecX m_x;
 };

@@ -1,0 +1,236 @@
+#include <sinew/scene/load_scene.hpp>
+
+#include <cmath>
+
+#include <sinew/common/error.hpp>
+#include <sinew/scene/json_reader.hpp>
+#include <sinew/scene/scene_spec.hpp>
+
+namespace sinew::scene {
+namespace {
+
+using nlohmann::json;
+
+Vec3 to_vec3(const json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+
+Selector to_selector(const json& j, const std::string& path)
+{
+    Selector s;
+    s.json_path = path;
+    if (j.contains("all")) {
+        if (!j["all"].get<bool>()) throw SceneError(path + "/all", "must be true (leave the selector out to select nothing)");
+        s.kind = Selector::Kind::ALL;
+    } else if (j.contains("box")) {
+        s.kind = Selector::Kind::BOX;
+        s.a = to_vec3(j["box"]["min"]);
+        s.b = to_vec3(j["box"]["max"]);
+        if ((s.b - s.a).minCoeff() < 0) throw SceneError(path + "/box", "max must be ≥ min in every coordinate");
+    } else if (j.contains("sphere")) {
+        s.kind = Selector::Kind::SPHERE;
+        s.a = to_vec3(j["sphere"]["center"]);
+        s.radius = j["sphere"]["radius"].get<double>();
+    } else if (j.contains("half_space")) {
+        s.kind = Selector::Kind::HALF_SPACE;
+        s.a = to_vec3(j["half_space"]["point"]);
+        s.b = to_vec3(j["half_space"]["normal"]);
+        if (!(s.b.norm() > 0)) throw SceneError(path + "/half_space/normal", "must not be zero");
+        s.b.normalize();
+    } else if (j.contains("side")) {
+        s.kind = Selector::Kind::SIDE;
+        const std::string side = j["side"].get<std::string>();
+        s.axis = side[0] - 'x';
+        s.max_side = side.substr(2) == "max";
+    } else if (j.contains("regions")) {
+        s.kind = Selector::Kind::REGIONS;
+        for (const json& r : j["regions"]) {
+            if (r.is_string())
+                s.region_names.push_back(r.get<std::string>());
+            else
+                s.region_tags.push_back(r.get<int>());
+        }
+    } else {
+        s.kind = Selector::Kind::INDICES;
+        s.indices = j["indices"].get<std::vector<int>>();
+    }
+    s.tolerance = j["tolerance"].get<double>();
+    return s;
+}
+
+materials::PsdProjection to_projection(const std::string& name)
+{
+    if (name == "none") return materials::PsdProjection::NONE;
+    if (name == "abs") return materials::PsdProjection::ABS;
+    return materials::PsdProjection::CLAMP;
+}
+
+Scene convert(const json& j, const std::filesystem::path& source)
+{
+    Scene scene;
+    scene.source = source;
+    scene.name = j["name"].get<std::string>();
+    const std::filesystem::path base = source.empty() ? std::filesystem::path() : source.parent_path();
+
+    const json& mesh = j["mesh"];
+    if (mesh.contains("file")) {
+        const std::filesystem::path file = mesh["file"].get<std::string>();
+        scene.mesh.file = file.is_absolute() ? file : base / file;
+    } else {
+        BoxMesh box;
+        box.min_corner = to_vec3(mesh["box"]["min"]);
+        box.max_corner = to_vec3(mesh["box"]["max"]);
+        const json& cells = mesh["box"]["cells"];
+        for (int i = 0; i < 3; ++i) {
+            const double c = cells[i].get<double>();
+            if (c < 1 || c != std::floor(c) || c > 1e4)
+                throw SceneError("/mesh/box/cells/" + std::to_string(i), "must be an integer in [1, 10000]");
+            box.cells[i] = static_cast<int>(c);
+        }
+        if ((box.max_corner - box.min_corner).minCoeff() <= 0)
+            throw SceneError("/mesh/box", "max must exceed min in every coordinate");
+        scene.mesh.box = box;
+    }
+    scene.mesh.scale = mesh["scale"].get<double>();
+    scene.mesh.translate = to_vec3(mesh["translate"]);
+
+    for (std::size_t i = 0; i < j["materials"].size(); ++i) {
+        const json& m = j["materials"][i];
+        const std::string path = "/materials/" + std::to_string(i);
+        MaterialAssignment a;
+        a.json_path = path;
+        a.model = m["model"].get<std::string>();
+        if (m.contains("youngs_modulus")) {
+            a.youngs_modulus = m["youngs_modulus"].get<double>();
+            a.poisson_ratio = m["poisson_ratio"].get<double>();
+        } else {
+            a.mu = m["mu"].get<double>();
+            a.lambda = m["lambda"].get<double>();
+        }
+        a.density = m["density"].get<double>();
+        a.elements = to_selector(m["select"], path + "/select");
+        scene.materials.push_back(std::move(a));
+    }
+
+    for (std::size_t i = 0; i < j["fixed"].size(); ++i) {
+        const json& f = j["fixed"][i];
+        FixedCondition c;
+        c.vertices = to_selector(f["select"], "/fixed/" + std::to_string(i) + "/select");
+        const std::string axes = f["axes"].get<std::string>();
+        for (int a = 0; a < 3; ++a) c.axes[a] = axes.find(char('x' + a)) != std::string::npos;
+        scene.fixed.push_back(std::move(c));
+    }
+
+    for (std::size_t i = 0; i < j["prescribed"].size(); ++i) {
+        const json& p = j["prescribed"][i];
+        const std::string path = "/prescribed/" + std::to_string(i);
+        PrescribedMotion motion;
+        motion.json_path = path;
+        motion.vertices = to_selector(p["select"], path + "/select");
+        motion.center = to_vec3(p["center"]);
+        for (std::size_t k = 0; k < p["keyframes"].size(); ++k) {
+            const json& kf = p["keyframes"][k];
+            Keyframe key;
+            key.time = kf["time"].get<double>();
+            key.translation = to_vec3(kf["translation"]);
+            key.rotation_axis = to_vec3(kf["rotation_axis"]);
+            key.rotation_degrees = kf["rotation_degrees"].get<double>();
+            const std::string kpath = path + "/keyframes/" + std::to_string(k);
+            if (!(key.rotation_axis.norm() > 0)) throw SceneError(kpath + "/rotation_axis", "must not be zero");
+            key.rotation_axis.normalize();
+            if (!motion.keyframes.empty() && !(key.time > motion.keyframes.back().time))
+                throw SceneError(kpath + "/time", "keyframe times must increase");
+            motion.keyframes.push_back(key);
+        }
+        scene.prescribed.push_back(std::move(motion));
+    }
+
+    const json& loads = j["loads"];
+    scene.gravity = to_vec3(loads["gravity"]);
+    for (std::size_t i = 0; i < loads["forces"].size(); ++i) {
+        const json& f = loads["forces"][i];
+        scene.forces.push_back({to_selector(f["select"], "/loads/forces/" + std::to_string(i) + "/select"),
+                                to_vec3(f["force"])});
+    }
+    for (std::size_t i = 0; i < loads["springs"].size(); ++i) {
+        const json& s = loads["springs"][i];
+        Spring spring;
+        spring.vertices = to_selector(s["select"], "/loads/springs/" + std::to_string(i) + "/select");
+        spring.target = to_vec3(s["target"]);
+        spring.relative = s["relative"].get<bool>();
+        spring.stiffness = s["stiffness"].get<double>();
+        scene.springs.push_back(std::move(spring));
+    }
+
+    const json& time = j["time"];
+    scene.time.integrator = time["integrator"].get<std::string>();
+    scene.time.dt = time["dt"].get<double>();
+    scene.time.duration = time["duration"].get<double>();
+    scene.time.frame_dt = time["frame_dt"].get<double>();
+    scene.time.mass = time["mass"].get<std::string>() == "consistent" ? fem::MassLumping::CONSISTENT
+                                                                       : fem::MassLumping::LUMPED;
+    if (scene.time.frame_dt > 0) {
+        const double ratio = scene.time.frame_dt / scene.time.dt;
+        if (ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6 * ratio)
+            throw SceneError("/time/frame_dt", fmt::format("must be a whole multiple of dt = {} (got {})",
+                                                           scene.time.dt, scene.time.frame_dt));
+    }
+    if (scene.time.duration / scene.time.dt > 1e8)
+        throw SceneError("/time/dt", fmt::format("duration / dt = {:.3g} steps is more than 10⁸",
+                                                 scene.time.duration / scene.time.dt));
+
+    const json& solver = j["solver"];
+    optimization::OptimizerSettings& o = scene.integrator_options.optimizer;
+    o.method = solver["method"].get<std::string>() == "gradient_descent"
+                   ? optimization::DescentMethod::GRADIENT_DESCENT
+                   : optimization::DescentMethod::NEWTON;
+    o.tolerance = solver["tolerance"].get<double>();
+    o.relative_tolerance = solver["relative_tolerance"].get<double>();
+    o.max_iterations = solver["max_iterations"].get<int>();
+    o.linear_solver = solver["linear_solver"].get<std::string>();
+    const json& ls = solver["line_search"];
+    o.line_search.alpha_max = ls["alpha_max"].get<double>();
+    o.line_search.sufficient_decrease = ls["sufficient_decrease"].get<double>();
+    o.line_search.shrink = ls["shrink"].get<double>();
+    o.line_search.alpha_min = ls["alpha_min"].get<double>();
+    o.line_search.roundoff_factor = ls["roundoff_factor"].get<double>();
+    if (!(o.line_search.alpha_min < o.line_search.alpha_max))
+        throw SceneError("/solver/line_search/alpha_min", "must be smaller than alpha_max");
+    scene.integrator_options.initial_guess = solver["initial_guess"].get<std::string>();
+    scene.integrator_options.load_increments = solver["load_increments"].get<int>();
+    scene.projection = to_projection(solver["psd_projection"].get<std::string>());
+    scene.project_on_demand = solver["project_on_demand"].get<bool>();
+
+    const json& output = j["output"];
+    scene.output.directory = output["directory"].get<std::string>();
+    scene.output.vtu = output["vtu"].get<bool>();
+    scene.output.obj = output["obj"].get<bool>();
+    scene.output.stats = output["stats"].get<bool>();
+    scene.threads = j["threads"].get<int>();
+    return scene;
+}
+
+}  // namespace
+
+json complete_scene_json(const json& document) { return scene_spec().validate(document, ""); }
+
+Scene scene_from_json(const json& document, const std::filesystem::path& source)
+{
+    try {
+        return convert(complete_scene_json(document), source);
+    } catch (const SceneError& e) {
+        if (source.empty()) throw;
+        throw e.with_source(source.string());
+    }
+}
+
+Scene load_scene(const std::filesystem::path& path)
+{
+    json document;
+    try {
+        document = read_json_file(path);
+    } catch (const SceneError& e) {
+        throw e.with_source(path.string());
+    }
+    return scene_from_json(document, path);
+}
+
+}  // namespace sinew::scene

@@ -1,0 +1,126 @@
+#pragma once
+/// @file
+/// A scene as plain structs: what to simulate and how. Built from JSON by load_scene(); nothing
+/// below this module sees JSON. Every entry remembers its JSON path so later checks (a selector
+/// that selects nothing, a region that does not exist) can name it.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <sinew/common/types.hpp>
+#include <sinew/fem/mass_matrix.hpp>
+#include <sinew/materials/material.hpp>
+#include <sinew/time_integration/time_integrator.hpp>
+
+namespace sinew::scene {
+
+/// The built-in structured box mesh.
+struct BoxMesh {
+    Vec3 min_corner;
+    Vec3 max_corner;
+    Vec3i cells;
+};
+
+struct MeshSource {
+    std::optional<std::filesystem::path> file;  ///< absolute, or relative to the scene file
+    std::optional<BoxMesh> box;
+    double scale = 1.0;                         ///< applied to file coordinates, then translate
+    Vec3 translate = Vec3::Zero();
+};
+
+/// A set of vertices (for boundary conditions and loads) or of elements (for materials),
+/// chosen on the rest shape. Elements are selected by their centroid.
+struct Selector {
+    enum class Kind { ALL, BOX, SPHERE, HALF_SPACE, SIDE, REGIONS, INDICES };
+    Kind kind = Kind::ALL;
+    Vec3 a = Vec3::Zero();  ///< BOX: min corner; SPHERE: centre; HALF_SPACE: a point on the plane
+    Vec3 b = Vec3::Zero();  ///< BOX: max corner; HALF_SPACE: outward normal (selects (X − a)·b ≤ 0)
+    double radius = 0;      ///< SPHERE
+    int axis = 0;           ///< SIDE: 0, 1, 2 for x, y, z
+    bool max_side = false;  ///< SIDE: the +axis side of the bounding box (else −axis)
+    double tolerance = 0;   ///< SIDE: distance from the side, relative to the bounding-box diagonal
+    std::vector<int> region_tags;            ///< REGIONS, by tag
+    std::vector<std::string> region_names;   ///< REGIONS, by name
+    std::vector<int> indices;                ///< INDICES (vertex or element indices)
+    std::string json_path;                   ///< where it was written, for messages
+};
+
+struct MaterialAssignment {
+    std::string model;                     ///< materials::available_materials()
+    std::optional<double> youngs_modulus;  ///< with poisson_ratio, or
+    std::optional<double> poisson_ratio;
+    std::optional<double> mu;              ///< with lambda
+    std::optional<double> lambda;
+    double density = 1000;
+    Selector elements;                     ///< later assignments override earlier ones
+    std::string json_path;
+};
+
+struct FixedCondition {
+    Selector vertices;
+    std::array<bool, 3> axes{true, true, true};  ///< which coordinates are fixed
+};
+
+/// A rigid motion keyframe of prescribed vertices, relative to their rest positions.
+struct Keyframe {
+    double time = 0;
+    Vec3 translation = Vec3::Zero();
+    Vec3 rotation_axis = Vec3::UnitZ();
+    double rotation_degrees = 0;
+};
+
+struct PrescribedMotion {
+    Selector vertices;
+    Vec3 center = Vec3::Zero();       ///< centre of rotation
+    std::vector<Keyframe> keyframes;  ///< increasing times; linear interpolation, held after
+    std::string json_path;
+};
+
+struct NodalForce {
+    Selector vertices;
+    Vec3 force = Vec3::Zero();  ///< total force (N), shared equally by the selected vertices
+};
+
+struct Spring {
+    Selector vertices;  ///< each selected vertex gets its own spring
+    Vec3 target = Vec3::Zero();  ///< absolute target, or offset from rest when `relative`
+    bool relative = false;
+    double stiffness = 0;  ///< N/m per spring
+};
+
+struct TimeSettings {
+    std::string integrator = "backward_euler";
+    double dt = 0.01;
+    double duration = 1.0;
+    double frame_dt = 0;  ///< 0: one frame per step; else a multiple of dt
+    fem::MassLumping mass = fem::MassLumping::LUMPED;
+};
+
+struct OutputSettings {
+    std::filesystem::path directory = "results";  ///< relative to the working directory
+    bool vtu = true;
+    bool obj = true;
+    bool stats = true;
+};
+
+struct Scene {
+    std::filesystem::path source;  ///< the scene file ("" when built from a string)
+    std::string name;
+    MeshSource mesh;
+    std::vector<MaterialAssignment> materials;
+    std::vector<FixedCondition> fixed;
+    std::vector<PrescribedMotion> prescribed;
+    Vec3 gravity = Vec3(0, -9.81, 0);
+    std::vector<NodalForce> forces;
+    std::vector<Spring> springs;
+    TimeSettings time;
+    time_integration::IntegratorOptions integrator_options;
+    materials::PsdProjection projection = materials::PsdProjection::CLAMP;
+    bool project_on_demand = true;
+    OutputSettings output;
+    int threads = 0;  ///< 0: all cores
+};
+
+}  // namespace sinew::scene

@@ -1,0 +1,200 @@
+#include <sinew/scene/scene_spec.hpp>
+
+#include <sinew/optimization/linear_solver.hpp>
+#include <sinew/scene/scene.hpp>
+
+namespace sinew::scene {
+namespace {
+
+Spec selector_spec(const std::string& doc, const std::string& index_doc)
+{
+    return Spec::object(doc)
+        .field("all", Spec::boolean("Select everything (must be true)."))
+        .field("box", Spec::object("Axis-aligned box on the rest shape.")
+                          .field("min", Spec::vec3("Minimum corner (m).").required())
+                          .field("max", Spec::vec3("Maximum corner (m).").required()))
+        .field("sphere", Spec::object("Ball on the rest shape.")
+                             .field("center", Spec::vec3("Centre (m).").required())
+                             .field("radius", Spec::number("Radius (m).").required().minimum(0, true)))
+        .field("half_space",
+               Spec::object("Half-space {X : (X − point)·normal ≤ 0} on the rest shape.")
+                   .field("point", Spec::vec3("A point on the bounding plane (m).").required())
+                   .field("normal", Spec::vec3("Outward normal of the selected half-space.").required()))
+        .field("side", Spec::string("A side of the rest shape's bounding box: everything within "
+                                    "`tolerance` of it.")
+                           .choices({"x_min", "x_max", "y_min", "y_max", "z_min", "z_max"}))
+        .field("tolerance", Spec::number("For `side`: distance from the side, as a fraction of "
+                                         "the bounding-box diagonal.")
+                                .default_value(1e-3)
+                                .minimum(0))
+        .field("regions", Spec::array("Mesh regions by tag (Gmsh physical group, MEDIT ref) or by "
+                                      "name (Gmsh $PhysicalNames).",
+                                      Spec::integer_or_string("A region tag or name."))
+                              .min_items(1))
+        .field("indices", Spec::array(index_doc, Spec::integer("An index.").minimum(0)).min_items(1))
+        .exactly_one_of({"all", "box", "sphere", "half_space", "side", "regions", "indices"});
+}
+
+Spec vertex_selector(const std::string& doc)
+{
+    return selector_spec(doc + " Vertices are selected by their rest position.",
+                         "Vertex indices (0-based).");
+}
+
+Spec build_scene_spec()
+{
+    const TimeSettings time_defaults;
+    const OutputSettings output_defaults;
+    const time_integration::IntegratorOptions integrator_defaults;
+    const optimization::OptimizerSettings& solver = integrator_defaults.optimizer;
+    const optimization::LineSearchSettings& ls = solver.line_search;
+    const MaterialAssignment material_defaults;
+
+    Spec mesh = Spec::object("The simulation mesh: a file or a generated box.")
+        .field("file", Spec::string("Tet mesh file: MEDIT .mesh, Gmsh .msh (2.2, 4.1; ASCII or "
+                                    "binary), TetGen .node/.ele. Relative to the scene file."))
+        .field("box", Spec::object("A generated box of 6-tet cubes.")
+                          .field("min", Spec::vec3("Minimum corner (m).").default_value(json::array({0, 0, 0})))
+                          .field("max", Spec::vec3("Maximum corner (m).").required())
+                          .field("cells", Spec::vec3("Cubes along x, y, z (integers ≥ 1).").required()))
+        .field("scale", Spec::number("Uniform scale applied to the file's coordinates.")
+                            .default_value(1.0).minimum(0, true))
+        .field("translate", Spec::vec3("Translation applied after scaling (m).")
+                                .default_value(json::array({0, 0, 0})))
+        .exactly_one_of({"file", "box"});
+
+    std::vector<std::string> models = materials::available_materials();
+    Spec material = Spec::object("A material model and its parameters over a set of elements. "
+                                 "Later entries override earlier ones where they overlap; every "
+                                 "element must end up with a material.")
+        .field("model", Spec::string("Material model (`sinew list`).").required().choices(models))
+        .field("youngs_modulus", Spec::number("Young's modulus E (Pa), with `poisson_ratio`.").minimum(0, true))
+        .field("poisson_ratio", Spec::number("Poisson's ratio ν, with `youngs_modulus`.")
+                                    .minimum(-1, true).maximum(0.5, true))
+        .field("mu", Spec::number("Lamé shear modulus μ (Pa), with `lambda`.").minimum(0, true))
+        .field("lambda", Spec::number("Lamé first parameter λ (Pa), with `mu`."))
+        .field("density", Spec::number("Mass density ρ (kg/m³).").default_value(material_defaults.density)
+                              .minimum(0, true))
+        .field("select", selector_spec("The elements this material applies to (by centroid, or by "
+                                       "region).", "Element indices (0-based).")
+                             .default_value(json{{"all", true}}))
+        .exactly_one_pair_of({{"youngs_modulus", "poisson_ratio"}, {"mu", "lambda"}});
+
+    Spec fixed = Spec::object("Vertices held at their rest position (their DOFs are eliminated).")
+        .field("select", vertex_selector("The fixed vertices.").required())
+        .field("axes", Spec::string("Which coordinates are fixed.")
+                           .choices({"xyz", "x", "y", "z", "xy", "xz", "yz"}).default_value("xyz"));
+
+    Spec keyframe = Spec::object("Rigid motion of the selected vertices at one time, relative to "
+                                 "their rest positions: x = c + R(X − c) + translation.")
+        .field("time", Spec::number("Time (s).").required().minimum(0))
+        .field("translation", Spec::vec3("Translation (m).").default_value(json::array({0, 0, 0})))
+        .field("rotation_axis", Spec::vec3("Rotation axis (normalized on load).").default_value(json::array({0, 0, 1})))
+        .field("rotation_degrees", Spec::number("Rotation angle about the axis (degrees).").default_value(0.0));
+    Spec prescribed = Spec::object("Vertices moved along keyframes (linear interpolation between "
+                                   "keyframes, the last one held). They are eliminated like fixed ones.")
+        .field("select", vertex_selector("The moving vertices.").required())
+        .field("center", Spec::vec3("Centre of rotation (m).").default_value(json::array({0, 0, 0})))
+        .field("keyframes", Spec::array("Keyframes in increasing time.", keyframe).required().min_items(1));
+
+    Spec force = Spec::object("A constant force shared equally by the selected vertices.")
+        .field("select", vertex_selector("The loaded vertices.").required())
+        .field("force", Spec::vec3("Total force (N).").required());
+    Spec spring = Spec::object("Zero-rest-length springs pulling each selected vertex to a target.")
+        .field("select", vertex_selector("The vertices pulled.").required())
+        .field("target", Spec::vec3("Target point (m), or offset from each vertex's rest position "
+                                    "when `relative`.").required())
+        .field("relative", Spec::boolean("Target is an offset from the rest position.").default_value(false))
+        .field("stiffness", Spec::number("Stiffness per spring (N/m).").required().minimum(0, true));
+
+    Spec loads = Spec::object("External loads.")
+        .field("gravity", Spec::vec3("Acceleration of gravity (m/s²).").default_value(json::array({0, -9.81, 0})))
+        .field("forces", Spec::array("Nodal forces.", force).default_value(json::array()))
+        .field("springs", Spec::array("Springs to targets.", spring).default_value(json::array()));
+
+    Spec time = Spec::object("Time stepping.")
+        .field("integrator", Spec::string("Time integrator.")
+                                 .choices(time_integration::available_integrators())
+                                 .default_value(time_defaults.integrator))
+        .field("dt", Spec::number("Time step h (s).").default_value(time_defaults.dt).minimum(0, true))
+        .field("duration", Spec::number("Simulated time (s).").default_value(time_defaults.duration).minimum(0, true))
+        .field("frame_dt", Spec::number("Time between output frames (s), a multiple of `dt`; 0 "
+                                        "writes every step.").default_value(0.0).minimum(0))
+        .field("mass", Spec::string("Mass matrix.").choices({"lumped", "consistent"}).default_value("lumped"));
+
+    Spec line_search = Spec::object("Backtracking line search: α = α_max, accept when "
+                                    "E(x + αd) ≤ E(x) + c·α·dᵀg, else α ← p·α until α < α_min.")
+        .field("alpha_max", Spec::number("Initial step length α_max.").default_value(ls.alpha_max).minimum(0, true))
+        .field("sufficient_decrease", Spec::number("Armijo constant c.").default_value(ls.sufficient_decrease)
+                                          .minimum(0, true).maximum(1, true))
+        .field("shrink", Spec::number("Backtracking factor p.").default_value(ls.shrink).minimum(0, true).maximum(1, true))
+        .field("alpha_min", Spec::number("Smallest step before the search fails.").default_value(ls.alpha_min).minimum(0, true))
+        .field("roundoff_factor", Spec::number("Energy changes below this × machine ε × |E| are round-off; "
+                                               "such steps are judged on the gradient (docs/solver.md).")
+                                      .default_value(ls.roundoff_factor).minimum(0));
+
+    Spec solver_spec = Spec::object("The optimizer that solves each implicit step (docs/solver.md).")
+        .field("method", Spec::string("Descent direction.").choices({"newton", "gradient_descent"}).default_value("newton"))
+        .field("tolerance", Spec::number("Converged when the dimensionless residual (the RMS position "
+                                         "correction the gradient implies, over the body size) is below this.")
+                                .default_value(solver.tolerance).minimum(0, true))
+        .field("relative_tolerance", Spec::number("Or below this fraction of the step's initial residual.")
+                                         .default_value(solver.relative_tolerance).minimum(0).maximum(1, true))
+        .field("max_iterations", Spec::integer("Iteration cap per step.").default_value(solver.max_iterations).minimum(1))
+        .field("linear_solver", Spec::string("Sparse solver for Newton directions.")
+                                    .choices(optimization::available_linear_solvers())
+                                    .default_value(solver.linear_solver))
+        .field("psd_projection", Spec::string("How each element's ∂²ψ/∂F² is made positive semi-definite "
+                                              "(negative eigenvalues clamped to 0, or replaced by their absolute value).")
+                                     .choices({"clamp", "abs", "none"}).default_value("clamp"))
+        .field("project_on_demand", Spec::boolean("Use the exact Hessian while it is positive definite (quadratic "
+                                                  "convergence) and project only the iterations where it is not; "
+                                                  "false projects every iteration.").default_value(true))
+        .field("initial_guess", Spec::string("Backward Euler's first iterate: the previous velocity or zero.")
+                                    .choices({"previous", "zero"}).default_value(integrator_defaults.initial_guess))
+        .field("load_increments", Spec::integer("Quasi-static: ramp the loads of the first solve in this many steps.")
+                                      .default_value(integrator_defaults.load_increments).minimum(1))
+        .field("line_search", line_search.default_value(json::object()));
+
+    Spec output = Spec::object("What is written, and where.")
+        .field("directory", Spec::string("Output folder (relative to the working directory; `sinew run "
+                                         "-o` overrides it).").default_value(output_defaults.directory.string()))
+        .field("vtu", Spec::boolean("Per-frame .vtu files and a .pvd series for ParaView.").default_value(output_defaults.vtu))
+        .field("obj", Spec::boolean("Per-frame boundary surface .obj files (Blender).").default_value(output_defaults.obj))
+        .field("stats", Spec::boolean("Per-step stats (stats.csv) and a run summary (summary.json).")
+                            .default_value(output_defaults.stats));
+
+    return Spec::object("A Sinew scene.")
+        .field("name", Spec::string("A short name for the scene.").default_value("scene"))
+        .field("description", Spec::string("Free text for people reading the scene."))
+        .field("mesh", mesh.required())
+        .field("materials", Spec::array("Materials, applied in order.", material).required().min_items(1))
+        .field("fixed", Spec::array("Fixed vertices.", fixed).default_value(json::array()))
+        .field("prescribed", Spec::array("Vertices with prescribed motion.", prescribed).default_value(json::array()))
+        .field("loads", loads.default_value(json::object()))
+        .field("time", time.default_value(json::object()))
+        .field("solver", solver_spec.default_value(json::object()))
+        .field("output", output.default_value(json::object()))
+        .field("threads", Spec::integer("Threads for element loops (0: all cores). Results do not "
+                                        "depend on it.").default_value(0).minimum(0));
+}
+
+}  // namespace
+
+const Spec& scene_spec()
+{
+    static const Spec spec = build_scene_spec();
+    return spec;
+}
+
+std::string scene_reference_markdown()
+{
+    std::string intro =
+        "Generated from the scene spec by `sinew docs scene`; do not edit by hand.\n\n"
+        "A scene is a JSON object. Unknown keys, wrong types and out-of-range values are errors "
+        "that name the JSON path (e.g. `/materials/0/poisson_ratio`). Keys with a default may be "
+        "left out. Paths below use `[i]` for list entries.\n";
+    return scene_spec().markdown("Scene file reference", intro);
+}
+
+}  // namespace sinew::scene

@@ -1,0 +1,103 @@
+#pragma once
+/// @file
+/// The driver: scene → model → integrator loop → writers, with progress. Thin by design; the
+/// physics lives in the modules it wires together.
+///
+/// Example:
+///     auto scene = sinew::scene::load_scene("examples/01_cantilever/scene.json");
+///     sinew::simulation::Simulation sim(scene);
+///     sim.step();                                   // one time step
+///     RunSummary summary = sim.run({.output_directory = "out"});   // the rest, with outputs
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include <sinew/common/parallel.hpp>
+#include <sinew/output/stats_table.hpp>
+#include <sinew/simulation/model.hpp>
+#include <sinew/time_integration/time_integrator.hpp>
+
+namespace sinew::simulation {
+
+/// Where a run is, for progress displays.
+struct Progress {
+    int frame = 0;          ///< frames written so far (including frame 0)
+    int num_frames = 0;
+    int step = 0;
+    int num_steps = 0;
+    double elapsed_seconds = 0;
+};
+
+struct RunOptions {
+    /// Overrides the scene's output directory when set.
+    std::optional<std::filesystem::path> output_directory;
+    /// Runs at most this many steps (tests, previews); the scene's duration otherwise.
+    std::optional<int> max_steps;
+    bool write_outputs = true;
+    /// Called after every frame.
+    std::function<void(const Progress&)> on_frame;
+};
+
+struct RunSummary {
+    int steps = 0;
+    int frames = 0;
+    double simulated_time = 0;
+    double wall_seconds = 0;
+    double steps_per_second = 0;
+    double mean_iterations = 0;   ///< Newton (or gradient) iterations per step
+    int max_iterations = 0;
+    int total_backtracks = 0;
+    int not_converged_steps = 0;
+    bool diverged = false;
+    int diverged_at_step = -1;
+    std::string message;           ///< why it diverged
+    std::filesystem::path output_directory;
+};
+
+class Simulation {
+public:
+    /// Builds the model and the integrator. Throws on bad scene content (SceneError with path).
+    explicit Simulation(const scene::Scene& scene);
+
+    const scene::Scene& scene() const { return m_scene; }
+    Model& model() { return *m_model; }
+    const Model& model() const { return *m_model; }
+    const time_integration::State& state() const { return m_state; }
+    time_integration::State& state() { return m_state; }
+    time_integration::TimeIntegrator& integrator() { return *m_integrator; }
+    /// Steps the scene's duration asks for.
+    int num_steps() const { return m_num_steps; }
+    int steps_per_frame() const { return m_steps_per_frame; }
+    int steps_taken() const { return m_steps_taken; }
+
+    /// Advances one step of the scene's dt and records its stats row.
+    time_integration::StepReport step();
+
+    /// Runs the remaining steps, writing frames (frame 0 first) and stats as it goes.
+    /// Stops early, with summary.diverged set, when a step diverges.
+    RunSummary run(const RunOptions& options);
+
+    /// Writes the current state as frame `index` into `directory` (vtu and/or obj per scene).
+    void write_frame(const std::filesystem::path& directory, int index);
+
+    /// The stats collected so far, one row per step.
+    const output::StatsTable& stats() const { return m_stats; }
+
+private:
+    void record_stats(const time_integration::StepReport& report);
+
+    scene::Scene m_scene;
+    std::unique_ptr<ThreadLimit> m_threads;
+    std::unique_ptr<Model> m_model;
+    std::unique_ptr<time_integration::TimeIntegrator> m_integrator;
+    time_integration::State m_state;
+    int m_num_steps = 0;
+    int m_steps_per_frame = 1;
+    int m_steps_taken = 0;
+    output::StatsTable m_stats;
+    std::vector<std::pair<double, std::string>> m_frames;  // for the .pvd
+};
+
+}  // namespace sinew::simulation
