@@ -90,6 +90,12 @@ Scene convert(const json& j, const std::filesystem::path& source)
         scene.mesh.box = box;
     }
     scene.mesh.scale = mesh["scale"].get<double>();
+    if (mesh.contains("rotate")) {
+        scene.mesh.rotation_axis = to_vec3(mesh["rotate"]["axis"]);
+        if (!(scene.mesh.rotation_axis.norm() > 0)) throw SceneError("/mesh/rotate/axis", "must not be zero");
+        scene.mesh.rotation_axis.normalize();
+        scene.mesh.rotation_degrees = mesh["rotate"]["degrees"].get<double>();
+    }
     scene.mesh.translate = to_vec3(mesh["translate"]);
 
     for (std::size_t i = 0; i < j["materials"].size(); ++i) {
@@ -126,6 +132,8 @@ Scene convert(const json& j, const std::filesystem::path& source)
         motion.json_path = path;
         motion.vertices = to_selector(p["select"], path + "/select");
         motion.center = to_vec3(p["center"]);
+        const std::string axes = p["axes"].get<std::string>();
+        for (int a = 0; a < 3; ++a) motion.axes[a] = axes.find(char('x' + a)) != std::string::npos;
         for (std::size_t k = 0; k < p["keyframes"].size(); ++k) {
             const json& kf = p["keyframes"][k];
             Keyframe key;

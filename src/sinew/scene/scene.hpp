@@ -26,8 +26,10 @@ struct BoxMesh {
 struct MeshSource {
     std::optional<std::filesystem::path> file;  ///< absolute, or relative to the scene file
     std::optional<BoxMesh> box;
-    double scale = 1.0;                         ///< applied to file coordinates, then translate
-    Vec3 translate = Vec3::Zero();
+    double scale = 1.0;                         ///< applied first
+    Vec3 rotation_axis = Vec3::UnitZ();         ///< then a rotation about the origin
+    double rotation_degrees = 0;
+    Vec3 translate = Vec3::Zero();              ///< then a translation
 };
 
 /// A set of vertices (for boundary conditions and loads) or of elements (for materials),
@@ -75,6 +77,7 @@ struct PrescribedMotion {
     Selector vertices;
     Vec3 center = Vec3::Zero();       ///< centre of rotation
     std::vector<Keyframe> keyframes;  ///< increasing times; linear interpolation, held after
+    std::array<bool, 3> axes{true, true, true};  ///< coordinates that follow the motion (others free)
     std::string json_path;
 };
 

@@ -57,10 +57,11 @@ Spec build_scene_spec()
                           .field("min", Spec::vec3("Minimum corner (m).").default_value(json::array({0, 0, 0})))
                           .field("max", Spec::vec3("Maximum corner (m).").required())
                           .field("cells", Spec::vec3("Cubes along x, y, z (integers ≥ 1).").required()))
-        .field("scale", Spec::number("Uniform scale applied to the file's coordinates.")
-                            .default_value(1.0).minimum(0, true))
-        .field("translate", Spec::vec3("Translation applied after scaling (m).")
-                                .default_value(json::array({0, 0, 0})))
+        .field("scale", Spec::number("Uniform scale, applied first.").default_value(1.0).minimum(0, true))
+        .field("rotate", Spec::object("Rotation about the origin, applied after scaling.")
+                             .field("axis", Spec::vec3("Rotation axis.").required())
+                             .field("degrees", Spec::number("Angle (degrees, right-handed).").required()))
+        .field("translate", Spec::vec3("Translation, applied last (m).").default_value(json::array({0, 0, 0})))
         .exactly_one_of({"file", "box"});
 
     std::vector<std::string> models = materials::available_materials();
@@ -95,6 +96,8 @@ Spec build_scene_spec()
                                    "keyframes, the last one held). They are eliminated like fixed ones.")
         .field("select", vertex_selector("The moving vertices.").required())
         .field("center", Spec::vec3("Centre of rotation (m).").default_value(json::array({0, 0, 0})))
+        .field("axes", Spec::string("Which coordinates follow the motion (the others stay free).")
+                           .choices({"xyz", "x", "y", "z", "xy", "xz", "yz"}).default_value("xyz"))
         .field("keyframes", Spec::array("Keyframes in increasing time.", keyframe).required().min_items(1));
 
     Spec force = Spec::object("A constant force shared equally by the selected vertices.")

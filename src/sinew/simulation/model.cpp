@@ -22,8 +22,9 @@ mesh::TetMesh load_mesh(const scene::MeshSource& source)
     mesh::TetMesh mesh = source.file ? mesh::read_mesh(*source.file)
                                      : mesh::box_mesh(source.box->min_corner, source.box->max_corner,
                                                       source.box->cells);
-    mesh.X *= source.scale;
-    mesh.X.rowwise() += source.translate.transpose();
+    const Mat3 R = Eigen::AngleAxisd(source.rotation_degrees * std::numbers::pi / 180, source.rotation_axis)
+                       .toRotationMatrix();
+    mesh.X = (source.scale * mesh.X * R.transpose()).rowwise() + source.translate.transpose();
     return mesh;
 }
 
@@ -129,8 +130,9 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
         for (int v : select_vertices(condition.vertices, m_mesh))
             for (int k = 0; k < 3; ++k) fixed[3 * v + k] = fixed[3 * v + k] || condition.axes[k];
     for (const scene::PrescribedMotion& motion : scene.prescribed) {
-        PrescribedGroup group{select_vertices(motion.vertices, m_mesh), motion.center, motion.keyframes};
-        for (int v : group.vertices) fixed[3 * v] = fixed[3 * v + 1] = fixed[3 * v + 2] = true;
+        PrescribedGroup group{select_vertices(motion.vertices, m_mesh), motion.center, motion.keyframes, motion.axes};
+        for (int v : group.vertices)
+            for (int k = 0; k < 3; ++k) fixed[3 * v + k] = fixed[3 * v + k] || motion.axes[k];
         m_prescribed.push_back(std::move(group));
     }
     m_pattern = std::make_unique<fem::HessianPattern>(m_mesh.T, nv, fem::DofMap(fixed));
@@ -171,8 +173,11 @@ void Model::prescribe(double t, VecX& q) const
     for (int i = 0; i < dofs.num_full(); ++i)
         if (dofs.is_fixed(i)) q[i] = m_rest[i];
     for (const PrescribedGroup& group : m_prescribed)
-        for (int v : group.vertices)
-            q.segment<3>(3 * v) = prescribed_position(group, m_mesh.X.row(v).transpose(), t);
+        for (int v : group.vertices) {
+            const Vec3 position = prescribed_position(group, m_mesh.X.row(v).transpose(), t);
+            for (int k = 0; k < 3; ++k)
+                if (group.axes[k]) q[3 * v + k] = position[k];
+        }
 }
 
 }  // namespace sinew::simulation

@@ -22,6 +22,7 @@ struct PrescribedGroup {
     std::vector<int> vertices;
     Vec3 center;
     std::vector<scene::Keyframe> keyframes;
+    std::array<bool, 3> axes;  ///< coordinates that follow the motion
 };
 
 /// Position at time t of a prescribed vertex at rest position X: c + R(t)(X − c) + u(t), with

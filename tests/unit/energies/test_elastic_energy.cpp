@@ -1,0 +1,213 @@
+#include <sinew/energies/elastic_energy.hpp>
+
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include <sinew/common/error.hpp>
+
+#include <sinew/common/parallel.hpp>
+#include <sinew/energies/gravity.hpp>
+#include <sinew/energies/nodal_forces.hpp>
+#include <sinew/energies/potential.hpp>
+#include <sinew/energies/spring_handles.hpp>
+#include <sinew/materials/lame.hpp>
+
+#include "support/finite_difference.hpp"
+#include "unit/fem/fem_fixtures.hpp"
+
+namespace sinew::energies {
+namespace {
+
+/// A jittered block split into two material blocks with heterogeneous parameters per element.
+struct Body {
+    testing::SmallMesh mesh;
+    std::unique_ptr<ElasticEnergy> elastic;
+};
+
+Body make_body(const std::string& model, unsigned seed)
+{
+    Body body;
+    body.mesh = testing::jittered_block(2, 2, 1, 0.15, seed);
+    const int nt = static_cast<int>(body.mesh.T.rows());
+    std::vector<MaterialBlock> blocks(2);
+    for (int b = 0; b < 2; ++b) {
+        blocks[b].material = materials::make_material(model);
+        for (int e = b; e < nt; e += 2) blocks[b].elements.push_back(e);
+        const auto n = static_cast<Eigen::Index>(blocks[b].elements.size());
+        blocks[b].parameters.resize(n, static_cast<Eigen::Index>(blocks[b].material->num_parameters()));
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const auto lame = materials::lame_from_young_poisson(1e4 * (1 + b + 0.1 * double(i)), 0.3 + 0.01 * b);
+            const auto row = blocks[b].material->parameters_from_lame(lame.mu, lame.lambda);
+            for (std::size_t k = 0; k < row.size(); ++k) blocks[b].parameters(i, static_cast<Eigen::Index>(k)) = row[k];
+        }
+    }
+    body.elastic = std::make_unique<ElasticEnergy>(body.mesh.T, static_cast<int>(body.mesh.X.rows()),
+                                                   fem::rest_shape(body.mesh.X, body.mesh.T), std::move(blocks));
+    return body;
+}
+
+/// The full symmetric matrix of an upper-triangle-stored sparse matrix.
+MatX dense_symmetric(const Eigen::SparseMatrix<double>& H)
+{
+    return MatX(Eigen::SparseMatrix<double>(H.selfadjointView<Eigen::Upper>()));
+}
+
+VecX deformed(const testing::SmallMesh& mesh, unsigned seed, double amplitude)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-amplitude, amplitude);
+    VecX x = flatten(mesh.X);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += u(rng);
+    return x;
+}
+
+class ElasticEnergyFd : public ::testing::TestWithParam<std::string> {};
+
+// The assembled gradient is the finite-difference gradient of the assembled energy, and the
+// assembled (unprojected) Hessian is the finite-difference Jacobian of the gradient, for every
+// material, with heterogeneous parameters and some DOFs fixed.
+TEST_P(ElasticEnergyFd, GlobalGradientAndHessianMatchFiniteDifferences)
+{
+    Body body = make_body(GetParam(), 3);
+    const int nv = static_cast<int>(body.mesh.X.rows());
+    const VecX x = deformed(body.mesh, 4, 0.01);
+    ASSERT_TRUE(std::isfinite(body.elastic->value(x)));
+
+    VecX g = VecX::Zero(x.size());
+    body.elastic->add_gradient(x, 1.0, g);
+    const VecX g_fd = testing::fd_gradient([&](const VecX& y) { return body.elastic->value(y); }, x, 1e-7);
+    EXPECT_LT(testing::relative_error(g, g_fd), 1e-6) << GetParam();
+
+    std::vector<bool> fixed(x.size(), false);
+    fixed[0] = fixed[1] = fixed[2] = fixed[7] = true;
+    const fem::DofMap dofs(fixed);
+    const fem::HessianPattern pattern(body.mesh.T, nv, dofs);
+    Eigen::SparseMatrix<double> H = pattern.make_matrix();
+    VecX g2 = VecX::Zero(x.size());
+    body.elastic->add_gradient_hessian(x, 1.0, g2, pattern,
+                                       std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())),
+                                       PsdProjection::NONE);
+    EXPECT_LT(testing::relative_error(g2, g), 1e-13);
+    const MatX H_full = dense_symmetric(H);
+    auto free_gradient = [&](const VecX& y_free) {
+        VecX y = x;
+        dofs.scatter_free(y_free, y);
+        VecX gy = VecX::Zero(y.size());
+        body.elastic->add_gradient(y, 1.0, gy);
+        return dofs.restrict_to_free(gy);
+    };
+    const MatX H_fd = testing::fd_jacobian(free_gradient, dofs.restrict_to_free(x), 1e-7);
+    EXPECT_LT(testing::relative_error(H_full, H_fd), 1e-6) << GetParam();
+}
+
+TEST_P(ElasticEnergyFd, ProjectedHessianIsPositiveSemidefinite)
+{
+    Body body = make_body(GetParam(), 5);
+    const int nv = static_cast<int>(body.mesh.X.rows());
+    const VecX x = deformed(body.mesh, 6, 0.03);
+    const fem::HessianPattern pattern(body.mesh.T, nv, fem::DofMap(std::vector<bool>(x.size(), false)));
+    Eigen::SparseMatrix<double> H = pattern.make_matrix();
+    VecX g = VecX::Zero(x.size());
+    body.elastic->add_gradient_hessian(x, 1.0, g, pattern,
+                                       std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())),
+                                       PsdProjection::CLAMP);
+    const MatX dense = dense_symmetric(H);
+    const double min_eigenvalue = Eigen::SelfAdjointEigenSolver<MatX>(dense).eigenvalues().minCoeff();
+    EXPECT_GT(min_eigenvalue, -1e-9 * dense.norm()) << GetParam();
+}
+
+TEST_P(ElasticEnergyFd, SameBitsWithOneAndTwoThreads)
+{
+    Body body = make_body(GetParam(), 7);
+    const int nv = static_cast<int>(body.mesh.X.rows());
+    const VecX x = deformed(body.mesh, 8, 0.01);
+    const fem::HessianPattern pattern(body.mesh.T, nv, fem::DofMap(std::vector<bool>(x.size(), false)));
+    auto evaluate = [&](std::size_t threads) {
+        ThreadLimit limit(threads);
+        Eigen::SparseMatrix<double> H = pattern.make_matrix();
+        VecX g = VecX::Zero(x.size());
+        body.elastic->add_gradient_hessian(x, 1.0, g, pattern,
+                                           std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())),
+                                           PsdProjection::CLAMP);
+        return std::make_tuple(body.elastic->value(x), g, VecX(Eigen::Map<VecX>(H.valuePtr(), H.nonZeros())));
+    };
+    const auto [E1, g1, H1] = evaluate(1);
+    const auto [E2, g2, H2] = evaluate(2);
+    EXPECT_EQ(E1, E2);
+    EXPECT_TRUE(g1 == g2);
+    EXPECT_TRUE(H1 == H2);
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMaterial, ElasticEnergyFd, ::testing::ValuesIn(materials::available_materials()),
+                         [](const auto& test_info) { return test_info.param; });
+
+TEST(ElasticEnergy, RigidMotionCostsNothingAndInversionIsInfinite)
+{
+    Body body = make_body("neo_hookean", 9);
+    const Mat3 R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    Points moved = (body.mesh.X * R.transpose()).rowwise() + Eigen::RowVector3d(1, -2, 3);
+    EXPECT_NEAR(body.elastic->value(flatten(moved)), 0.0, 1e-9);
+    Points mirrored = body.mesh.X;
+    mirrored.col(0) *= -1;  // every tet inverted
+    EXPECT_EQ(body.elastic->value(flatten(mirrored)), std::numeric_limits<double>::infinity());
+}
+
+TEST(ElasticEnergy, EveryTetNeedsExactlyOneMaterial)
+{
+    const auto mesh = testing::jittered_block(1, 1, 1, 0, 1);
+    std::vector<MaterialBlock> blocks(1);
+    blocks[0].material = materials::make_material("stvk");
+    blocks[0].elements = {0, 1, 2, 3, 4};  // tet 5 missing
+    blocks[0].parameters = ParameterRows::Constant(5, 2, 1000.0);
+    EXPECT_THROW(ElasticEnergy(mesh.T, 8, fem::rest_shape(mesh.X, mesh.T), blocks), Error);
+    blocks[0].elements.push_back(0);  // tet 0 twice
+    blocks[0].parameters = ParameterRows::Constant(6, 2, 1000.0);
+    EXPECT_THROW(ElasticEnergy(mesh.T, 8, fem::rest_shape(mesh.X, mesh.T), blocks), Error);
+}
+
+TEST(ExternalPotentials, GradientsAndHessiansMatchFiniteDifferences)
+{
+    const auto mesh = testing::jittered_block(1, 1, 1, 0.1, 2);
+    const int nv = static_cast<int>(mesh.X.rows());
+    Potential potential;
+    potential.add(std::make_unique<Gravity>(VecX::LinSpaced(nv, 1, 2), Vec3(0.5, -9.81, 1)));
+    auto& forces = potential.add(std::make_unique<NodalForces>(nv));
+    forces.add_force(3, Vec3(1, 2, 3));
+    auto& springs = potential.add(std::make_unique<SpringHandles>(nv));
+    const int id = springs.attach(5, Vec3(0.3, 0.4, 0.5), 250.0);
+    springs.attach(2, Vec3(-1, 0, 0), 10.0);
+    springs.move(id, Vec3(0.2, 0.4, 0.6));
+    const VecX x = deformed(mesh, 3, 0.05);
+
+    VecX g = VecX::Zero(x.size());
+    potential.add_gradient(x, 1.0, g);
+    const VecX g_fd = testing::fd_gradient([&](const VecX& y) { return potential.value(y); }, x, 1e-6);
+    EXPECT_LT(testing::relative_error(g, g_fd), 1e-8);
+
+    const fem::DofMap dofs(std::vector<bool>(x.size(), false));
+    const fem::HessianPattern pattern(mesh.T, nv, dofs);
+    Eigen::SparseMatrix<double> H = pattern.make_matrix();
+    VecX g2 = VecX::Zero(x.size());
+    potential.add_gradient_hessian(x, 1.0, g2, pattern,
+                                   std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())),
+                                   PsdProjection::NONE);
+    const MatX H_fd = testing::fd_jacobian(
+        [&](const VecX& y) {
+            VecX gy = VecX::Zero(y.size());
+            potential.add_gradient(y, 1.0, gy);
+            return gy;
+        },
+        x, 1e-6);
+    EXPECT_LT(testing::relative_error(dense_symmetric(H), H_fd), 1e-8);
+
+    springs.release(id);
+    EXPECT_EQ(springs.handles().size(), 1u);
+    EXPECT_THROW(springs.release(id), Error);
+    EXPECT_THROW(springs.attach(nv, Vec3::Zero(), 1.0), Error);
+    EXPECT_THROW(springs.attach(0, Vec3::Zero(), -1.0), Error);
+}
+
+}  // namespace
+}  // namespace sinew::energies
