@@ -3,6 +3,10 @@ add_library(sinew_warnings INTERFACE)
 target_compile_options(sinew_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual
   -Wimplicit-fallthrough -Wno-maybe-uninitialized)
+# GCC 12 reports -Wrestrict false positives inside libstdc++'s std::string (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(sinew_warnings INTERFACE -Wno-restrict)
+endif()
 if(SINEW_WARNINGS_AS_ERRORS)
   target_compile_options(sinew_warnings INTERFACE -Werror)
 endif()

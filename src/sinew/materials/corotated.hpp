@@ -9,8 +9,14 @@
 /// so ψ is finite and smooth through inversion (Irving et al. 2004; Stomakhin et al. 2012,
 /// "Energetically Consistent Invertible Elasticity"), except where σ₁ + σ₂ = 0 and R jumps.
 /// ∂R/∂F from the twist eigensystem of Smith, de Goes, Kim 2019 (polar_decomposition.hpp).
+/// The whole Hessian has the same eigenmatrices (singular_value_eigensystem.hpp), which gives
+/// its PSD projection in closed form: with Ψ_a = 2μ(σ_a − 1) + λ(Σσ − 3),
+///     twist_k = 2μ + 2(λ(Σσ − 3) − 2μ) / (σ_x + σ_y),   flip_k = 2μ,   ∂²Ψ/∂σ² = 2μ I + λ 11ᵀ,
+/// with σ_x + σ_y floored at MIN_SINGULAR_VALUE_SUM as in ∂R/∂F (there is no finite limit: R
+/// jumps where σ_x + σ_y = 0).
 /// Parameters (mu, lambda) are the Lamé parameters.
 
+#include <algorithm>
 #include <array>
 #include <string>
 #include <string_view>
@@ -19,6 +25,8 @@
 #include <sinew/materials/lame.hpp>
 #include <sinew/materials/material.hpp>
 #include <sinew/materials/polar_decomposition.hpp>
+#include <sinew/materials/psd_projection.hpp>
+#include <sinew/materials/singular_value_eigensystem.hpp>
 
 namespace sinew::materials {
 
@@ -65,6 +73,33 @@ struct Corotated {
             H->diagonal().array() += 2.0 * mu;
             H->noalias() += lambda * r * r.transpose();
         }
+    }
+
+    /// The eigenvalues of ∂²ψ/∂F² at signed singular values sigma, for the row p = (μ, λ).
+    static SingularValueSpectrum singular_value_spectrum(const Vec3& sigma, const double* p)
+    {
+        const double mu = p[0];
+        const double lambda = p[1];
+        const double tr_S_minus_3 = sigma.sum() - 3.0;
+        SingularValueSpectrum spectrum;
+        spectrum.scaling = Mat3::Constant(lambda);
+        spectrum.scaling.diagonal().array() += 2.0 * mu;
+        spectrum.flip.setConstant(2.0 * mu);
+        // The twists are ∂R/∂F's 2/(σ_x + σ_y) scaled by λ(tr S − 3) − 2μ, plus the 2μ I₉;
+        // σ_x + σ_y is summed as in polar_rotation_derivative(), where it may cancel.
+        constexpr int pairs[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+        for (int k = 0; k < 3; ++k) {
+            const double sigma_sum = std::max(sigma[pairs[k][0]] + sigma[pairs[k][1]],
+                                              MIN_SINGULAR_VALUE_SUM);
+            spectrum.twist[k] = 2.0 * mu + 2.0 * (lambda * tr_S_minus_3 - 2.0 * mu) / sigma_sum;
+        }
+        return spectrum;
+    }
+
+    /// ∂²ψ/∂F² at F (as evaluate() gave it) projected in place with the analytic eigensystem.
+    static void project_hessian(const Mat3& F, const double* p, Mat9& H, PsdProjection how)
+    {
+        project_isotropic_hessian<Corotated>(F, p, H, how);
     }
 };
 

@@ -22,10 +22,14 @@
 ///
 /// PSD projection: a model may provide
 ///     static void project_hessian(const Mat3& F, const double* p, Mat9& H, PsdProjection how);
-/// (e.g. an analytic eigensystem); without one, the numeric project_psd() is used.
+/// (e.g. an analytic eigensystem); without one, the numeric project_psd() is used. A model with
+/// the closed-form eigensystem of singular_value_eigensystem.hpp also provides
+///     static SingularValueSpectrum singular_value_spectrum(const Vec3& sigma, const double* p);
+/// which Material::hessian_eigensystem() exposes for checks.
 
 #include <array>
 #include <concepts>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -33,7 +37,9 @@
 
 #include <sinew/common/types.hpp>
 #include <sinew/materials/material.hpp>
+#include <sinew/materials/polar_decomposition.hpp>
 #include <sinew/materials/psd_projection.hpp>
+#include <sinew/materials/singular_value_eigensystem.hpp>
 
 namespace sinew::materials {
 
@@ -59,6 +65,13 @@ concept HasAnalyticProjection =
     requires(const Mat3& F, const double* p, Mat9& H, PsdProjection how) {
         { Model::project_hessian(F, p, H, how) };
     };
+
+/// A model that gives the eigenvalues of ∂²ψ/∂F² in the singular values of F (Smith, de Goes,
+/// Kim 2019; singular_value_eigensystem.hpp).
+template <class Model>
+concept HasSingularValueSpectrum = requires(const Vec3& sigma, const double* p) {
+    { Model::singular_value_spectrum(sigma, p) } -> std::same_as<SingularValueSpectrum>;
+};
 
 /// Empty if all `names.size()` entries of `parameters` are finite, else a message naming the
 /// first non-finite one.
@@ -98,6 +111,20 @@ public:
     }
     bool tolerates_inversion() const override { return Model::tolerates_inversion; }
     bool normalized_at_rest() const override { return Model::normalized_at_rest; }
+    bool has_analytic_projection() const override { return HasAnalyticProjection<Model>; }
+    std::optional<HessianEigensystem> hessian_eigensystem(const Mat3& F,
+                                                          const double* parameters) const override
+    {
+        if constexpr (HasSingularValueSpectrum<Model>) {
+            const RotationVariantSvd svd = rotation_variant_svd(F);
+            return materials::hessian_eigensystem(
+                svd, Model::singular_value_spectrum(svd.sigma, parameters));
+        } else {
+            (void)F;
+            (void)parameters;
+            return std::nullopt;
+        }
+    }
 
     /// Serial loop over the batch (callers parallelize over batches). Throws Error if a
     /// requested output has the wrong size.

@@ -16,13 +16,14 @@
 ///     Mat9 H = material->d2psi_dF2(F, p, PsdProjection::CLAMP);  // PSD-projected Hessian
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include <sinew/common/types.hpp>
-#include <sinew/materials/psd_projection.hpp>  // PsdProjection
+#include <sinew/materials/psd_projection.hpp>  // PsdProjection, HessianEigensystem
 
 namespace sinew::materials {
 
@@ -70,6 +71,21 @@ public:
 
     /// Batched evaluation, the hot path. Thread-safe.
     virtual void evaluate(const MaterialBatch& batch) const = 0;
+
+    /// True if the PSD projection of ∂²ψ/∂F² is computed from a closed-form eigensystem
+    /// (singular_value_eigensystem.hpp), false if by the numeric eigen-clamp project_psd().
+    virtual bool has_analytic_projection() const { return false; }
+    /// The closed-form eigensystem ∂²ψ/∂F² = Q diag(λ) Qᵀ at F of a model that has one (the one
+    /// its projection uses; for checks and analysis, not the hot path), else std::nullopt.
+    /// @param F           deformation gradient
+    /// @param parameters  a parameter row, num_parameters() entries
+    virtual std::optional<HessianEigensystem> hessian_eigensystem(const Mat3& F,
+                                                                  const double* parameters) const
+    {
+        (void)F;
+        (void)parameters;
+        return std::nullopt;
+    }
 
     /// Single-point conveniences over evaluate() (tests, bindings, tools).
     /// `parameters` must have num_parameters() entries.

@@ -8,6 +8,8 @@
 ///         ψ_I = μ/2,  ψ_J = (λ ln J − μ)/J,  ψ_JJ = (λ + μ − λ ln J)/J²
 /// ψ = +∞ for J ≤ 0, so a line search rejects any step that inverts an element; there P and
 /// ∂²ψ/∂F² are outside the model's domain and are set to zero (finite, never NaN).
+/// PSD projection from the analytic eigensystem of ψ(I_C, J) (singular_value_eigensystem.hpp):
+///     twist_k = μ + σ_k ψ_J,  flip_k = μ − σ_k ψ_J,  scaling from ∂²Ψ/∂σ².
 /// Parameters (mu, lambda) are the Lamé parameters.
 
 #include <array>
@@ -20,6 +22,8 @@
 #include <sinew/materials/invariants.hpp>
 #include <sinew/materials/lame.hpp>
 #include <sinew/materials/material.hpp>
+#include <sinew/materials/psd_projection.hpp>
+#include <sinew/materials/singular_value_eigensystem.hpp>
 
 namespace sinew::materials {
 
@@ -65,11 +69,34 @@ struct NeoHookean {
                    0.5 * lambda * log_J * log_J;
         }
         if (P == nullptr && H == nullptr) return;
+        invariant_chain_rule(F, G, invariant_derivatives(J, log_J, p), P, H);
+    }
+
+    /// ψ_I, ψ_J, ψ_JJ at J > 0 (log_J = ln J) for the row p = (μ, λ).
+    static InvariantDerivatives invariant_derivatives(double J, double log_J, const double* p)
+    {
+        const double mu = p[0];
+        const double lambda = p[1];
         InvariantDerivatives d;
         d.psi_I = 0.5 * mu;
         d.psi_J = (lambda * log_J - mu) / J;
         d.psi_JJ = (lambda + mu - lambda * log_J) / (J * J);
-        invariant_chain_rule(F, G, d, P, H);
+        return d;
+    }
+
+    /// The eigenvalues of ∂²ψ/∂F² at signed singular values sigma, for the row p; all zero
+    /// where σ₀σ₁σ₂ ≤ 0 (∂²ψ/∂F² is set to zero there).
+    static SingularValueSpectrum singular_value_spectrum(const Vec3& sigma, const double* p)
+    {
+        const double J = sigma.prod();
+        if (!(J > 0.0)) return {Mat3::Zero(), Vec3::Zero(), Vec3::Zero()};
+        return invariant_spectrum(sigma, invariant_derivatives(J, std::log(J), p));
+    }
+
+    /// ∂²ψ/∂F² at F (as evaluate() gave it) projected in place with the analytic eigensystem.
+    static void project_hessian(const Mat3& F, const double* p, Mat9& H, PsdProjection how)
+    {
+        project_barrier_hessian<NeoHookean>(F, p, H, how);
     }
 };
 

@@ -8,6 +8,9 @@
 ///         ψ_I = C J^(−2/3),  ψ_IJ = −(2/3) C J^(−5/3),
 ///         ψ_J = −(2/3) C J^(−5/3) I_C + 2D (J − 1),  ψ_JJ = (10/9) C J^(−8/3) I_C + 2D
 /// ψ = +∞ for J ≤ 0 (J^(−2/3) is undefined there); P and ∂²ψ/∂F² are then set to zero.
+/// ψ is a function of (I_C, J) like the other Neo-Hookeans, so its PSD projection comes from the
+/// same analytic eigensystem (invariant_spectrum() of singular_value_eigensystem.hpp, with the
+/// mixed ψ_IJ term in the scaling block): twist_k = 2ψ_I + σ_k ψ_J, flip_k = 2ψ_I − σ_k ψ_J.
 ///
 /// Parameters (C, D). Small-strain limit: shear modulus G = 2C, bulk modulus K = 2D — the
 /// shear term is volume-free, so the whole bulk stiffness comes from D (J − 1)².
@@ -27,6 +30,8 @@
 #include <sinew/common/types.hpp>
 #include <sinew/materials/invariants.hpp>
 #include <sinew/materials/material.hpp>
+#include <sinew/materials/psd_projection.hpp>
+#include <sinew/materials/singular_value_eigensystem.hpp>
 
 namespace sinew::materials {
 
@@ -76,16 +81,48 @@ struct NeoHookeanIsochoric {
             return;
         }
         const double I_C = invariant_I_C(F);
-        const double cbrt_J = std::cbrt(J);
-        const double J_m23 = 1.0 / (cbrt_J * cbrt_J);  // J^(−2/3)
+        const double J_m23 = inverse_cbrt_squared(J);
         if (psi != nullptr) *psi = C * (J_m23 * I_C - 3.0) + D * (J - 1.0) * (J - 1.0);
         if (P == nullptr && H == nullptr) return;
+        invariant_chain_rule(F, G, invariant_derivatives(I_C, J, J_m23, p), P, H);
+    }
+
+    /// J^(−2/3) for J > 0.
+    static double inverse_cbrt_squared(double J)
+    {
+        const double cbrt_J = std::cbrt(J);
+        return 1.0 / (cbrt_J * cbrt_J);
+    }
+
+    /// ψ_I, ψ_IJ, ψ_J, ψ_JJ at (I_C, J), J > 0 (J_m23 = J^(−2/3)), for the row p = (C, D).
+    static InvariantDerivatives invariant_derivatives(double I_C, double J, double J_m23,
+                                                      const double* p)
+    {
+        const double C = p[0];
+        const double D = p[1];
         InvariantDerivatives d;
         d.psi_I = C * J_m23;
         d.psi_IJ = -(2.0 / 3.0) * C * J_m23 / J;
         d.psi_J = d.psi_IJ * I_C + 2.0 * D * (J - 1.0);
         d.psi_JJ = (10.0 / 9.0) * C * J_m23 * I_C / (J * J) + 2.0 * D;
-        invariant_chain_rule(F, G, d, P, H);
+        return d;
+    }
+
+    /// The eigenvalues of ∂²ψ/∂F² at signed singular values sigma, for the row p; all zero
+    /// where σ₀σ₁σ₂ ≤ 0 (∂²ψ/∂F² is set to zero there).
+    static SingularValueSpectrum singular_value_spectrum(const Vec3& sigma, const double* p)
+    {
+        const double J = sigma.prod();
+        if (!(J > 0.0)) return {Mat3::Zero(), Vec3::Zero(), Vec3::Zero()};
+        const InvariantDerivatives d =
+            invariant_derivatives(sigma.squaredNorm(), J, inverse_cbrt_squared(J), p);
+        return invariant_spectrum(sigma, d);
+    }
+
+    /// ∂²ψ/∂F² at F (as evaluate() gave it) projected in place with the analytic eigensystem.
+    static void project_hessian(const Mat3& F, const double* p, Mat9& H, PsdProjection how)
+    {
+        project_barrier_hessian<NeoHookeanIsochoric>(F, p, H, how);
     }
 };
 

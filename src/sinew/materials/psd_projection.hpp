@@ -4,9 +4,9 @@
 /// method gets a descent direction (Teran et al. 2005 "Robust quasistatic finite elements and
 /// flesh simulation" for the idea; here a numeric eigen-clamp of the whole 9×9 matrix).
 ///
-/// This is the default of every model. A model with a closed-form eigensystem (e.g. Smith,
-/// de Goes, Kim 2019) can replace it by defining its own `project_hessian`, which
-/// IsotropicMaterial::project_hessian() then calls instead (isotropic_material.hpp).
+/// This is the general fallback. A model with a closed-form eigensystem (Smith, de Goes, Kim
+/// 2019; singular_value_eigensystem.hpp) replaces it by defining its own `project_hessian`,
+/// which IsotropicMaterial::project_hessian() then calls instead (isotropic_material.hpp).
 
 #include <sinew/common/types.hpp>
 
@@ -17,6 +17,12 @@ enum class PsdProjection {
     NONE,   ///< exact Hessian (may be indefinite)
     CLAMP,  ///< negative eigenvalues set to zero
     ABS,    ///< negative eigenvalues replaced by their absolute value
+};
+
+/// An eigen-decomposition H = Q diag(λ) Qᵀ of a symmetric 9×9 matrix such as ∂²ψ/∂F².
+struct HessianEigensystem {
+    Vec9 eigenvalues;   ///< λ, in the order of the columns of `eigenvectors` (not sorted)
+    Mat9 eigenvectors;  ///< Q, orthonormal columns: column i is vec(Q_i) of the i-th eigenmatrix
 };
 
 /// Projects a symmetric 9×9 matrix in place: with H = Q diag(λ) Qᵀ (Eigen's

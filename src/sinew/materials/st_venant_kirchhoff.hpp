@@ -5,6 +5,12 @@
 ///     P = F S,   S = 2μ E + λ (tr E) I   (second Piola–Kirchhoff stress)
 ///     ∂²ψ/∂F_ij∂F_kl = δ_ik S_lj + μ F_il F_kj + μ (FFᵀ)_ik δ_lj + λ F_ij F_kl
 /// Finite for any F, but it softens under compression and resists inversion only weakly.
+/// PSD projection from the analytic eigensystem (singular_value_eigensystem.hpp): with principal
+/// Green strains E_a = (σ_a² − 1)/2 and stresses s_a = 2μ E_a + λ tr E, Ψ_a = σ_a s_a and
+///     twist_k = μ(σ_x² − σ_x σ_y + σ_y²) + λ tr E − μ,
+///     flip_k  = μ(σ_x² + σ_x σ_y + σ_y²) + λ tr E − μ,
+///     ∂²Ψ/∂σ_a∂σ_b = δ_ab (s_a + 2μ σ_a²) + λ σ_a σ_b
+/// (σ_x³ ± σ_y³ = (σ_x ± σ_y)(σ_x² ∓ σ_x σ_y + σ_y²) divides the differences out exactly).
 /// Parameters (mu, lambda) are the Lamé parameters.
 
 #include <array>
@@ -14,6 +20,8 @@
 #include <sinew/common/types.hpp>
 #include <sinew/materials/lame.hpp>
 #include <sinew/materials/material.hpp>
+#include <sinew/materials/psd_projection.hpp>
+#include <sinew/materials/singular_value_eigensystem.hpp>
 
 namespace sinew::materials {
 
@@ -64,6 +72,34 @@ struct StVenantKirchhoff {
             const Eigen::Map<const Vec9> f(F.data());
             H->noalias() += lambda * f * f.transpose();
         }
+    }
+
+    /// The eigenvalues of ∂²ψ/∂F² at signed singular values sigma, for the row p = (μ, λ).
+    static SingularValueSpectrum singular_value_spectrum(const Vec3& sigma, const double* p)
+    {
+        const double mu = p[0];
+        const double lambda = p[1];
+        const Vec3 sigma2 = sigma.cwiseAbs2();
+        const double tr_E = 0.5 * (sigma2.sum() - 3.0);
+        const Vec3 s = mu * (sigma2 - Vec3::Ones()) + Vec3::Constant(lambda * tr_E);
+        SingularValueSpectrum spectrum;
+        spectrum.scaling.noalias() = lambda * sigma * sigma.transpose();
+        spectrum.scaling.diagonal() += s + 2.0 * mu * sigma2;
+        constexpr int pairs[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+        for (int k = 0; k < 3; ++k) {
+            const double x = sigma[pairs[k][0]];
+            const double y = sigma[pairs[k][1]];
+            const double common = mu * (x * x + y * y) + lambda * tr_E - mu;
+            spectrum.twist[k] = common - mu * x * y;
+            spectrum.flip[k] = common + mu * x * y;
+        }
+        return spectrum;
+    }
+
+    /// ∂²ψ/∂F² at F (as evaluate() gave it) projected in place with the analytic eigensystem.
+    static void project_hessian(const Mat3& F, const double* p, Mat9& H, PsdProjection how)
+    {
+        project_isotropic_hessian<StVenantKirchhoff>(F, p, H, how);
     }
 };
 

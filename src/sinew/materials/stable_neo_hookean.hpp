@@ -9,7 +9,9 @@
 ///     ∂²ψ/∂F² by the chain rule over (I_C, J) (invariants.hpp) with
 ///         ψ_I = μ'/2 (1 − 1/(I_C + 1)),  ψ_II = μ' / (2 (I_C + 1)²),
 ///         ψ_J = λ' (J − α),  ψ_JJ = λ'
-/// Finite and smooth for every F, inverted ones included.
+/// Finite and smooth for every F, inverted ones included. PSD projection from the analytic
+/// eigensystem of ψ(I_C, J) (invariant_spectrum() of singular_value_eigensystem.hpp):
+///     twist_k = 2ψ_I + λ'(J − α) σ_k,  flip_k = 2ψ_I − λ'(J − α) σ_k,  scaling from ∂²Ψ/∂σ².
 ///
 /// Parameters (mu_prime, lambda_prime) = (μ', λ'), not the Lamé parameters. At F = I,
 ///     ∂²ψ/∂F² = (3μ'/4)(δ_ik δ_jl + δ_il δ_jk) + (λ' − 5μ'/8) δ_ij δ_kl,
@@ -27,6 +29,8 @@
 #include <sinew/common/types.hpp>
 #include <sinew/materials/invariants.hpp>
 #include <sinew/materials/material.hpp>
+#include <sinew/materials/psd_projection.hpp>
+#include <sinew/materials/singular_value_eigensystem.hpp>
 
 namespace sinew::materials {
 
@@ -80,12 +84,34 @@ struct StableNeoHookean {
                    0.5 * mu * std::log(I_C + 1.0) + c;
         }
         if (P == nullptr && H == nullptr) return;
+        invariant_chain_rule(F, G, invariant_derivatives(I_C, J, p), P, H);
+    }
+
+    /// ψ_I, ψ_II, ψ_J, ψ_JJ at (I_C, J) for the row p = (μ', λ').
+    static InvariantDerivatives invariant_derivatives(double I_C, double J, const double* p)
+    {
+        const double mu = p[0];      // μ'
+        const double lambda = p[1];  // λ'
+        const double alpha = 1.0 + 0.75 * mu / lambda;
         InvariantDerivatives d;
         d.psi_I = 0.5 * mu * (1.0 - 1.0 / (I_C + 1.0));
         d.psi_II = 0.5 * mu / ((I_C + 1.0) * (I_C + 1.0));
         d.psi_J = lambda * (J - alpha);
         d.psi_JJ = lambda;
-        invariant_chain_rule(F, G, d, P, H);
+        return d;
+    }
+
+    /// The eigenvalues of ∂²ψ/∂F² at signed singular values sigma, for the row p.
+    static SingularValueSpectrum singular_value_spectrum(const Vec3& sigma, const double* p)
+    {
+        const InvariantDerivatives d = invariant_derivatives(sigma.squaredNorm(), sigma.prod(), p);
+        return invariant_spectrum(sigma, d);
+    }
+
+    /// ∂²ψ/∂F² at F (as evaluate() gave it) projected in place with the analytic eigensystem.
+    static void project_hessian(const Mat3& F, const double* p, Mat9& H, PsdProjection how)
+    {
+        project_isotropic_hessian<StableNeoHookean>(F, p, H, how);
     }
 };
 

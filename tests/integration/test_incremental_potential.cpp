@@ -1,0 +1,125 @@
+// The objectives of a time step, through the whole model: the incremental potential's gradient
+// and Hessian against finite differences (lumped and consistent mass, fixed DOFs, gravity,
+// springs), its equality with the position form, and the quasi-static potential likewise.
+
+#include <random>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <sinew/time_integration/backward_euler.hpp>
+#include <sinew/time_integration/incremental_potential.hpp>
+#include <sinew/time_integration/static_potential.hpp>
+
+#include "support/finite_difference.hpp"
+#include "support/scene_fixture.hpp"
+
+namespace sinew {
+namespace {
+
+std::unique_ptr<simulation::Simulation> body(const std::string& mass, const std::string& model)
+{
+    return testing::simulation_from_text(fmt::format(R"({{
+      "mesh": {{"box": {{"max": [0.3, 0.1, 0.1], "cells": [3, 1, 1]}}}},
+      "materials": [{{"model": "{}", "youngs_modulus": 1e4, "poisson_ratio": 0.3}},
+                    {{"model": "{}", "youngs_modulus": 5e4, "poisson_ratio": 0.4, "density": 2000,
+                      "select": {{"box": {{"min": [0.2, -1, -1], "max": [1, 1, 1]}}}}}}],
+      "fixed": [{{"select": {{"side": "x_min"}}}}, {{"select": {{"indices": [5]}}, "axes": "y"}}],
+      "loads": {{"springs": [{{"select": {{"indices": [7]}}, "target": [0.1, 0.2, 0.3], "stiffness": 30}}]}},
+      "time": {{"dt": 0.02, "mass": "{}"}}
+    }})", model, model, mass));
+}
+
+void perturb(VecX& x, unsigned seed, double amplitude)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-amplitude, amplitude);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += u(rng);
+}
+
+MatX dense_symmetric(const optimization::SparseMatrix& H)
+{
+    return MatX(optimization::SparseMatrix(H.selfadjointView<Eigen::Upper>()));
+}
+
+TEST(IncrementalPotential, GradientAndHessianMatchFiniteDifferences)
+{
+    for (const std::string mass : {"lumped", "consistent"}) {
+        for (const std::string model : {"neo_hookean", "stable_neo_hookean", "corotated"}) {
+            auto sim = body(mass, model);
+            const auto& system = sim->model().system();
+            VecX q = sim->state().q, v = VecX::Zero(q.size());
+            perturb(q, 1, 0.005);
+            perturb(v, 2, 0.1);
+            sim->model().prescribe(0.0, q);
+            const VecX q_target = q;
+            const std::vector<double> mass_values = time_integration::mass_hessian_values(system);
+            const double h = 0.02;
+            time_integration::IncrementalPotential E(system, q, v, h, 1.0, q_target, mass_values);
+
+            VecX v_free = system.dofs().restrict_to_free(v);
+            perturb(v_free, 3, 0.05);
+            VecX g;
+            E.gradient(v_free, g);
+            const VecX g_fd = testing::fd_gradient([&](const VecX& y) { return E.value(y); }, v_free, 1e-7);
+            EXPECT_LT(testing::relative_error(g, g_fd), 1e-6) << mass << " " << model;
+
+            time_integration::MechanicalSystem exact = system;
+            exact.project_on_demand = true;  // first evaluation: the exact Hessian
+            time_integration::IncrementalPotential E_exact(exact, q, v, h, 1.0, q_target, mass_values);
+            optimization::SparseMatrix H;
+            VecX g2;
+            E_exact.gradient_hessian(v_free, g2, H);
+            EXPECT_LT(testing::relative_error(g2, g), 1e-12);
+            const MatX H_fd = testing::fd_jacobian(
+                [&](const VecX& y) {
+                    VecX gy;
+                    E.gradient(y, gy);
+                    return gy;
+                },
+                v_free, 1e-7);
+            EXPECT_LT(testing::relative_error(dense_symmetric(H), H_fd), 1e-6) << mass << " " << model;
+
+            // Position form: ½‖x − x̃‖²_M / h² + V(x) with x = q + h v, x̃ = q + h q̇ has the same
+            // value, and its gradient in x is the velocity-form gradient divided by h.
+            const VecX v_full = E.full_velocity(v_free);
+            const VecX x = q + h * v_full;
+            const VecX x_tilde = q + h * v;
+            const VecX dx = x - x_tilde;
+            const double position_form =
+                0.5 * dx.dot(sim->model().mass().multiply(dx)) / (h * h) + sim->model().potential().value(x);
+            EXPECT_NEAR(E.value(v_free), position_form, 1e-12 * std::abs(position_form));
+            VecX g_x = sim->model().mass().multiply(dx) / (h * h);
+            sim->model().potential().add_gradient(x, 1.0, g_x);
+            EXPECT_LT(testing::relative_error(system.dofs().restrict_to_free(g_x) * h, g), 1e-12);
+        }
+    }
+}
+
+TEST(StaticPotential, GradientAndHessianMatchFiniteDifferences)
+{
+    auto sim = body("lumped", "stvk");
+    time_integration::MechanicalSystem system = sim->model().system();
+    system.project_on_demand = true;
+    VecX q = sim->state().q;
+    perturb(q, 4, 0.01);
+    sim->model().prescribe(0.0, q);
+    time_integration::StaticPotential V(system, q);
+    const VecX x_free = system.dofs().restrict_to_free(q);
+    VecX g;
+    optimization::SparseMatrix H;
+    V.gradient_hessian(x_free, g, H);
+    const VecX g_fd = testing::fd_gradient([&](const VecX& y) { return V.value(y); }, x_free, 1e-7);
+    EXPECT_LT(testing::relative_error(g, g_fd), 1e-6);
+    const MatX H_fd = testing::fd_jacobian(
+        [&](const VecX& y) {
+            VecX gy;
+            V.gradient(y, gy);
+            return gy;
+        },
+        x_free, 1e-7);
+    EXPECT_LT(testing::relative_error(dense_symmetric(H), H_fd), 1e-6);
+}
+
+}  // namespace
+}  // namespace sinew
