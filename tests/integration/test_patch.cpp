@@ -36,7 +36,7 @@ void patch_test(const mesh::TetMesh& mesh, const std::string& model)
         for (std::size_t k = 0; k < row.size(); ++k) block.parameters(i, static_cast<Eigen::Index>(k)) = row[k];
 
     energies::Potential potential;
-    potential.add(std::make_unique<energies::ElasticEnergy>(mesh.T, nv, std::move(rest), std::vector{block}));
+    potential.add(std::make_unique<energies::ElasticEnergy>(mesh.X, mesh.T, std::move(rest), std::vector{block}));
     const fem::Mass mass(mesh.T, nv, volume, VecX::Constant(mesh.num_tets(), 1000), fem::MassLumping::LUMPED);
 
     Mat3 A;

@@ -6,7 +6,7 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/common/parallel.hpp>
-#include <sinew/fem/element_coloring.hpp>
+#include <sinew/fem/assembly_order.hpp>
 
 namespace sinew::energies {
 namespace {
@@ -14,15 +14,18 @@ namespace {
 // Elements per material call: large enough to amortize the call, small enough that the
 // chunk's 9×9 Hessians (41 KB) stay in L1/L2.
 constexpr int CHUNK_SIZE = 64;
+// Parameters per element a chunk buffer holds (Ogden-type models with a few terms fit).
+constexpr int MAX_PARAMETERS = 16;
 
 }  // namespace
 
-ElasticEnergy::ElasticEnergy(const Tets& T, int num_vertices, fem::RestShape rest,
+ElasticEnergy::ElasticEnergy(const Points& X, const Tets& T, fem::RestShape rest,
                              std::vector<MaterialBlock> blocks)
-    : m_T(T), m_rest(std::move(rest)), m_block_of_element(VecXi::Constant(T.rows(), -1))
+    : m_T(T), m_rest(std::move(rest)), m_blocks(std::move(blocks)),
+      m_block_of_element(VecXi::Constant(T.rows(), -1)), m_row_of_element(T.rows(), -1)
 {
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-        const MaterialBlock& block = blocks[b];
+    for (std::size_t b = 0; b < m_blocks.size(); ++b) {
+        const MaterialBlock& block = m_blocks[b];
         if (!block.material) fail("material block {} has no material", b);
         if (block.parameters.rows() != static_cast<Eigen::Index>(block.elements.size()) ||
             block.parameters.cols() != static_cast<Eigen::Index>(block.material->num_parameters()))
@@ -35,6 +38,7 @@ ElasticEnergy::ElasticEnergy(const Tets& T, int num_vertices, fem::RestShape res
             if (m_block_of_element[e] >= 0)
                 fail("tet {} is in material blocks {} and {}", e, m_block_of_element[e], b);
             m_block_of_element[e] = static_cast<int>(b);
+            m_row_of_element[e] = static_cast<int>(i);
             const std::string problem = block.material->check_parameters(block.parameters.row(i).data());
             if (!problem.empty())
                 fail("material block {} ({}), tet {}: {}", b, block.material->name(), e, problem);
@@ -42,41 +46,28 @@ ElasticEnergy::ElasticEnergy(const Tets& T, int num_vertices, fem::RestShape res
     }
     for (Eigen::Index e = 0; e < T.rows(); ++e)
         if (m_block_of_element[e] < 0) fail("tet {} has no material", e);
+    for (const MaterialBlock& block : m_blocks)
+        if (block.material->num_parameters() > static_cast<std::size_t>(MAX_PARAMETERS))
+            fail("material {} has {} parameters; element loops hold at most {}", block.material->name(),
+                 block.material->num_parameters(), MAX_PARAMETERS);
 
-    const std::vector<int> color = fem::color_elements(T, num_vertices);
-    const int num_colors = T.rows() > 0 ? *std::max_element(color.begin(), color.end()) + 1 : 0;
-
-    // Reorder each block's elements (and parameter rows) by colour, then cut chunks of one
-    // block and one colour.
-    std::vector<std::vector<Chunk>> chunks_of_color(num_colors);
-    for (std::size_t b = 0; b < blocks.size(); ++b) {
-        MaterialBlock& source = blocks[b];
-        std::vector<int> order(source.elements.size());
-        std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(), [&](int i, int j) {
-            return color[source.elements[i]] < color[source.elements[j]];
-        });
-        Block block{source.material, {}, ParameterRows(source.parameters.rows(), source.parameters.cols())};
-        block.elements.reserve(order.size());
-        for (std::size_t i = 0; i < order.size(); ++i) {
-            block.elements.push_back(source.elements[order[i]]);
-            block.parameters.row(static_cast<Eigen::Index>(i)) = source.parameters.row(order[i]);
+    const fem::AssemblyOrder order =
+        fem::assembly_order(X, T, fem::default_partition_size(static_cast<int>(T.rows())));
+    m_order = order.elements;
+    m_colors = order.colors;
+    // Chunks: runs of one material inside a partition, at most CHUNK_SIZE long.
+    m_partition_chunk_starts.push_back(0);
+    for (std::size_t p = 0; p + 1 < order.partition_starts.size(); ++p) {
+        int begin = order.partition_starts[p];
+        const int end = order.partition_starts[p + 1];
+        while (begin < end) {
+            const int block = m_block_of_element[m_order[begin]];
+            int stop = begin;
+            while (stop < end && stop - begin < CHUNK_SIZE && m_block_of_element[m_order[stop]] == block) ++stop;
+            m_chunks.push_back({block, begin, stop});
+            begin = stop;
         }
-        int begin = 0;
-        const int n = static_cast<int>(block.elements.size());
-        while (begin < n) {
-            const int c = color[block.elements[begin]];
-            int end = begin;
-            while (end < n && end - begin < CHUNK_SIZE && color[block.elements[end]] == c) ++end;
-            chunks_of_color[c].push_back({static_cast<int>(b), begin, end});
-            begin = end;
-        }
-        m_blocks.push_back(std::move(block));
-    }
-    m_color_starts.push_back(0);
-    for (const auto& chunks : chunks_of_color) {
-        m_chunks.insert(m_chunks.end(), chunks.begin(), chunks.end());
-        m_color_starts.push_back(static_cast<int>(m_chunks.size()));
+        m_partition_chunk_starts.push_back(static_cast<int>(m_chunks.size()));
     }
 }
 
@@ -84,35 +75,39 @@ template <typename Sink>
 void ElasticEnergy::evaluate_chunk(const Chunk& chunk, const VecX& x, unsigned outputs,
                                    PsdProjection projection, const Sink& sink) const
 {
-    const Block& block = m_blocks[chunk.block];
+    const MaterialBlock& block = m_blocks[chunk.block];
     const int n = chunk.end - chunk.begin;
+    const auto num_parameters = static_cast<int>(block.parameters.cols());
     std::array<Mat3, CHUNK_SIZE> F;
+    std::array<double, CHUNK_SIZE * MAX_PARAMETERS> parameters;
     std::array<double, CHUNK_SIZE> psi;
     std::array<Mat3, CHUNK_SIZE> P;
     std::array<Mat9, CHUNK_SIZE> H;
     for (int i = 0; i < n; ++i) {
-        const int e = block.elements[chunk.begin + i];
+        const int e = m_order[chunk.begin + i];
         F[i] = fem::deformation_gradient(x, m_T.row(e).transpose(), m_rest.Dm_inv[e]);
+        const double* row = block.parameters.row(m_row_of_element[e]).data();
+        std::copy(row, row + num_parameters, parameters.data() + i * num_parameters);
     }
     materials::MaterialBatch batch{
         std::span<const Mat3>(F.data(), n),
-        block.parameters.row(chunk.begin).data(),
+        parameters.data(),
         (outputs & PSI) ? std::span<double>(psi.data(), n) : std::span<double>(),
         (outputs & STRESS) ? std::span<Mat3>(P.data(), n) : std::span<Mat3>(),
         (outputs & HESSIAN) ? std::span<Mat9>(H.data(), n) : std::span<Mat9>(),
         projection};
     block.material->evaluate(batch);
-    for (int i = 0; i < n; ++i) sink(block.elements[chunk.begin + i], psi[i], P[i], H[i]);
+    for (int i = 0; i < n; ++i) sink(m_order[chunk.begin + i], psi[i], P[i], H[i]);
 }
 
 template <typename Body>
 void ElasticEnergy::for_each_chunk_by_color(const Body& body) const
 {
-    for (std::size_t c = 0; c + 1 < m_color_starts.size(); ++c) {
-        const int begin = m_color_starts[c];
-        const int count = m_color_starts[c + 1] - begin;
-        parallel_for(static_cast<std::size_t>(count), [&](std::size_t i) { body(m_chunks[begin + i]); }, 1);
-    }
+    for (const std::vector<int>& partitions : m_colors)
+        parallel_for(partitions.size(), [&](std::size_t i) {
+            const int p = partitions[i];
+            for (int c = m_partition_chunk_starts[p]; c < m_partition_chunk_starts[p + 1]; ++c) body(m_chunks[c]);
+        }, 1);
 }
 
 double ElasticEnergy::value(const VecX& x) const

@@ -23,18 +23,18 @@ struct MaterialBlock {
 
 /// Elastic energy of a heterogeneous body.
 ///
-/// Elements are visited in chunks of one material and one colour (fem::color_elements): the
-/// material is called once per chunk (no virtual call per element), chunks of a colour run in
-/// parallel and scatter without collisions, and every sum has a fixed order, so results are
-/// bit-identical for any number of threads.
+/// Elements are visited in the order of fem::assembly_order (a Morton curve, cut into coloured
+/// partitions), in chunks of consecutive elements of one material: the material is called once
+/// per chunk (no virtual call per element), the partitions of a colour run in parallel and
+/// scatter without collisions, and every sum has a fixed order, so results are bit-identical
+/// for any number of threads.
 class ElasticEnergy final : public PotentialTerm {
 public:
-    /// @param T  #T×4 tets;  @param num_vertices  #V
+    /// @param X  #V×3 rest positions (for the visiting order);  @param T  #T×4 tets
     /// @param rest  rest shapes of the tets (fem::rest_shape)
     /// @param blocks  material blocks; every tet must belong to exactly one
     /// Throws Error if a tet is in no block or in two, or a parameter row is inadmissible.
-    ElasticEnergy(const Tets& T, int num_vertices, fem::RestShape rest,
-                  std::vector<MaterialBlock> blocks);
+    ElasticEnergy(const Points& X, const Tets& T, fem::RestShape rest, std::vector<MaterialBlock> blocks);
 
     std::string_view name() const override { return "elastic"; }
     double value(const VecX& x) const override;
@@ -56,32 +56,31 @@ public:
     const materials::Material& material(int block) const { return *m_blocks[block].material; }
 
 private:
-    struct Block {
-        std::shared_ptr<const materials::Material> material;
-        std::vector<int> elements;  // sorted by colour
-        ParameterRows parameters;   // in the order of `elements`
-    };
     struct Chunk {
-        int block;
-        int begin;  // range in the block's element list
+        int block;  // material block
+        int begin;  // range in m_order
         int end;
     };
     enum Outputs : unsigned { PSI = 1, STRESS = 2, HESSIAN = 4 };
 
-    /// Evaluates the material on a chunk and calls sink(e, psi, P, H) per element.
+    /// Evaluates the material on a chunk and calls sink(e, psi, P, H) per element, in order.
     template <typename Sink>
     void evaluate_chunk(const Chunk& chunk, const VecX& x, unsigned outputs,
                         PsdProjection projection, const Sink& sink) const;
-    /// Runs the chunks colour by colour, each colour's chunks in parallel.
+    /// Runs the partitions colour by colour, those of a colour in parallel, the chunks of a
+    /// partition in order.
     template <typename Body>
     void for_each_chunk_by_color(const Body& body) const;
 
     Tets m_T;
     fem::RestShape m_rest;
-    std::vector<Block> m_blocks;
-    std::vector<Chunk> m_chunks;        // grouped by colour
-    std::vector<int> m_color_starts;    // chunk ranges per colour
+    std::vector<MaterialBlock> m_blocks;
     VecXi m_block_of_element;
+    std::vector<int> m_row_of_element;          // row of each tet in its block's parameters
+    std::vector<int> m_order;                   // visiting order (fem::assembly_order)
+    std::vector<Chunk> m_chunks;                // in visiting order
+    std::vector<int> m_partition_chunk_starts;  // chunk range of each partition
+    std::vector<std::vector<int>> m_colors;     // partitions of each colour
 };
 
 }  // namespace sinew::energies

@@ -41,9 +41,31 @@ Eigen::Matrix<double, 9, 12> dF_dx(const Mat3& Dm_inv)
 
 Mat12 element_hessian(const Mat9& d2psi_dF2, const Mat3& Dm_inv, double W)
 {
-    const Eigen::Matrix<double, 9, 12> B = dF_dx(Dm_inv);
-    const Eigen::Matrix<double, 9, 12> HB = d2psi_dF2 * B;
-    Mat12 K = W * (B.transpose() * HB);
+    // K = W Bᵀ H B without forming B: with G the shape-function gradients (row a = ∇N_a;
+    // rows 1..3 are the rows of Dm⁻¹), block (a, b) of K is
+    //     K_ab = W Σ_{j,l} G_aj G_bl H_jl,   H_jl = H.block(3j, 3l) (rows: i of F_ij, cols: k of F_kl).
+    // Compute it for a, b ∈ {1, 2, 3} in two passes of 3×3 blocks (M_al = Σ_j G_aj H_jl, then
+    // K_ab = Σ_l G_bl M_al) and get vertex 0's blocks from G_0 = −(G_1 + G_2 + G_3): about a
+    // fifth of the flops of the dense 12×9×12 product.
+    const Mat3& D = Dm_inv;
+    Mat3 M[3][3];
+    for (int a = 0; a < 3; ++a)
+        for (int l = 0; l < 3; ++l)
+            M[a][l] = D(a, 0) * d2psi_dF2.block<3, 3>(0, 3 * l) + D(a, 1) * d2psi_dF2.block<3, 3>(3, 3 * l) +
+                      D(a, 2) * d2psi_dF2.block<3, 3>(6, 3 * l);
+    Mat12 K;
+    for (int a = 0; a < 3; ++a)
+        for (int b = a; b < 3; ++b) {
+            const Mat3 block = W * (D(b, 0) * M[a][0] + D(b, 1) * M[a][1] + D(b, 2) * M[a][2]);
+            K.block<3, 3>(3 * (a + 1), 3 * (b + 1)) = block;
+            if (b != a) K.block<3, 3>(3 * (b + 1), 3 * (a + 1)) = block.transpose();
+        }
+    for (int b = 1; b < 4; ++b) {
+        const Mat3 block = -(K.block<3, 3>(3, 3 * b) + K.block<3, 3>(6, 3 * b) + K.block<3, 3>(9, 3 * b));
+        K.block<3, 3>(0, 3 * b) = block;
+        K.block<3, 3>(3 * b, 0) = block.transpose();
+    }
+    K.block<3, 3>(0, 0) = -(K.block<3, 3>(0, 3) + K.block<3, 3>(0, 6) + K.block<3, 3>(0, 9));
     return K;
 }
 

@@ -137,7 +137,7 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
     }
     m_pattern = std::make_unique<fem::HessianPattern>(m_mesh.T, nv, fem::DofMap(fixed));
 
-    m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(m_mesh.T, nv, std::move(rest), std::move(blocks)));
+    m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(m_mesh.X, m_mesh.T, std::move(rest), std::move(blocks)));
     if (scene.gravity.norm() > 0)
         m_gravity = &m_potential.add(std::make_unique<energies::Gravity>(m_mass->vertex_masses(), scene.gravity));
     m_forces = &m_potential.add(std::make_unique<energies::NodalForces>(nv));

@@ -43,7 +43,7 @@ Body make_body(const std::string& model, unsigned seed)
             for (std::size_t k = 0; k < row.size(); ++k) blocks[b].parameters(i, static_cast<Eigen::Index>(k)) = row[k];
         }
     }
-    body.elastic = std::make_unique<ElasticEnergy>(body.mesh.T, static_cast<int>(body.mesh.X.rows()),
+    body.elastic = std::make_unique<ElasticEnergy>(body.mesh.X, body.mesh.T,
                                                    fem::rest_shape(body.mesh.X, body.mesh.T), std::move(blocks));
     return body;
 }
@@ -161,10 +161,10 @@ TEST(ElasticEnergy, EveryTetNeedsExactlyOneMaterial)
     blocks[0].material = materials::make_material("stvk");
     blocks[0].elements = {0, 1, 2, 3, 4};  // tet 5 missing
     blocks[0].parameters = ParameterRows::Constant(5, 2, 1000.0);
-    EXPECT_THROW(ElasticEnergy(mesh.T, 8, fem::rest_shape(mesh.X, mesh.T), blocks), Error);
+    EXPECT_THROW(ElasticEnergy(mesh.X, mesh.T, fem::rest_shape(mesh.X, mesh.T), blocks), Error);
     blocks[0].elements.push_back(0);  // tet 0 twice
     blocks[0].parameters = ParameterRows::Constant(6, 2, 1000.0);
-    EXPECT_THROW(ElasticEnergy(mesh.T, 8, fem::rest_shape(mesh.X, mesh.T), blocks), Error);
+    EXPECT_THROW(ElasticEnergy(mesh.X, mesh.T, fem::rest_shape(mesh.X, mesh.T), blocks), Error);
 }
 
 TEST(ExternalPotentials, GradientsAndHessiansMatchFiniteDifferences)

@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include <sinew/fem/element_coloring.hpp>
+#include <sinew/fem/assembly_order.hpp>
 #include <sinew/fem/mass_matrix.hpp>
 
 #include "support/finite_difference.hpp"
@@ -64,19 +64,38 @@ TEST(HessianPattern, ScatterEqualsDenseAssemblyForAnyFixedSet)
     }
 }
 
-TEST(ElementColoring, NoTwoElementsOfAColourShareAVertex)
+TEST(AssemblyOrder, PartitionsOfAColourShareNoVertexAndEveryElementIsVisitedOnce)
 {
-    const auto mesh = testing::jittered_block(4, 3, 3, 0.1, 6);
-    const std::vector<int> color = color_elements(mesh.T, static_cast<int>(mesh.X.rows()));
-    const int num_colors = *std::max_element(color.begin(), color.end()) + 1;
-    for (int c = 0; c < num_colors; ++c) {
-        std::set<int> seen;
-        for (Eigen::Index e = 0; e < mesh.T.rows(); ++e) {
-            if (color[e] != c) continue;
-            for (int a = 0; a < 4; ++a) EXPECT_TRUE(seen.insert(mesh.T(e, a)).second) << "colour " << c;
+    const auto mesh = testing::jittered_block(6, 4, 4, 0.1, 6);
+    for (int size : {1, 7, 64, 10000}) {
+        const AssemblyOrder order = assembly_order(mesh.X, mesh.T, size);
+        std::vector<int> seen_elements(mesh.T.rows(), 0);
+        for (int e : order.elements) ++seen_elements[e];
+        for (int count : seen_elements) ASSERT_EQ(count, 1);
+        int partitions = 0;
+        for (const std::vector<int>& color : order.colors) {
+            std::set<int> vertices;
+            for (int p : color) {
+                std::set<int> own;
+                for (int i = order.partition_starts[p]; i < order.partition_starts[p + 1]; ++i)
+                    for (int a = 0; a < 4; ++a) own.insert(mesh.T(order.elements[i], a));
+                for (int v : own) EXPECT_TRUE(vertices.insert(v).second) << "size " << size << ": vertex " << v;
+                ++partitions;
+            }
         }
+        EXPECT_EQ(partitions + 1, static_cast<int>(order.partition_starts.size()));
     }
-    EXPECT_LE(num_colors, 40);
+    // Consecutive elements along the curve are close: the mean centroid jump is a few cells.
+    const AssemblyOrder order = assembly_order(mesh.X, mesh.T, 64);
+    auto centroid = [&](int e) {
+        Vec3 c = Vec3::Zero();
+        for (int a = 0; a < 4; ++a) c += mesh.X.row(mesh.T(e, a)).transpose() / 4;
+        return c;
+    };
+    double jump = 0;
+    for (std::size_t i = 1; i < order.elements.size(); ++i)
+        jump += (centroid(order.elements[i]) - centroid(order.elements[i - 1])).norm();
+    EXPECT_LT(jump / double(order.elements.size() - 1), 0.1);  // cell size 0.1
 }
 
 TEST(MassMatrix, LumpedAndConsistentCarryTheSameMassAndMoments)
