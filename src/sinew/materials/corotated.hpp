@@ -87,10 +87,10 @@ struct Corotated {
         spectrum.flip.setConstant(2.0 * mu);
         // The twists are ∂R/∂F's 2/(σ_x + σ_y) scaled by λ(tr S − 3) − 2μ, plus the 2μ I₉;
         // σ_x + σ_y is summed as in polar_rotation_derivative(), where it may cancel.
-        constexpr int pairs[3][2] = {{1, 2}, {0, 2}, {0, 1}};
         for (int k = 0; k < 3; ++k) {
-            const double sigma_sum = std::max(sigma[pairs[k][0]] + sigma[pairs[k][1]],
-                                              MIN_SINGULAR_VALUE_SUM);
+            const double x = sigma[SINGULAR_VALUE_PAIRS[k][0]];
+            const double y = sigma[SINGULAR_VALUE_PAIRS[k][1]];
+            const double sigma_sum = std::max(x + y, MIN_SINGULAR_VALUE_SUM);
             spectrum.twist[k] = 2.0 * mu + 2.0 * (lambda * tr_S_minus_3 - 2.0 * mu) / sigma_sum;
         }
         return spectrum;

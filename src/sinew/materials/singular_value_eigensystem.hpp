@@ -11,9 +11,10 @@
 ///     twist_k    T_k = (u_x v_yᵀ − u_y v_xᵀ) / √2,   eigenvalue (Ψ_x + Ψ_y) / (σ_x + σ_y)
 ///     flip_k     L_k = (u_x v_yᵀ + u_y v_xᵀ) / √2,   eigenvalue (Ψ_x − Ψ_y) / (σ_x − σ_y)
 ///     scaling_i  Σ_a e_i[a] u_a v_aᵀ,                 eigenvalue α_i
-/// with (α_i, e_i) the eigenpairs of the 3×3 matrix ∂²Ψ/∂σ². (In the frame of the SVD, a
-/// perturbation Uᵀ dF V splits into its diagonal, which only Ψ(σ) sees, and the 2×2 blocks
-/// of the entries (x, y), (y, x); the symmetric and skew halves of each block diagonalize it.)
+/// with (α_i, e_i) the eigenpairs of the 3×3 matrix ∂²Ψ/∂σ². (In the frame of the SVD the
+/// second variation of ψ at F decouples: for δ = Uᵀ dF V, the diagonal of δ meets ∂²Ψ/∂σ², and
+/// each pair (δ_xy, δ_yx) meets a 2×2 block [[a, b], [b, a]] whose eigenvectors (1, ∓1)/√2 are
+/// the twist and the flip, with eigenvalues a ∓ b as above.)
 ///
 /// The divided differences are 0/0 where σ_x = σ_y (and for the twist where σ_x + σ_y = 0),
 /// yet ∂²ψ/∂F² is smooth there. The models in Sinew therefore give their twist and flip
@@ -36,6 +37,10 @@
 
 namespace sinew::materials {
 
+/// The pair (x, y) of twist_k and flip_k: SINGULAR_VALUE_PAIRS[k] = the two indices other
+/// than k, in increasing order.
+inline constexpr int SINGULAR_VALUE_PAIRS[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+
 /// The nine eigenvalues of ∂²ψ/∂F² of an isotropic ψ, grouped by eigenmatrix family (see the
 /// file comment for the eigenmatrices they belong to).
 struct SingularValueSpectrum {
@@ -56,7 +61,7 @@ SingularValueSpectrum invariant_spectrum(const Vec3& sigma, const InvariantDeriv
 
 /// Relative width |σ_x ∓ σ_y| / (|σ_x| + |σ_y|) below which singular_value_spectrum() replaces a
 /// divided difference by its limit: the difference quotient loses ~ε/width to cancellation, the
-/// limit is off by ~width², and ε^(1/3) ≈ 6e-6 balances the two (about 1e-10 relative each).
+/// limit is off by ~width²; widths near ε^(1/3) ≈ 6e-6 balance the two (each ≲ 1e-10 relative).
 inline constexpr double DIVIDED_DIFFERENCE_WIDTH = 1e-5;
 
 /// The spectrum of Ψ from its derivatives in σ, for models without hand-divided forms:

@@ -85,10 +85,9 @@ struct StVenantKirchhoff {
         SingularValueSpectrum spectrum;
         spectrum.scaling.noalias() = lambda * sigma * sigma.transpose();
         spectrum.scaling.diagonal() += s + 2.0 * mu * sigma2;
-        constexpr int pairs[3][2] = {{1, 2}, {0, 2}, {0, 1}};
         for (int k = 0; k < 3; ++k) {
-            const double x = sigma[pairs[k][0]];
-            const double y = sigma[pairs[k][1]];
+            const double x = sigma[SINGULAR_VALUE_PAIRS[k][0]];
+            const double y = sigma[SINGULAR_VALUE_PAIRS[k][1]];
             const double common = mu * (x * x + y * y) + lambda * tr_E - mu;
             spectrum.twist[k] = common - mu * x * y;
             spectrum.flip[k] = common + mu * x * y;

@@ -53,12 +53,16 @@ private:
 
 }  // namespace
 
-std::vector<std::string> available_linear_solvers() { return {"cholmod", "eigen_ldlt"}; }
+std::vector<std::string> available_linear_solvers() { return {"cholmod", "eigen_ldlt", "pcg", "auto"}; }
+
+bool is_direct_solver(std::string_view name) { return name == "cholmod" || name == "eigen_ldlt"; }
 
 std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name)
 {
     if (name == "cholmod") return std::make_unique<CholmodSolver>();
     if (name == "eigen_ldlt") return std::make_unique<SimplicialLdltSolver>();
+    if (name == "pcg" || name == "auto")
+        fail("'{}' is not a direct solver: the minimizer runs it (make_linear_solver makes direct ones)", name);
     fail("unknown linear solver '{}'; available: {}", name, fmt::join(available_linear_solvers(), ", "));
 }
 

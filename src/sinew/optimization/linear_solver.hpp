@@ -26,11 +26,15 @@ public:
     virtual VecX solve(const VecX& b) const = 0;
 };
 
-/// Names accepted by make_linear_solver(), preferred first.
+/// Names accepted as OptimizerSettings::linear_solver, preferred first: the direct
+/// "cholmod" and "eigen_ldlt", the iterative "pcg" and the size-based "auto".
 std::vector<std::string> available_linear_solvers();
 
+/// True for the names make_linear_solver() accepts.
+bool is_direct_solver(std::string_view name);
+
 /// "cholmod" (supernodal Cholesky, SuiteSparse) or "eigen_ldlt" (Eigen's simplicial LDLᵀ).
-/// Throws Error listing the available names if unknown.
+/// Throws Error naming the available direct solvers if unknown.
 std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name);
 
 }  // namespace sinew::optimization

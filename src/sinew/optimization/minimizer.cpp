@@ -1,9 +1,13 @@
 #include <sinew/optimization/minimizer.hpp>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
+#include <fmt/ranges.h>
+
 #include <sinew/common/error.hpp>
+#include <sinew/optimization/conjugate_gradient.hpp>
 #include <sinew/optimization/line_search.hpp>
 
 namespace sinew::optimization {
@@ -59,6 +63,12 @@ void validate(const OptimizerSettings& s)
     require(ls.alpha_min > 0 && ls.alpha_min < ls.alpha_max, "line_search.alpha_min", ls.alpha_min,
             "must be in (0, alpha_max)");
     require(ls.roundoff_factor >= 0, "line_search.roundoff_factor", ls.roundoff_factor, "must be ≥ 0");
+    require(s.reuse_max_cg_iterations >= 1, "reuse_max_cg_iterations", s.reuse_max_cg_iterations, "must be ≥ 1");
+    require(s.forcing_max > 0 && s.forcing_max < 1, "forcing_max", s.forcing_max, "must be in (0, 1)");
+    require(s.cg_max_iterations >= 1, "cg_max_iterations", s.cg_max_iterations, "must be ≥ 1");
+    const auto names = available_linear_solvers();
+    if (std::find(names.begin(), names.end(), s.linear_solver) == names.end())
+        fail("unknown linear solver '{}'; available: {}", s.linear_solver, fmt::join(names, ", "));
 }
 
 Minimizer::Minimizer(OptimizerSettings settings) { set_settings(std::move(settings)); }
@@ -66,17 +76,17 @@ Minimizer::Minimizer(OptimizerSettings settings) { set_settings(std::move(settin
 void Minimizer::set_settings(OptimizerSettings settings)
 {
     validate(settings);
-    if (!m_solver || m_solver->name() != settings.linear_solver) {
-        m_solver = make_linear_solver(settings.linear_solver);
-        m_analyzed_version = -1;
-    }
     m_settings = std::move(settings);
+    m_solver_name.clear();
+    m_solver.reset();
+    m_factor_valid = false;
+    m_analyzed_version = -1;
 }
 
-bool Minimizer::newton_direction(Objective& objective, const VecX& x, const VecX& g, VecX& d,
-                                 DirectionKind& kind, MinimizeReport& report)
+bool Minimizer::factorize_and_solve(Objective& objective, const VecX& x, const VecX& g, VecX& d,
+                                    IterationRecord& record, MinimizeReport& report)
 {
-    const auto start = Clock::now();
+    if (!m_solver) m_solver = make_linear_solver(m_solver_name);
     if (objective.pattern_version() != m_analyzed_version || m_H.rows() != m_analyzed_size ||
         m_H.nonZeros() != m_analyzed_nonzeros) {
         m_solver->analyze_pattern(m_H);
@@ -84,17 +94,19 @@ bool Minimizer::newton_direction(Objective& objective, const VecX& x, const VecX
         m_analyzed_size = m_H.rows();
         m_analyzed_nonzeros = m_H.nonZeros();
     }
+    ++report.factorizations;
     bool factored = m_solver->factorize(m_H);
-    kind = DirectionKind::NEWTON;
+    record.direction = DirectionKind::NEWTON;
     if (!factored && objective.convexified_hessian(x, m_H)) {
+        ++report.factorizations;
         factored = m_solver->factorize(m_H);
-        kind = DirectionKind::CONVEXIFIED_NEWTON;
+        record.direction = DirectionKind::CONVEXIFIED_NEWTON;
         ++report.convexified;
     }
     if (!factored) {
-        // Not positive definite (a free rigid mode in a quasi-static solve, or round-off in a
-        // projected Hessian): shift the spectrum by δ·I, growing δ from a tiny fraction of the
-        // mean diagonal until the factorization succeeds.
+        // Not positive definite even so (a free rigid mode in a quasi-static solve): shift the
+        // spectrum by δ·I, growing δ from a tiny fraction of the mean diagonal until the
+        // factorization succeeds.
         double mean_diagonal = 0;
         for (Eigen::Index j = 0; j < m_H.outerSize(); ++j) mean_diagonal += std::abs(m_H.coeff(j, j));
         mean_diagonal = std::max(mean_diagonal / std::max<Eigen::Index>(1, m_H.rows()), 1e-300);
@@ -103,16 +115,65 @@ bool Minimizer::newton_direction(Objective& objective, const VecX& x, const VecX
         for (int attempt = 0; attempt < 6 && !factored; ++attempt) {
             add_to_diagonal(m_H, delta - added);
             added = delta;
+            ++report.factorizations;
             factored = m_solver->factorize(m_H);
             delta *= 100;
         }
-        kind = DirectionKind::REGULARIZED_NEWTON;
+        record.direction = DirectionKind::REGULARIZED_NEWTON;
         ++report.solve_fallbacks;
     }
+    m_factor_valid = factored;
+    if (!factored) return false;
+    d = m_solver->solve(-g);
+    return d.allFinite() && d.dot(g) < 0;
+}
+
+bool Minimizer::iterative_solve(Objective& objective, const VecX& x, const VecX& g, double eta, VecX& d,
+                                IterationRecord& record, MinimizeReport& report)
+{
+    record.direction = DirectionKind::ITERATIVE;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        const BlockJacobi preconditioner(m_H);
+        d.setZero(g.size());
+        const CgResult cg = preconditioned_cg(
+            m_H, -g, [&](const VecX& r, VecX& z) { preconditioner.apply(r, z); }, d, eta,
+            m_settings.cg_max_iterations);
+        record.cg_iterations += cg.iterations;
+        report.cg_iterations += cg.iterations;
+        // CG from zero gives descent directions at every iterate of an SPD system, so even an
+        // unconverged direction is usable; negative curvature means H is not SPD.
+        if (!cg.negative_curvature) return cg.iterations > 0 && d.allFinite() && d.dot(g) < 0;
+        if (attempt > 0 || !objective.convexified_hessian(x, m_H)) break;
+        record.direction = DirectionKind::CONVEXIFIED_NEWTON;
+        ++report.convexified;
+    }
+    return false;
+}
+
+bool Minimizer::newton_direction(Objective& objective, const VecX& x, const VecX& g, double eta, VecX& d,
+                                 IterationRecord& record, MinimizeReport& report)
+{
+    const auto start = Clock::now();
     bool usable = false;
-    if (factored) {
-        d = m_solver->solve(-g);
-        usable = d.allFinite() && d.dot(g) < 0;
+    if (m_solver_name == "pcg") {
+        usable = iterative_solve(objective, x, g, eta, d, record, report);
+    } else {
+        bool solved = false;
+        if (m_settings.reuse_factorization && m_factor_valid && m_H.rows() == m_analyzed_size &&
+            m_H.nonZeros() == m_analyzed_nonzeros && objective.pattern_version() == m_analyzed_version) {
+            // The last factorization, of an earlier H, preconditions CG on this H.
+            d.setZero(g.size());
+            const CgResult cg = preconditioned_cg(
+                m_H, -g, [&](const VecX& r, VecX& z) { z = m_solver->solve(r); }, d, eta,
+                m_settings.reuse_max_cg_iterations);
+            record.cg_iterations += cg.iterations;
+            report.cg_iterations += cg.iterations;
+            if (cg.converged && d.allFinite() && d.dot(g) < 0) {
+                record.direction = DirectionKind::REUSED_FACTORIZATION;
+                solved = usable = true;
+            }
+        }
+        if (!solved) usable = factorize_and_solve(objective, x, g, d, record, report);
     }
     report.solve_seconds += seconds_since(start);
     return usable;
@@ -124,6 +185,10 @@ MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
     const int n = objective.num_variables();
     if (x.size() != n) fail("minimize: x has {} entries, the objective has {} variables", x.size(), n);
 
+    if (m_solver_name.empty()) {
+        m_solver_name = m_settings.linear_solver;
+        if (m_solver_name == "auto") m_solver_name = n >= AUTO_ITERATIVE_THRESHOLD ? "pcg" : "cholmod";
+    }
     VecX g(n), d(n), x_new(n);
     double E = objective.value(x);
     double threshold = m_settings.tolerance;
@@ -163,8 +228,11 @@ MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
         record.energy = E;
         record.measure = measure;
         bool have_direction = false;
-        if (m_settings.method == DescentMethod::NEWTON)
-            have_direction = newton_direction(objective, x, g, d, record.direction, report);
+        if (m_settings.method == DescentMethod::NEWTON) {
+            const double ratio = report.initial_measure > 0 ? measure / report.initial_measure : 1.0;
+            const double eta = std::clamp(std::sqrt(ratio), 1e-10, m_settings.forcing_max);
+            have_direction = newton_direction(objective, x, g, eta, d, record, report);
+        }
         if (!have_direction) {
             if (m_settings.method == DescentMethod::NEWTON) ++report.solve_fallbacks;
             d = -g;

@@ -33,13 +33,22 @@ public:
     void set_settings(OptimizerSettings settings);
 
 private:
-    /// Newton direction d from H d = −g; regularizes H when it does not factorize.
-    /// Returns false when no usable direction came out (the caller then uses −g).
-    bool newton_direction(Objective& objective, const VecX& x, const VecX& g, VecX& d,
-                          DirectionKind& kind, MinimizeReport& report);
+    /// Newton direction d from H d = −g, by the configured solver; convexifies or regularizes
+    /// H when it is not positive definite. Returns false when no usable direction came out
+    /// (the caller then uses −g).
+    bool newton_direction(Objective& objective, const VecX& x, const VecX& g, double eta, VecX& d,
+                          IterationRecord& record, MinimizeReport& report);
+    /// Direct path: numeric factorization (with convexification and regularization on failure).
+    bool factorize_and_solve(Objective& objective, const VecX& x, const VecX& g, VecX& d,
+                             IterationRecord& record, MinimizeReport& report);
+    /// Iterative path: CG with block Jacobi.
+    bool iterative_solve(Objective& objective, const VecX& x, const VecX& g, double eta, VecX& d,
+                         IterationRecord& record, MinimizeReport& report);
 
     OptimizerSettings m_settings;
+    std::string m_solver_name;  // the resolved solver ("auto" decided by problem size)
     std::unique_ptr<LinearSolver> m_solver;
+    bool m_factor_valid = false;  // m_solver holds a factorization of an earlier H
     SparseMatrix m_H;
     int m_analyzed_version = -1;
     Eigen::Index m_analyzed_size = -1;

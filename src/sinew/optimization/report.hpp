@@ -21,6 +21,8 @@ const char* to_string(MinimizeStatus status);
 enum class DirectionKind {
     NEWTON,              ///< H d = −g solved as is
     CONVEXIFIED_NEWTON,  ///< the objective's convexified (projected) Hessian was needed
+    REUSED_FACTORIZATION,  ///< CG preconditioned by an earlier factorization
+    ITERATIVE,           ///< CG with the block-Jacobi preconditioner
     REGULARIZED_NEWTON,  ///< H + δI needed to factorize
     GRADIENT,            ///< −g (by choice, or because the solve failed)
 };
@@ -30,6 +32,7 @@ struct IterationRecord {
     double measure = 0;          ///< stopping measure at the start of the iteration
     double alpha = 0;            ///< accepted step length
     int backtracks = 0;          ///< line-search halvings
+    int cg_iterations = 0;
     DirectionKind direction = DirectionKind::NEWTON;
     bool accepted_on_gradient = false;  ///< round-off regime: accepted by the gradient test
 };
@@ -42,6 +45,8 @@ struct MinimizeReport {
     double measure = 0;       ///< stopping measure at the returned x
     double initial_measure = 0;
     int convexified = 0;      ///< iterations that needed the convexified Hessian
+    int factorizations = 0;   ///< numeric factorizations
+    int cg_iterations = 0;    ///< conjugate-gradient iterations (reuse or "pcg")
     int solve_fallbacks = 0;  ///< iterations that regularized or fell back to −g
     double assembly_seconds = 0;
     double solve_seconds = 0;  ///< factorization and solves

@@ -194,6 +194,10 @@ Scene convert(const json& j, const std::filesystem::path& source)
     o.relative_tolerance = solver["relative_tolerance"].get<double>();
     o.max_iterations = solver["max_iterations"].get<int>();
     o.linear_solver = solver["linear_solver"].get<std::string>();
+    o.reuse_factorization = solver["reuse_factorization"].get<bool>();
+    o.reuse_max_cg_iterations = solver["reuse_max_cg_iterations"].get<int>();
+    o.forcing_max = solver["forcing_max"].get<double>();
+    o.cg_max_iterations = solver["cg_max_iterations"].get<int>();
     const json& ls = solver["line_search"];
     o.line_search.alpha_max = ls["alpha_max"].get<double>();
     o.line_search.sufficient_decrease = ls["sufficient_decrease"].get<double>();

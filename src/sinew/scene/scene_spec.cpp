@@ -144,9 +144,20 @@ Spec build_scene_spec()
         .field("relative_tolerance", Spec::number("Or below this fraction of the step's initial residual.")
                                          .default_value(solver.relative_tolerance).minimum(0).maximum(1, true))
         .field("max_iterations", Spec::integer("Iteration cap per step.").default_value(solver.max_iterations).minimum(1))
-        .field("linear_solver", Spec::string("Sparse solver for Newton directions.")
+        .field("linear_solver", Spec::string("Sparse solver for Newton directions: supernodal Cholesky "
+                                             "(`cholmod`), Eigen's simplicial LDLᵀ (`eigen_ldlt`), conjugate "
+                                             "gradients with block Jacobi (`pcg`), or `auto` (by size).")
                                     .choices(optimization::available_linear_solvers())
                                     .default_value(solver.linear_solver))
+        .field("reuse_factorization", Spec::boolean("Direct solvers: solve with CG preconditioned by the last "
+                                                    "factorization, factorizing anew only when CG needs more than "
+                                                    "`reuse_max_cg_iterations`.").default_value(solver.reuse_factorization))
+        .field("reuse_max_cg_iterations", Spec::integer("CG iterations allowed before a reused factorization is "
+                                                        "replaced.").default_value(solver.reuse_max_cg_iterations).minimum(1))
+        .field("forcing_max", Spec::number("Inexact Newton: CG stops at ‖Hd + g‖ ≤ η‖g‖, η = min(forcing_max, "
+                                           "√(r/r₀)).").default_value(solver.forcing_max).minimum(0, true).maximum(1, true))
+        .field("cg_max_iterations", Spec::integer("`pcg`: CG iteration cap per Newton direction.")
+                                        .default_value(solver.cg_max_iterations).minimum(1))
         .field("psd_projection", Spec::string("How each element's ∂²ψ/∂F² is made positive semi-definite "
                                               "(negative eigenvalues clamped to 0, or replaced by their absolute value).")
                                      .choices({"clamp", "abs", "none"}).default_value("clamp"))

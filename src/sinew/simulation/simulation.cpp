@@ -17,7 +17,8 @@ namespace {
 std::vector<std::string> stats_columns(const energies::Potential& potential)
 {
     std::vector<std::string> columns = {"step", "time", "status", "iterations", "backtracks",
-                                        "solve_fallbacks", "residual", "initial_residual", "kinetic_energy"};
+                                        "solve_fallbacks", "factorizations", "cg_iterations", "residual",
+                                        "initial_residual", "kinetic_energy"};
     for (const auto& term : potential.terms()) columns.push_back(std::string(term->name()) + "_energy");
     columns.insert(columns.end(), {"assembly_seconds", "solve_seconds", "line_search_seconds", "step_seconds"});
     return columns;
@@ -59,6 +60,8 @@ void Simulation::record_stats(const time_integration::StepReport& report)
                                     time_integration::to_string(report.status),
                                     std::to_string(report.solve.iterations), std::to_string(report.solve.backtracks),
                                     std::to_string(report.solve.solve_fallbacks),
+                                    std::to_string(report.solve.factorizations),
+                                    std::to_string(report.solve.cg_iterations),
                                     StatsTable::format_value(report.solve.measure),
                                     StatsTable::format_value(report.solve.initial_measure),
                                     StatsTable::format_value(m_model->mass().kinetic_energy(m_state.v))};

@@ -29,6 +29,9 @@ StepReport QuasiStatic::step(const MechanicalSystem& system, State& state, doubl
         report.solve.iterations += solve.iterations;
         report.solve.backtracks += solve.backtracks;
         report.solve.solve_fallbacks += solve.solve_fallbacks;
+        report.solve.convexified += solve.convexified;
+        report.solve.factorizations += solve.factorizations;
+        report.solve.cg_iterations += solve.cg_iterations;
         report.solve.assembly_seconds += solve.assembly_seconds;
         report.solve.solve_seconds += solve.solve_seconds;
         report.solve.line_search_seconds += solve.line_search_seconds;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/optimization/conjugate_gradient.hpp>
 
 #include "unit/optimization/analytic_problems.hpp"
 
@@ -22,6 +23,7 @@ struct Configuration {
     std::string linear_solver;
     LineSearchSettings line_search;
     std::string label;
+    bool reuse_factorization = false;
 };
 
 std::vector<Configuration> configurations()
@@ -37,6 +39,8 @@ std::vector<Configuration> configurations()
         list.push_back({DescentMethod::NEWTON, solver, standard, "newton/" + solver + "/standard"});
         list.push_back({DescentMethod::NEWTON, solver, aggressive, "newton/" + solver + "/aggressive"});
         list.push_back({DescentMethod::NEWTON, solver, long_steps, "newton/" + solver + "/alpha_max=2"});
+        if (is_direct_solver(solver))
+            list.push_back({DescentMethod::NEWTON, solver, standard, "newton/" + solver + "/reuse", true});
     }
     list.push_back({DescentMethod::GRADIENT_DESCENT, "cholmod", standard, "gradient/standard"});
     list.push_back({DescentMethod::GRADIENT_DESCENT, "cholmod", aggressive, "gradient/aggressive"});
@@ -53,6 +57,7 @@ TEST(Minimizer, EveryConfigurationFindsKnownMinima)
             settings.method = config.method;
             settings.linear_solver = config.linear_solver;
             settings.line_search = config.line_search;
+            settings.reuse_factorization = config.reuse_factorization;
             settings.tolerance = 1e-9;
             const bool gradient = config.method == DescentMethod::GRADIENT_DESCENT;
             settings.max_iterations = gradient ? 200000 : 200;
@@ -68,6 +73,51 @@ TEST(Minimizer, EveryConfigurationFindsKnownMinima)
                 EXPECT_LE(report.history[i].energy, report.history[i - 1].energy + 1e-9);
         }
     }
+}
+
+// Reusing a factorization across minimizations (time steps) replaces factorizations by a few
+// CG iterations and reaches the same minimizer.
+TEST(Minimizer, FactorizationReuseSkipsFactorizationsAndKeepsTheAnswer)
+{
+    LambdaObjective problem = testing::barrier_problem(30);
+    OptimizerSettings settings;
+    settings.tolerance = 1e-12;
+    Minimizer every_time(settings);
+    settings.reuse_factorization = true;
+    Minimizer reusing(settings);
+    int factorizations_every = 0, factorizations_reuse = 0, cg = 0;
+    for (double start : {5.0, 4.0, 3.0, 2.5}) {
+        VecX a = VecX::Constant(30, start), b = a;
+        const MinimizeReport r1 = every_time.minimize(problem, a);
+        const MinimizeReport r2 = reusing.minimize(problem, b);
+        ASSERT_TRUE(r1.converged() && r2.converged()) << r1.message << r2.message;
+        EXPECT_LT((a - b).norm(), 1e-9);
+        factorizations_every += r1.factorizations;
+        factorizations_reuse += r2.factorizations;
+        cg += r2.cg_iterations;
+    }
+    EXPECT_LT(factorizations_reuse, factorizations_every / 2);
+    EXPECT_GT(cg, 0);
+}
+
+TEST(ConjugateGradient, SolvesAnSpdSystemAndDetectsNegativeCurvature)
+{
+    LambdaObjective problem = testing::quadratic_problem(40, 5);
+    const SparseMatrix A = testing::upper_sparse(problem.d2f(problem.start));
+    const VecX b = VecX::LinSpaced(40, -1, 1);
+    VecX x;
+    const BlockJacobi jacobi(A);
+    const CgResult result = preconditioned_cg(A, b, [&](const VecX& r, VecX& z) { jacobi.apply(r, z); }, x, 1e-12, 200);
+    ASSERT_TRUE(result.converged);
+    VecX Ax;
+    symmetric_multiply(A, x, Ax);
+    EXPECT_LT((Ax - b).norm(), 1e-11 * b.norm());
+    MatX indefinite = MatX::Identity(6, 6);
+    indefinite(2, 2) = -1;
+    VecX y;
+    const CgResult bad = preconditioned_cg(testing::upper_sparse(indefinite), VecX::Ones(6),
+                                           [](const VecX& r, VecX& z) { z = r; }, y, 1e-12, 20);
+    EXPECT_TRUE(bad.negative_curvature);
 }
 
 TEST(Minimizer, NewtonOnAQuadraticTakesOneStep)
