@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <sinew/common/atomic_file.hpp>
+#include <sinew/common/error.hpp>
 #include <sinew/common/log.hpp>
 #include <sinew/materials/material.hpp>
 #include <sinew/mesh/mesh_statistics.hpp>
@@ -26,6 +27,21 @@ std::string clock_time(double seconds)
                      : fmt::format("{}:{:02d}", s / 60, s % 60);
 }
 
+/// Runs `build` (which builds the model of the scene at `scene_path`), naming the scene file in
+/// its SceneErrors: the model's checks (a selector that selects nothing, a missing region, bad
+/// material parameters) know the JSON path but not the file, unlike load_scene()'s.
+/// `build` returns a prvalue, so the object is built in place and never moved (Model's
+/// callbacks capture `this`).
+template <typename Build>
+auto naming_scene_file(const std::filesystem::path& scene_path, Build&& build)
+{
+    try {
+        return build();
+    } catch (const SceneError& e) {
+        throw e.with_source(scene_path.string());
+    }
+}
+
 }  // namespace
 
 int run_command(const RunArguments& arguments)
@@ -33,7 +49,8 @@ int run_command(const RunArguments& arguments)
     if (arguments.quiet) set_log_level(LogLevel::WARNING);
     scene::Scene scene = scene::load_scene(arguments.scene);
     if (arguments.threads) scene.threads = *arguments.threads;
-    simulation::Simulation simulation(scene);
+    simulation::Simulation simulation =
+        naming_scene_file(arguments.scene, [&] { return simulation::Simulation(scene); });
     const simulation::Model& model = simulation.model();
     info("{}: {} vertices, {} tets, {} free DOFs; {} steps of {} s with {}", arguments.scene.string(),
          model.mesh().num_vertices(), model.mesh().num_tets(), model.dofs().num_free(), simulation.num_steps(),
@@ -72,7 +89,7 @@ int validate_command(const std::filesystem::path& scene_path, bool print)
 {
     const scene::Scene scene = scene::load_scene(scene_path);
     // Building the model resolves the mesh, the selectors and the material parameters too.
-    const simulation::Model model(scene);
+    const simulation::Model model = naming_scene_file(scene_path, [&] { return simulation::Model(scene); });
     if (print) {
         std::printf("%s\n", scene::complete_scene_json(scene::read_json_file(scene_path)).dump(2).c_str());
         return 0;

@@ -1,6 +1,7 @@
 // sinew: simulate soft, nonlinear, heterogeneous elastic solids. See `sinew --help`.
 
 #include <cstdio>
+#include <limits>
 
 #include <CLI/CLI.hpp>
 
@@ -20,8 +21,11 @@ int main(int argc, char** argv)
     CLI::App* run_cmd = app.add_subcommand("run", "Simulate a scene and write its frames and stats");
     run_cmd->add_option("scene", run.scene, "Scene file (JSON)")->required();
     run_cmd->add_option("-o,--output", run.output, "Output folder (overrides the scene's)");
-    run_cmd->add_option("--steps", run.max_steps, "Run at most this many steps")->check(CLI::PositiveNumber);
-    run_cmd->add_option("--threads", run.threads, "Threads for element loops (0: all)")->check(CLI::NonNegativeNumber);
+    // Integer ranges rather than CLI::PositiveNumber, whose message for 0 reads "Value 0 not in
+    // range 0.000000 to 1797693…" (its bound is the smallest positive double).
+    constexpr int int_max = std::numeric_limits<int>::max();
+    run_cmd->add_option("--steps", run.max_steps, "Run at most this many steps")->check(CLI::Range(1, int_max));
+    run_cmd->add_option("--threads", run.threads, "Threads for element loops (0: all)")->check(CLI::Range(0, int_max));
     run_cmd->add_flag("-q,--quiet", run.quiet, "Print only warnings and errors");
 
     std::filesystem::path validate_scene;
@@ -42,6 +46,23 @@ int main(int argc, char** argv)
     docs_cmd->add_option("topic", topic, "What to document")->check(CLI::IsMember({"scene"}));
     docs_cmd->add_option("-o,--output", docs_output, "Write to this file instead of stdout");
 
+    // CLI11 reports a mistyped subcommand ("sinew rn scene.json") as "A subcommand is
+    // required"; name the word it did not know instead.
+    if (argc > 1 && argv[1][0] != '-') {
+        std::string names;
+        bool known = false;
+        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, list_cmd, docs_cmd}) {
+            known = known || sub->get_name() == argv[1];
+            names += (names.empty() ? "" : ", ") + sub->get_name();
+        }
+        if (!known) {
+            std::fprintf(stderr,
+                         "error: unknown subcommand '%s' (the subcommands are %s)\n"
+                         "Run with --help for more information.\n",
+                         argv[1], names.c_str());
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

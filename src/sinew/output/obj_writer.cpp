@@ -1,5 +1,6 @@
 #include <sinew/output/obj_writer.hpp>
 
+#include <algorithm>
 #include <vector>
 
 #include <fmt/format.h>

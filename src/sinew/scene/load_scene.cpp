@@ -87,6 +87,10 @@ Scene convert(const json& j, const std::filesystem::path& source)
         }
         if ((box.max_corner - box.min_corner).minCoeff() <= 0)
             throw SceneError("/mesh/box", "max must exceed min in every coordinate");
+        const double tets = 6.0 * box.cells.cast<double>().prod();
+        if (tets > 2e8)
+            throw SceneError("/mesh/box/cells", fmt::format("{:.3g} tets is more than this build handles "
+                                                            "(2e8; about {:.0f} GB of memory)", tets, tets * 1.5e-6));
         scene.mesh.box = box;
     }
     scene.mesh.scale = mesh["scale"].get<double>();
@@ -180,6 +184,15 @@ Scene convert(const json& j, const std::filesystem::path& source)
         if (ratio < 1 - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-6 * ratio)
             throw SceneError("/time/frame_dt", fmt::format("must be a whole multiple of dt = {} (got {})",
                                                            scene.time.dt, scene.time.frame_dt));
+    }
+    if (scene.time.dt > scene.time.duration * (1 + 1e-9))
+        throw SceneError("/time/dt", fmt::format("dt = {} is longer than the duration {}", scene.time.dt,
+                                                 scene.time.duration));
+    {
+        const double steps = scene.time.duration / scene.time.dt;
+        if (std::abs(steps - std::round(steps)) > 1e-6 * steps)
+            throw SceneError("/time/duration", fmt::format("must be a whole multiple of dt = {} (got {}, {:.4g} steps)",
+                                                           scene.time.dt, scene.time.duration, steps));
     }
     if (scene.time.duration / scene.time.dt > 1e8)
         throw SceneError("/time/dt", fmt::format("duration / dt = {:.3g} steps is more than 10⁸",

@@ -72,7 +72,14 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
     const int nt = m_mesh.num_tets();
     m_boundary = mesh::boundary_faces(m_mesh.T);
     m_rest = flatten(m_mesh.X);
-    fem::RestShape rest = fem::rest_shape(m_mesh.X, m_mesh.T);
+    fem::RestShape rest;
+    try {
+        rest = fem::rest_shape(m_mesh.X, m_mesh.T);
+    } catch (const Error& e) {
+        // The file was validated on load, so this comes from the scene's transform.
+        throw SceneError(scene.mesh.scale != 1 ? "/mesh/scale" : "/mesh",
+                         fmt::format("the transformed mesh is degenerate: {}", e.what()));
+    }
 
     // Materials: later assignments override earlier ones.
     m_material_of_element = VecXi::Constant(nt, -1);
