@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <sinew/time_integration/backward_euler.hpp>
+#include <sinew/time_integration/implicit_solve.hpp>
 #include <sinew/time_integration/incremental_potential.hpp>
 #include <sinew/time_integration/static_potential.hpp>
 

@@ -177,6 +177,11 @@ Scene convert(const json& j, const std::filesystem::path& source)
     scene.time.dt = time["dt"].get<double>();
     scene.time.duration = time["duration"].get<double>();
     scene.time.frame_dt = time["frame_dt"].get<double>();
+    scene.time.max_splits = time["max_splits"].get<int>();
+    scene.time.split_above_iterations = time["split_above_iterations"].get<int>();
+    scene.time.error_tolerance = time["error_tolerance"].get<double>();
+    scene.integrator_options.newmark_beta = time["newmark"]["beta"].get<double>();
+    scene.integrator_options.newmark_gamma = time["newmark"]["gamma"].get<double>();
     scene.time.mass = time["mass"].get<std::string>() == "consistent" ? fem::MassLumping::CONSISTENT
                                                                        : fem::MassLumping::LUMPED;
     if (scene.time.frame_dt > 0) {

@@ -99,6 +99,12 @@ struct TimeSettings {
     double duration = 1.0;
     double frame_dt = 0;  ///< 0: one frame per step; else a multiple of dt
     fem::MassLumping mass = fem::MassLumping::LUMPED;
+    /// A step that fails (or needs more than split_above_iterations iterations, or whose error
+    /// estimate exceeds error_tolerance) is redone as two half steps, recursively, at most
+    /// max_splits times (down to dt/2^max_splits).
+    int max_splits = 4;
+    int split_above_iterations = 0;  ///< 0: split on failure only
+    double error_tolerance = 0;      ///< 0: no error control
 };
 
 struct OutputSettings {

@@ -123,7 +123,22 @@ Spec build_scene_spec()
         .field("duration", Spec::number("Simulated time (s).").default_value(time_defaults.duration).minimum(0, true))
         .field("frame_dt", Spec::number("Time between output frames (s), a multiple of `dt`; 0 "
                                         "writes every step.").default_value(0.0).minimum(0))
-        .field("mass", Spec::string("Mass matrix.").choices({"lumped", "consistent"}).default_value("lumped"));
+        .field("mass", Spec::string("Mass matrix.").choices({"lumped", "consistent"}).default_value("lumped"))
+        .field("newmark", Spec::object("Parameters of the `newmark` integrator (¼, ½: the trapezoidal rule, "
+                                       "second order, energy-conserving on linear bodies; γ > ½ damps).")
+                              .field("beta", Spec::number("β").default_value(integrator_defaults.newmark_beta).minimum(0, true))
+                              .field("gamma", Spec::number("γ").default_value(integrator_defaults.newmark_gamma).minimum(0, true))
+                              .default_value(json::object()))
+        .field("max_splits", Spec::integer("A step that fails is redone as two half steps, recursively, at most "
+                                           "this many times (down to dt/2^max_splits); 0 never splits.")
+                                 .default_value(time_defaults.max_splits).minimum(0).maximum(20))
+        .field("split_above_iterations", Spec::integer("Also split steps that need more Newton iterations than "
+                                                       "this (0: only failed steps).")
+                                             .default_value(time_defaults.split_above_iterations).minimum(0))
+        .field("error_tolerance", Spec::number("Second-order schemes (bdf2, newmark): also split steps whose local "
+                                               "error estimate (RMS position error over the body size) exceeds "
+                                               "this; 0 turns error control off.")
+                                      .default_value(time_defaults.error_tolerance).minimum(0));
 
     Spec line_search = Spec::object("Backtracking line search: α = α_max, accept when "
                                     "E(x + αd) ≤ E(x) + c·α·dᵀg, else α ← p·α until α < α_min.")

@@ -1,5 +1,6 @@
 #include <sinew/simulation/simulation.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -17,10 +18,11 @@ namespace {
 std::vector<std::string> stats_columns(const energies::Potential& potential)
 {
     std::vector<std::string> columns = {"step", "time", "status", "iterations", "backtracks",
-                                        "solve_fallbacks", "factorizations", "cg_iterations", "residual",
+                                        "solve_fallbacks", "substeps", "factorizations", "cg_iterations", "residual",
                                         "initial_residual", "kinetic_energy"};
     for (const auto& term : potential.terms()) columns.push_back(std::string(term->name()) + "_energy");
-    columns.insert(columns.end(), {"assembly_seconds", "solve_seconds", "line_search_seconds", "step_seconds"});
+    columns.insert(columns.end(),
+                   {"assembly_seconds", "solve_seconds", "line_search_seconds", "step_seconds", "error_estimate"});
     return columns;
 }
 
@@ -43,9 +45,56 @@ Simulation::Simulation(const scene::Scene& scene)
         m_steps_per_frame = std::max(1, static_cast<int>(std::llround(scene.time.frame_dt / scene.time.dt)));
 }
 
+time_integration::StepReport Simulation::advance(double h, int depth)
+{
+    using time_integration::StepStatus;
+    const time_integration::State before = m_state;
+    time_integration::StepReport report = m_integrator->step(m_model->system(), m_state, h);
+    const auto& settings = m_scene.time;
+    const bool too_many_iterations =
+        settings.split_above_iterations > 0 && report.solve.iterations > settings.split_above_iterations;
+    const bool too_inaccurate = settings.error_tolerance > 0 && report.error_estimate > settings.error_tolerance;
+    if ((report.ok() && !too_many_iterations && !too_inaccurate) || depth >= settings.max_splits) return report;
+
+    // Redo as two half steps. The failed attempt's work is kept in the report's counts.
+    const time_integration::StepReport failed = report;
+    m_state = before;
+    time_integration::StepReport first = advance(h / 2, depth + 1);
+    if (first.status == StepStatus::DIVERGED) {
+        m_state = before;
+        return failed.status == StepStatus::DIVERGED ? failed : first;
+    }
+    time_integration::StepReport second = advance(h / 2, depth + 1);
+    report = second;
+    report.substeps = first.substeps + second.substeps;
+    report.wall_seconds = failed.wall_seconds + first.wall_seconds + second.wall_seconds;
+    for (const time_integration::StepReport* part : std::array<const time_integration::StepReport*, 2>{&failed, &first}) {
+        report.solve.iterations += part->solve.iterations;
+        report.solve.backtracks += part->solve.backtracks;
+        report.solve.factorizations += part->solve.factorizations;
+        report.solve.cg_iterations += part->solve.cg_iterations;
+        report.solve.solve_fallbacks += part->solve.solve_fallbacks;
+        report.solve.assembly_seconds += part->solve.assembly_seconds;
+        report.solve.solve_seconds += part->solve.solve_seconds;
+        report.solve.line_search_seconds += part->solve.line_search_seconds;
+    }
+    report.solve.initial_measure = first.solve.initial_measure;
+    report.error_estimate = std::max(first.error_estimate, second.error_estimate);
+    // The step is as good as its worse half.
+    if (first.status == StepStatus::NOT_CONVERGED && report.status == StepStatus::OK) {
+        report.status = StepStatus::NOT_CONVERGED;
+        report.message = first.message;
+    }
+    if (second.status == StepStatus::DIVERGED) m_state = before;
+    return report;
+}
+
 time_integration::StepReport Simulation::step()
 {
-    time_integration::StepReport report = m_integrator->step(m_model->system(), m_state, m_scene.time.dt);
+    const double t_end = m_state.t + m_scene.time.dt;
+    time_integration::StepReport report = advance(m_scene.time.dt, 0);
+    // Substeps of dt/2ᵏ add up to dt only up to round-off; keep the step grid exact.
+    if (report.status != time_integration::StepStatus::DIVERGED) m_state.t = t_end;
     if (report.status != time_integration::StepStatus::DIVERGED) {
         ++m_steps_taken;
         record_stats(report);
@@ -60,6 +109,7 @@ void Simulation::record_stats(const time_integration::StepReport& report)
                                     time_integration::to_string(report.status),
                                     std::to_string(report.solve.iterations), std::to_string(report.solve.backtracks),
                                     std::to_string(report.solve.solve_fallbacks),
+                                    std::to_string(report.substeps),
                                     std::to_string(report.solve.factorizations),
                                     std::to_string(report.solve.cg_iterations),
                                     StatsTable::format_value(report.solve.measure),
@@ -69,6 +119,7 @@ void Simulation::record_stats(const time_integration::StepReport& report)
     for (double seconds : {report.solve.assembly_seconds, report.solve.solve_seconds,
                            report.solve.line_search_seconds, report.wall_seconds})
         row.push_back(StatsTable::format_value(seconds));
+    row.push_back(StatsTable::format_value(report.error_estimate));
     m_stats.add_row(std::move(row));
 }
 

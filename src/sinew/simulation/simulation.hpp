@@ -72,7 +72,9 @@ public:
     int steps_per_frame() const { return m_steps_per_frame; }
     int steps_taken() const { return m_steps_taken; }
 
-    /// Advances one step of the scene's dt and records its stats row.
+    /// Advances one step of the scene's dt and records its stats row. A step that fails (or
+    /// trips the scene's iteration or error limits) is redone as two half steps, recursively,
+    /// up to time.max_splits times; the report then sums the substeps and says how many.
     time_integration::StepReport step();
 
     /// Runs the remaining steps, writing frames (frame 0 first) and stats as it goes.
@@ -87,6 +89,8 @@ public:
 
 private:
     void record_stats(const time_integration::StepReport& report);
+    /// One step of size h, split recursively while it fails (depth: splits so far).
+    time_integration::StepReport advance(double h, int depth);
 
     scene::Scene m_scene;
     std::unique_ptr<ThreadLimit> m_threads;

@@ -10,7 +10,7 @@
 
 #include <memory>
 
-#include <sinew/optimization/linear_solver.hpp>
+#include <sinew/time_integration/acceleration.hpp>
 #include <sinew/time_integration/time_integrator.hpp>
 
 namespace sinew::time_integration {
@@ -25,15 +25,12 @@ public:
         return m_variant == Variant::FORWARD ? "forward_euler" : "symplectic_euler";
     }
     bool is_implicit() const override { return false; }
+    int order() const override { return 1; }
     StepReport step(const MechanicalSystem& system, State& state, double h) override;
 
 private:
-    /// a on the free DOFs (3#V, fixed entries 0).
-    VecX acceleration(const MechanicalSystem& system, const VecX& q);
-
     Variant m_variant;
-    std::unique_ptr<optimization::LinearSolver> m_mass_solver;  // consistent mass only
-    const fem::HessianPattern* m_mass_pattern = nullptr;
+    AccelerationSolver m_acceleration;
 };
 
 }  // namespace sinew::time_integration

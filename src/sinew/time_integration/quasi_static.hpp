@@ -16,6 +16,7 @@ public:
 
     std::string_view name() const override { return "quasi_static"; }
     bool is_implicit() const override { return true; }
+    int order() const override { return 0; }
     /// Velocities become (qᵗ⁺¹ − qᵗ)/h.
     StepReport step(const MechanicalSystem& system, State& state, double h) override;
 

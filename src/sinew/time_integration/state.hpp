@@ -29,6 +29,10 @@ struct StepReport {
     optimization::MinimizeReport solve;  ///< empty for explicit schemes
     double wall_seconds = 0;
     std::string message;                 ///< why, when status is not OK
+    /// The scheme's local error estimate, as an RMS position error over the body size L;
+    /// negative when the scheme gives none (first-order schemes, starting steps).
+    double error_estimate = -1;
+    int substeps = 1;                    ///< steps of h/2ᵏ this step was split into
 
     bool ok() const { return status == StepStatus::OK; }
 };

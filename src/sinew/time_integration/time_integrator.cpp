@@ -4,7 +4,10 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/time_integration/backward_euler.hpp>
+#include <sinew/time_integration/bdf2.hpp>
 #include <sinew/time_integration/explicit_euler.hpp>
+#include <sinew/time_integration/implicit_midpoint.hpp>
+#include <sinew/time_integration/newmark.hpp>
 #include <sinew/time_integration/quasi_static.hpp>
 
 namespace sinew::time_integration {
@@ -21,13 +24,18 @@ const char* to_string(StepStatus status)
 
 std::vector<std::string> available_integrators()
 {
-    return {"backward_euler", "quasi_static", "forward_euler", "symplectic_euler"};
+    return {"backward_euler", "bdf2", "newmark", "implicit_midpoint", "quasi_static", "forward_euler",
+            "symplectic_euler"};
 }
 
 std::unique_ptr<TimeIntegrator> make_integrator(std::string_view name, const IntegratorOptions& options)
 {
     if (name == "backward_euler")
         return std::make_unique<BackwardEuler>(options.optimizer, options.initial_guess);
+    if (name == "bdf2") return std::make_unique<Bdf2>(options.optimizer);
+    if (name == "newmark")
+        return std::make_unique<Newmark>(options.optimizer, options.newmark_beta, options.newmark_gamma);
+    if (name == "implicit_midpoint") return std::make_unique<ImplicitMidpoint>(options.optimizer);
     if (name == "quasi_static")
         return std::make_unique<QuasiStatic>(options.optimizer, options.load_increments);
     if (name == "forward_euler") return std::make_unique<ExplicitEuler>(ExplicitEuler::Variant::FORWARD);

@@ -20,12 +20,14 @@ public:
 
     virtual std::string_view name() const = 0;
     virtual bool is_implicit() const = 0;
+    /// Order of accuracy in time (0 for quasi-static).
+    virtual int order() const = 0;
     /// Advances `state` from t to t + h. On DIVERGED the state is left unchanged.
     virtual StepReport step(const MechanicalSystem& system, State& state, double h) = 0;
 };
 
-/// Names accepted by make_integrator(): backward_euler, quasi_static, forward_euler,
-/// symplectic_euler.
+/// Names accepted by make_integrator(): backward_euler, bdf2, newmark, implicit_midpoint,
+/// quasi_static, forward_euler, symplectic_euler.
 std::vector<std::string> available_integrators();
 
 /// Options of the integrators that need them.
@@ -35,6 +37,9 @@ struct IntegratorOptions {
     std::string initial_guess = "previous";
     /// Quasi-static: the first solve ramps the loads in this many equal increments.
     int load_increments = 1;
+    /// Newmark's parameters (¼, ½: the trapezoidal rule).
+    double newmark_beta = 0.25;
+    double newmark_gamma = 0.5;
 };
 
 /// Throws Error listing the available names if unknown.

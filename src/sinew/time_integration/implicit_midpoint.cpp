@@ -1,0 +1,28 @@
+#include <sinew/time_integration/implicit_midpoint.hpp>
+
+#include <chrono>
+
+namespace sinew::time_integration {
+
+StepReport ImplicitMidpoint::step(const MechanicalSystem& system, State& state, double h)
+{
+    const auto start = std::chrono::steady_clock::now();
+    StepReport report;
+    VecX q_end = state.q;
+    if (system.prescribe) system.prescribe(state.t + h, q_end);
+    const VecX q_mid_target = 0.5 * (state.q + q_end);
+    ImplicitResult result;
+    m_solver.solve(system, state.q, state.v, 0.5 * h, 1.0, q_mid_target, state.v, result, report);
+    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (report.status == StepStatus::DIVERGED) return report;
+    State next{2 * result.x - state.q, 2 * result.v - state.v, state.t + h};
+    if (!state_is_sane(system, next)) {
+        report.status = StepStatus::DIVERGED;
+        report.message = "the state became non-finite or ran away";
+        return report;
+    }
+    state = std::move(next);
+    return report;
+}
+
+}  // namespace sinew::time_integration

@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// The part every implicit scheme shares: minimizing the incremental potential
+///     E(v) = ½ (v − ṽ)ᵀ M (v − ṽ) + w·V(q₀ + c·v)
+/// for one step. A scheme is its choice of (q₀, ṽ, c, w) and its update from the minimizer
+/// v* (docs/solver.md):
+///
+///     scheme            q₀                              ṽ                       c        w
+///     Backward Euler    qₙ                              vₙ                      h        1
+///     BDF2              (4qₙ − qₙ₋₁)/3                  (4vₙ − vₙ₋₁)/3          2h/3     1
+///     Newmark (β, γ)    x̂ − c·v̂                        v̂                      βh/γ     γ²/β
+///     implicit midpoint qₙ                              vₙ                      h/2      1
+///
+/// with Newmark's predictors x̂ = qₙ + h vₙ + h²(½ − β)aₙ, v̂ = vₙ + h(1 − γ)aₙ. The Minimizer
+/// lives here, so the symbolic factorization is shared by all the steps of a run.
+
+#include <vector>
+
+#include <sinew/optimization/minimizer.hpp>
+#include <sinew/time_integration/state.hpp>
+#include <sinew/time_integration/mechanical_system.hpp>
+
+namespace sinew::time_integration {
+
+/// M's free-DOF entries laid out as the nonzeros of pattern.make_matrix().
+std::vector<double> mass_hessian_values(const MechanicalSystem& system);
+
+/// The minimizer v* of one step's incremental potential and where it leads.
+struct ImplicitResult {
+    VecX v;  ///< 3#V velocities v* (fixed DOFs: those reaching their targets)
+    VecX x;  ///< 3#V positions q₀ + c·v*
+};
+
+class ImplicitSolver {
+public:
+    explicit ImplicitSolver(const optimization::OptimizerSettings& settings) : m_minimizer(settings) {}
+
+    /// Minimizes E from the initial guess v_guess (3#V; its fixed entries are ignored).
+    /// @param q_target  3#V positions whose fixed entries x must reach
+    /// Fills report.solve and report.status (OK, NOT_CONVERGED; DIVERGED when the objective
+    /// is not finite at the guess or the result is not sane). `result` is valid unless DIVERGED.
+    void solve(const MechanicalSystem& system, const VecX& q0, const VecX& v_tilde, double c, double w,
+               const VecX& q_target, const VecX& v_guess, ImplicitResult& result, StepReport& report);
+
+    optimization::Minimizer& minimizer() { return m_minimizer; }
+
+private:
+    optimization::Minimizer m_minimizer;
+    std::vector<double> m_mass_values;  // computed once per pattern
+    const fem::HessianPattern* m_mass_pattern = nullptr;
+};
+
+}  // namespace sinew::time_integration

@@ -1,0 +1,50 @@
+#include <sinew/time_integration/newmark.hpp>
+
+#include <chrono>
+#include <cmath>
+
+#include <sinew/common/error.hpp>
+
+namespace sinew::time_integration {
+
+Newmark::Newmark(const optimization::OptimizerSettings& settings, double beta, double gamma)
+    : m_solver(settings), m_beta(beta), m_gamma(gamma)
+{
+    if (!(beta > 0) || !std::isfinite(beta)) fail("newmark beta must be > 0, got {}", beta);
+    if (!(gamma > 0) || !std::isfinite(gamma)) fail("newmark gamma must be > 0, got {}", gamma);
+}
+
+StepReport Newmark::step(const MechanicalSystem& system, State& state, double h)
+{
+    const auto start = std::chrono::steady_clock::now();
+    StepReport report;
+    if (!m_have_history || state.t != m_last.t || state.q != m_last.q || state.v != m_last.v)
+        m_a = m_acceleration.acceleration(system, state.q);
+
+    const double beta = m_beta, gamma = m_gamma;
+    const VecX v_hat = state.v + h * (1 - gamma) * m_a;
+    const VecX x_hat = state.q + h * state.v + h * h * (0.5 - beta) * m_a;
+    const double c = beta * h / gamma;
+    VecX q_target = state.q;
+    if (system.prescribe) system.prescribe(state.t + h, q_target);
+    ImplicitResult result;
+    m_solver.solve(system, x_hat - c * v_hat, v_hat, c, gamma * gamma / beta, q_target, v_hat, result, report);
+    report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (report.status == StepStatus::DIVERGED) return report;
+    State next{std::move(result.x), std::move(result.v), state.t + h};
+    if (!state_is_sane(system, next)) {
+        report.status = StepStatus::DIVERGED;
+        report.message = "the state became non-finite or ran away";
+        return report;
+    }
+    VecX a_next = (next.v - v_hat) / (gamma * h);
+    const double rms = std::sqrt((a_next - m_a).squaredNorm() / double(a_next.size()));
+    report.error_estimate = std::abs(beta - 1.0 / 6.0) * h * h * rms / system.length_scale;
+    m_a = std::move(a_next);
+    state = std::move(next);
+    m_last = state;
+    m_have_history = true;
+    return report;
+}
+
+}  // namespace sinew::time_integration
