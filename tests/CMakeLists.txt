@@ -10,6 +10,9 @@ file(GLOB_RECURSE SINEW_TEST_SOURCES CONFIGURE_DEPENDS ${test_globs})
 
 add_executable(sinew_tests ${SINEW_TEST_SOURCES})
 target_link_libraries(sinew_tests PRIVATE sinew::sinew GTest::gtest GTest::gtest_main sinew_warnings)
+if(TARGET sinew_verification)
+  target_link_libraries(sinew_tests PRIVATE sinew_verification)
+endif()
 target_include_directories(sinew_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_definitions(sinew_tests PRIVATE
   SINEW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -8,7 +8,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "support/time_studies.hpp"
+#include "studies.hpp"
+#include "support/scene_fixture.hpp"
 
 namespace sinew {
 namespace {
@@ -27,8 +28,8 @@ TEST(TimeOrder, LinearOscillatorConvergesAtEachSchemesOrder)
     const std::vector<double> steps = {1.0 / 40, 1.0 / 80, 1.0 / 160, 1.0 / 320};
     for (const Expected& scheme : SCHEMES) {
         // 1⅛ periods: at whole periods symplectic Euler's O(h) error term cancels.
-        const auto errors = testing::oscillator_errors(scheme.integrator, omega, 1.125, steps);
-        const auto orders = testing::observed_orders(errors);
+        const auto errors = verification::oscillator_errors(scheme.integrator, omega, 1.125, steps);
+        const auto orders = verification::observed_orders(errors);
         // Every pair near the theory, the finest (most asymptotic) pair closely.
         for (std::size_t i = 0; i < orders.size(); ++i)
             EXPECT_NEAR(orders[i], scheme.order, i + 1 == orders.size() ? 0.1 : 0.2)
@@ -42,53 +43,29 @@ TEST(TimeOrder, NonlinearBeamSelfConvergesAtEachSchemesOrder)
     const std::vector<double> steps = {0.02, 0.01, 0.005, 0.0025};
     for (const Expected& scheme : SCHEMES) {
         if (scheme.integrator == "symplectic_euler") continue;  // unstable at these steps
-        const auto solutions = testing::beam_positions(scheme.integrator, 0.2, steps);
-        const auto differences = testing::successive_differences(solutions);
-        const auto orders = testing::observed_orders(differences);
+        const auto solutions = verification::beam_positions(scheme.integrator, 0.2, steps);
+        const auto differences = verification::successive_differences(solutions);
+        const auto orders = verification::observed_orders(differences);
         EXPECT_NEAR(orders.back(), scheme.order, 0.25) << scheme.integrator << ": differences "
                                                         << differences[0] << ", " << differences[1] << ", "
                                                         << differences[2];
     }
 }
 
-/// A linear elastic block held at its base, released from a stretched shape with no gravity:
-/// the total energy ½vᵀMv + V(q) along the run.
-std::vector<double> linear_body_energy(const std::string& integrator, int steps)
-{
-    auto sim = testing::simulation_from_text(fmt::format(R"({{
-      "mesh": {{"box": {{"max": [0.4, 0.1, 0.1], "cells": [4, 1, 1]}}}},
-      "materials": [{{"model": "linear", "youngs_modulus": 1e5, "poisson_ratio": 0.3, "density": 1000}}],
-      "fixed": [{{"select": {{"side": "x_min"}}}}],
-      "loads": {{"gravity": [0, 0, 0]}},
-      "time": {{"integrator": "{}", "dt": 0.005, "duration": 10}},
-      "solver": {{"tolerance": 1e-14}}
-    }})", integrator));
-    VecX& q = sim->state().q;
-    const VecX& X = sim->model().rest_positions();
-    for (int v = 0; v < q.size() / 3; ++v)
-        if (X[3 * v] > 1e-9) q[3 * v + 1] += 0.05 * X[3 * v];  // shear the free part
-    std::vector<double> energy;
-    auto total = [&] { return sim->model().mass().kinetic_energy(sim->state().v) + sim->model().potential().value(q); };
-    energy.push_back(total());
-    for (int i = 0; i < steps; ++i) {
-        EXPECT_TRUE(sim->step().ok());
-        energy.push_back(total());
-    }
-    return energy;
-}
-
 TEST(EnergyBehaviour, NewmarkAndMidpointConserveBackwardEulerDissipatesBdf2DampsLess)
 {
     const int steps = 200;
     for (const std::string integrator : {"newmark", "implicit_midpoint"}) {
-        const auto energy = linear_body_energy(integrator, steps);
+        const auto energy = verification::linear_body_energy(integrator, 0.005, steps);
+        ASSERT_EQ(energy.size(), std::size_t(steps + 1)) << integrator;
         double drift = 0;
         for (double e : energy) drift = std::max(drift, std::abs(e / energy.front() - 1));
         EXPECT_LT(drift, 1e-7) << integrator << " on a linear body";
     }
-    const auto be = linear_body_energy("backward_euler", steps);
+    const auto be = verification::linear_body_energy("backward_euler", 0.005, steps);
+    ASSERT_EQ(be.size(), std::size_t(steps + 1));
     for (std::size_t i = 1; i < be.size(); ++i) EXPECT_LT(be[i], be[i - 1]) << "backward Euler, step " << i;
-    const auto bdf2 = linear_body_energy("bdf2", steps);
+    const auto bdf2 = verification::linear_body_energy("bdf2", 0.005, steps);
     EXPECT_LT(bdf2.back(), bdf2.front());
     EXPECT_GT(bdf2.back() / bdf2.front(), be.back() / be.front()) << "BDF2 should dissipate less";
 }
@@ -144,6 +121,39 @@ TEST(AdaptiveSteps, ErrorControlSplitsInaccurateSecondOrderSteps)
     EXPECT_GT(loose_error, 1e-5) << "the test needs steps that trip the tolerance";
     EXPECT_GT(tight_substeps, 10);
     EXPECT_LE(tight_error, 1e-5 * 1.0001);
+}
+
+}  // namespace
+}  // namespace sinew
+
+namespace sinew {
+namespace {
+
+// Spatial convergence of P1 tets on a bar under self-weight (exact quadratic displacement):
+// the L² error falls as h², the energy-norm (gradient) error as h.
+TEST(SpaceOrder, HangingBarConvergesAtTheP1Rates)
+{
+    std::vector<double> l2, gradient;
+    for (int n : {4, 8, 16}) {
+        const auto e = verification::hanging_bar(n);
+        l2.push_back(e.l2_error);
+        gradient.push_back(e.gradient_error);
+    }
+    const auto l2_orders = verification::observed_orders(l2);
+    const auto gradient_orders = verification::observed_orders(gradient);
+    EXPECT_NEAR(l2_orders.back(), 2.0, 0.15) << l2[0] << " " << l2[1] << " " << l2[2];
+    EXPECT_NEAR(gradient_orders.back(), 1.0, 0.1) << gradient[0] << " " << gradient[1] << " " << gradient[2];
+}
+
+// A cantilever's tip deflection under small load approaches beam theory from below as the
+// mesh is refined (linear tets are too stiff in bending on coarse meshes).
+TEST(SpaceOrder, CantileverApproachesBeamTheoryUnderRefinement)
+{
+    const auto coarse = verification::cantilever_deflection(10, 1);
+    const auto fine = verification::cantilever_deflection(20, 2);
+    EXPECT_LT(coarse.tip_deflection, fine.tip_deflection);
+    EXPECT_LT(fine.tip_deflection, fine.timoshenko);
+    EXPECT_GT(fine.tip_deflection, 0.5 * fine.euler_bernoulli);
 }
 
 }  // namespace

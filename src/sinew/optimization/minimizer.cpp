@@ -39,6 +39,7 @@ const char* to_string(MinimizeStatus status)
 {
     switch (status) {
     case MinimizeStatus::CONVERGED: return "converged";
+    case MinimizeStatus::ROUNDOFF_LIMITED: return "roundoff_limited";
     case MinimizeStatus::MAX_ITERATIONS: return "max_iterations";
     case MinimizeStatus::LINE_SEARCH_FAILED: return "line_search_failed";
     case MinimizeStatus::NOT_FINITE: return "not_finite";
@@ -55,6 +56,7 @@ void validate(const OptimizerSettings& s)
     require(s.relative_tolerance >= 0 && s.relative_tolerance < 1, "relative_tolerance",
             s.relative_tolerance, "must be in [0, 1)");
     require(s.max_iterations >= 1, "max_iterations", s.max_iterations, "must be ≥ 1");
+    require(s.roundoff_stall_iterations >= 1, "roundoff_stall_iterations", s.roundoff_stall_iterations, "must be ≥ 1");
     const LineSearchSettings& ls = s.line_search;
     require(ls.alpha_max > 0, "line_search.alpha_max", ls.alpha_max, "must be > 0");
     require(ls.sufficient_decrease > 0 && ls.sufficient_decrease < 1,
@@ -192,6 +194,7 @@ MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
     VecX g(n), d(n), x_new(n);
     double E = objective.value(x);
     double threshold = m_settings.tolerance;
+    int stalled = 0;  // consecutive round-off-regime iterations without real progress
     for (int iteration = 0;; ++iteration) {
         const auto assembly_start = Clock::now();
         if (m_settings.method == DescentMethod::NEWTON)
@@ -216,6 +219,17 @@ MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
         if (measure <= threshold) {
             report.status = MinimizeStatus::CONVERGED;
             return report;
+        }
+        if (!report.history.empty()) {
+            const IterationRecord& last = report.history.back();
+            stalled = (last.accepted_on_gradient && measure > 0.5 * last.measure) ? stalled + 1 : 0;
+            if (stalled >= m_settings.roundoff_stall_iterations) {
+                report.status = MinimizeStatus::ROUNDOFF_LIMITED;
+                report.message = fmt::format("stalled at the round-off level: gradient measure {:.3e} does not "
+                                             "fall below the tolerance {:.3e} in double precision",
+                                             measure, threshold);
+                return report;
+            }
         }
         if (iteration >= m_settings.max_iterations) {
             report.status = MinimizeStatus::MAX_ITERATIONS;

@@ -10,6 +10,8 @@ namespace sinew::optimization {
 
 enum class MinimizeStatus {
     CONVERGED,           ///< the stopping test passed
+    ROUNDOFF_LIMITED,    ///< stalled in the round-off regime above the tolerance: as converged
+                         ///< as double precision allows here (the tolerance is too tight)
     MAX_ITERATIONS,      ///< the iteration cap was reached first
     LINE_SEARCH_FAILED,  ///< no acceptable step down to α_min
     NOT_FINITE,          ///< the objective or its gradient was NaN/∞ at the start
@@ -54,7 +56,10 @@ struct MinimizeReport {
     std::vector<IterationRecord> history;
     std::string message;      ///< what went wrong, in words, when not CONVERGED
 
-    bool converged() const { return status == MinimizeStatus::CONVERGED; }
+    bool converged() const
+    {
+        return status == MinimizeStatus::CONVERGED || status == MinimizeStatus::ROUNDOFF_LIMITED;
+    }
 };
 
 }  // namespace sinew::optimization

@@ -35,6 +35,10 @@ struct OptimizerSettings {
     double tolerance = 1e-8;
     double relative_tolerance = 0.0;
     int max_iterations = 100;
+    /// Stop as ROUNDOFF_LIMITED after this many consecutive iterations in the round-off regime
+    /// (steps judged on the gradient) that each shrink the stopping measure by less than half:
+    /// the tolerance is below what floating point resolves for this problem.
+    int roundoff_stall_iterations = 5;
     /// Newton: linear solver name (optimization::available_linear_solvers()): a direct
     /// factorization ("cholmod", "eigen_ldlt"), conjugate gradients with a block-Jacobi
     /// preconditioner ("pcg"), or "auto" (direct below AUTO_ITERATIVE_THRESHOLD unknowns).

@@ -17,7 +17,7 @@ namespace {
 
 std::vector<std::string> stats_columns(const energies::Potential& potential)
 {
-    std::vector<std::string> columns = {"step", "time", "status", "iterations", "backtracks",
+    std::vector<std::string> columns = {"step", "time", "status", "solver_status", "iterations", "backtracks",
                                         "solve_fallbacks", "substeps", "factorizations", "cg_iterations", "residual",
                                         "initial_residual", "kinetic_energy"};
     for (const auto& term : potential.terms()) columns.push_back(std::string(term->name()) + "_energy");
@@ -107,6 +107,7 @@ void Simulation::record_stats(const time_integration::StepReport& report)
     using output::StatsTable;
     std::vector<std::string> row = {std::to_string(m_steps_taken), StatsTable::format_value(m_state.t),
                                     time_integration::to_string(report.status),
+                                    optimization::to_string(report.solve.status),
                                     std::to_string(report.solve.iterations), std::to_string(report.solve.backtracks),
                                     std::to_string(report.solve.solve_fallbacks),
                                     std::to_string(report.substeps),
@@ -179,6 +180,7 @@ RunSummary Simulation::run(const RunOptions& options)
 
     long iterations = 0;
     int warned = 0;
+    bool warned_roundoff = false;
     const int first_step = m_steps_taken;
     while (m_steps_taken < last_step) {
         const time_integration::StepReport report = step();
@@ -192,6 +194,11 @@ RunSummary Simulation::run(const RunOptions& options)
         iterations += report.solve.iterations;
         summary.max_iterations = std::max(summary.max_iterations, report.solve.iterations);
         summary.total_backtracks += report.solve.backtracks;
+        if (report.solve.status == optimization::MinimizeStatus::ROUNDOFF_LIMITED && !warned_roundoff) {
+            warned_roundoff = true;
+            warn("step {}: {} (the solver tolerance is tighter than this problem resolves; "
+                 "later steps like it are not warned about)", m_steps_taken, report.solve.message);
+        }
         if (report.status == time_integration::StepStatus::NOT_CONVERGED) {
             ++summary.not_converged_steps;
             if (warned++ < 10) warn("step {} (t = {:.6g} s): {}", m_steps_taken, m_state.t, report.message);
