@@ -220,7 +220,10 @@ MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
             report.status = MinimizeStatus::CONVERGED;
             return report;
         }
-        if (!report.history.empty()) {
+        // Newton converges quadratically until round-off stops it; a run of steps judged on the
+        // gradient that no longer halve the measure means it has stopped. (Gradient descent
+        // converges linearly, so slow progress is normal there.)
+        if (m_settings.method == DescentMethod::NEWTON && !report.history.empty()) {
             const IterationRecord& last = report.history.back();
             stalled = (last.accepted_on_gradient && measure > 0.5 * last.measure) ? stalled + 1 : 0;
             if (stalled >= m_settings.roundoff_stall_iterations) {

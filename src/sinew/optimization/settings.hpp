@@ -35,7 +35,7 @@ struct OptimizerSettings {
     double tolerance = 1e-8;
     double relative_tolerance = 0.0;
     int max_iterations = 100;
-    /// Stop as ROUNDOFF_LIMITED after this many consecutive iterations in the round-off regime
+    /// Newton: stop as ROUNDOFF_LIMITED after this many consecutive iterations in the round-off regime
     /// (steps judged on the gradient) that each shrink the stopping measure by less than half:
     /// the tolerance is below what floating point resolves for this problem.
     int roundoff_stall_iterations = 5;
