@@ -13,15 +13,21 @@ endif()
 # Tests and benchmarks are on only when Sinew is the top-level project.
 string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" SINEW_TOP_LEVEL)
 option(SINEW_BUILD_TESTS "Build the test suite" ${SINEW_TOP_LEVEL})
+option(SINEW_BUILD_BENCHMARKS "Build the benchmark suite (bench/, Google Benchmark)" ${SINEW_TOP_LEVEL})
 option(SINEW_BUILD_APP "Build the sinew command-line program" ON)
+option(SINEW_BUILD_PYTHON "Build the Python module (python/) when pybind11 and python3's headers are found" ON)
 option(SINEW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SINEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-set(SINEW_ALL_MODULES common mesh fem materials energies optimization time_integration scene output
+set(SINEW_ALL_MODULES common mesh fem materials energies contact optimization time_integration scene output
     simulation)
 # Building a subset (e.g. -DSINEW_MODULES="common;mesh") compiles just those modules and their
 # unit tests: handy while one module is under construction.
-set(SINEW_MODULES "${SINEW_ALL_MODULES}" CACHE STRING "Modules to build (default: all)")
+# The simulation module uses every other one, so a list naming it means all of them.
+set(SINEW_MODULES "all" CACHE STRING "Modules to build: 'all' or a list")
+if(SINEW_MODULES STREQUAL "all" OR "simulation" IN_LIST SINEW_MODULES)
+  set(SINEW_MODULES ${SINEW_ALL_MODULES})
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(SinewWarnings)
@@ -40,4 +46,12 @@ endif()
 if(SINEW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# After tests: the Python module registers its pytest files in the same ctest suite.
+if(SINEW_PYTHON_FOUND AND "simulation" IN_LIST SINEW_MODULES)
+  add_subdirectory(python)
+endif()
+# After tests: the benchmarks register their smoke runs in the same ctest suite.
+if(SINEW_BUILD_BENCHMARKS AND "simulation" IN_LIST SINEW_MODULES)
+  add_subdirectory(bench)
 endif()

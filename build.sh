@@ -24,6 +24,13 @@ if [ "$mode" = example ]; then
   echo "The sinew program is build/bin/sinew (try: build/bin/sinew --help)."
   echo "Results of the default example are in results/01_cantilever: open frames.pvd in ParaView,"
   echo "or import surface_*.obj in Blender; per-step stats are in stats.csv."
+  if ls build/python/sinew/_sinew.* >/dev/null 2>&1; then
+    if (cd / && /usr/bin/python3 -c "import sinew" 2>/dev/null); then
+      echo "Python: /usr/bin/python3 imports sinew from build/python (python/README.md)."
+    else
+      echo "Python: PYTHONPATH=$PWD/build/python /usr/bin/python3 imports sinew (python/README.md)."
+    fi
+  fi
 else
   ctest --test-dir build --output-on-failure -j "$jobs"
 fi

@@ -1,5 +1,7 @@
 #include "commands.hpp"
 
+#include <cctype>
+#include <csignal>
 #include <cstdio>
 #include <unistd.h>
 
@@ -11,6 +13,12 @@
 #include <sinew/materials/material.hpp>
 #include <sinew/mesh/mesh_statistics.hpp>
 #include <sinew/mesh/read_mesh.hpp>
+#include <sinew/mesh/read_surface.hpp>
+#include <sinew/mesh/tetrahedralize.hpp>
+#include <sinew/mesh/validate_mesh.hpp>
+#include <sinew/mesh/write_medit.hpp>
+#include <sinew/mesh/write_msh.hpp>
+#include <sinew/output/vtu_writer.hpp>
 #include <sinew/optimization/linear_solver.hpp>
 #include <sinew/scene/json_reader.hpp>
 #include <sinew/scene/load_scene.hpp>
@@ -42,6 +50,40 @@ auto naming_scene_file(const std::filesystem::path& scene_path, Build&& build)
     }
 }
 
+/// The signal that asked the run to stop (0: none). Set by the handler, read at step boundaries:
+/// the handler does nothing else, because almost nothing is safe inside one.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void request_stop(int signal) { g_stop_signal = signal; }
+
+std::string lower_extension(const std::filesystem::path& path)
+{
+    std::string extension = path.extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return extension;
+}
+
+/// Writes a tet mesh as .msh (Gmsh 2.2), .mesh (MEDIT) or .vtu, by extension.
+void write_mesh_file(const std::filesystem::path& path, const mesh::TetMesh& mesh)
+{
+    const std::string extension = lower_extension(path);
+    if (extension == ".msh") {
+        mesh::write_msh(path, mesh);
+    } else if (extension == ".mesh") {
+        mesh::write_medit(path, mesh);
+    } else if (extension == ".vtu") {
+        std::vector<output::Field> cell_fields;
+        for (const auto& [name, values] : mesh.cell_data)
+            if (name != "region") cell_fields.push_back({name, 1, std::vector<double>(values.data(), values.data() + values.size())});
+        std::vector<output::IntField> int_fields = {
+            {"region", std::vector<int>(mesh.region.data(), mesh.region.data() + mesh.region.size())}};
+        output::write_vtu(path, mesh.X, mesh.T, {}, cell_fields, int_fields);
+    } else {
+        throw Error(fmt::format("{}: cannot write '{}' files; the output must end in .msh (Gmsh 2.2), .mesh "
+                                "(MEDIT) or .vtu (VTK)", path.string(), extension));
+    }
+}
+
 }  // namespace
 
 int run_command(const RunArguments& arguments)
@@ -49,8 +91,16 @@ int run_command(const RunArguments& arguments)
     if (arguments.quiet) set_log_level(LogLevel::WARNING);
     scene::Scene scene = scene::load_scene(arguments.scene);
     if (arguments.threads) scene.threads = *arguments.threads;
+    if (arguments.checkpoint_every) scene.output.checkpoint_every = *arguments.checkpoint_every;
     simulation::Simulation simulation =
         naming_scene_file(arguments.scene, [&] { return simulation::Simulation(scene); });
+    std::optional<std::filesystem::path> output = arguments.output;
+    if (arguments.resume) {
+        if (!output) output = *arguments.resume;
+        simulation.resume(*arguments.resume / "checkpoint.bin", *output);
+        info("resuming {} at step {} (t = {} s) from {}", arguments.scene.string(), simulation.steps_taken(),
+             simulation.state().t, (*arguments.resume / "checkpoint.bin").string());
+    }
     const simulation::Model& model = simulation.model();
     info("{}: {} vertices, {} tets, {} free DOFs; {} steps of {} s with {}", arguments.scene.string(),
          model.mesh().num_vertices(), model.mesh().num_tets(), model.dofs().num_free(), simulation.num_steps(),
@@ -59,8 +109,17 @@ int run_command(const RunArguments& arguments)
     // A live progress line only on a terminal; logs and pipes stay plain.
     const bool live = !arguments.quiet && ::isatty(STDERR_FILENO);
     simulation::RunOptions options;
-    options.output_directory = arguments.output;
+    options.output_directory = output;
     options.max_steps = arguments.max_steps;
+    // SIGINT (Ctrl-C) and SIGTERM stop the run at the next step boundary, after a checkpoint.
+    g_stop_signal = 0;
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+    int steps_here = 0;
+    options.should_stop = [&] {
+        if (arguments.interrupt_after_steps && ++steps_here == *arguments.interrupt_after_steps) std::raise(SIGINT);
+        return g_stop_signal != 0;
+    };
     if (live)
         options.on_frame = [](const simulation::Progress& p) {
             const double rate = p.elapsed_seconds > 0 ? p.step / p.elapsed_seconds : 0;
@@ -71,6 +130,17 @@ int run_command(const RunArguments& arguments)
         };
     const simulation::RunSummary summary = simulation.run(options);
     if (live) std::fprintf(stderr, "\n");
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    if (summary.interrupted) {
+        const int signal = g_stop_signal;
+        std::fprintf(stderr,
+                     "interrupted by %s at step %d (t = %.6g s): checkpoint written to %s\n"
+                     "continue with: sinew run %s --resume %s\n",
+                     signal == SIGTERM ? "SIGTERM" : "SIGINT", simulation.steps_taken(), simulation.state().t,
+                     summary.checkpoint.c_str(), arguments.scene.c_str(), summary.output_directory.c_str());
+        return EXIT_SIGNAL_BASE + signal;
+    }
 
     if (summary.diverged) {
         std::fprintf(stderr, "error: %s\n", summary.message.c_str());
@@ -121,6 +191,39 @@ int info_command(const std::filesystem::path& mesh_path)
     return 0;
 }
 
+int tetrahedralize_command(const TetrahedralizeArguments& arguments)
+{
+    if (!mesh::is_surface_file(arguments.input))
+        throw InputError(arguments.input, 0, "not a surface file: expected .obj, .off, .stl or .ply");
+    mesh::SurfaceReadOptions read;
+    read.weld_tolerance = arguments.weld_tolerance;
+    const mesh::SurfaceMesh surface = mesh::read_surface(arguments.input, read);
+    mesh::TetrahedralizeOptions options;
+    options.max_radius_edge_ratio = arguments.max_radius_edge_ratio;
+    options.min_dihedral_degrees = arguments.min_dihedral_degrees;
+    options.max_volume = arguments.max_volume;
+    options.preserve_surface = arguments.preserve_surface;
+    mesh::TetMesh mesh = mesh::tetrahedralize(surface, options, arguments.input);
+    mesh::validate_mesh(mesh, arguments.input);
+    write_mesh_file(arguments.output, mesh);
+    std::printf("%s: %d triangles, %d vertices after welding -> %s: %d tets on %d vertices (TetGen -%s)\n",
+                arguments.input.c_str(), surface.num_triangles(), surface.num_vertices(), arguments.output.c_str(),
+                mesh.num_tets(), mesh.num_vertices(), options.switches().c_str());
+    return 0;
+}
+
+int convert_command(const ConvertArguments& arguments)
+{
+    mesh::ReadOptions options;
+    options.corner_tets = arguments.corner_tets;
+    options.region_array = arguments.region_array;
+    const mesh::TetMesh mesh = mesh::read_mesh(arguments.input, options);
+    write_mesh_file(arguments.output, mesh);
+    std::printf("%s -> %s: %d vertices, %d tets\n", arguments.input.c_str(), arguments.output.c_str(),
+                mesh.num_vertices(), mesh.num_tets());
+    return 0;
+}
+
 int list_command()
 {
     std::printf("materials:\n");
@@ -137,6 +240,7 @@ int list_command()
     std::printf("mesh formats:\n");
     for (const auto& [extension, description] : mesh::supported_mesh_formats())
         std::printf("  %-8s %s\n", extension.c_str(), description.c_str());
+    std::printf("tetrahedral mesher:\n  %s\n", mesh::tetrahedralizer_description().c_str());
     return 0;
 }
 

@@ -11,6 +11,8 @@ namespace sinew::app {
 
 inline constexpr int EXIT_BAD_INPUT = 1;
 inline constexpr int EXIT_DIVERGED = 3;
+/// An interrupted run exits with 128 + the signal's number (130 for SIGINT, 143 for SIGTERM).
+inline constexpr int EXIT_SIGNAL_BASE = 128;
 
 struct RunArguments {
     std::filesystem::path scene;
@@ -18,11 +20,35 @@ struct RunArguments {
     std::optional<int> max_steps;
     std::optional<int> threads;
     bool quiet = false;
+    /// The folder of an interrupted run to continue (its checkpoint.bin).
+    std::optional<std::filesystem::path> resume;
+    std::optional<int> checkpoint_every;
+    /// For tests of the signal path: raise SIGINT after this many steps of this process.
+    std::optional<int> interrupt_after_steps;
+};
+
+struct TetrahedralizeArguments {
+    std::filesystem::path input;
+    std::filesystem::path output;
+    double max_radius_edge_ratio = 1.5;
+    double min_dihedral_degrees = 0;
+    double max_volume = 0;
+    bool preserve_surface = false;
+    double weld_tolerance = 1e-7;
+};
+
+struct ConvertArguments {
+    std::filesystem::path input;
+    std::filesystem::path output;
+    bool corner_tets = false;
+    std::string region_array;
 };
 
 int run_command(const RunArguments& arguments);
 int validate_command(const std::filesystem::path& scene, bool print);
 int info_command(const std::filesystem::path& mesh);
+int tetrahedralize_command(const TetrahedralizeArguments& arguments);
+int convert_command(const ConvertArguments& arguments);
 int list_command();
 int docs_command(const std::string& topic, const std::optional<std::filesystem::path>& output);
 

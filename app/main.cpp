@@ -27,6 +27,13 @@ int main(int argc, char** argv)
     run_cmd->add_option("--steps", run.max_steps, "Run at most this many steps")->check(CLI::Range(1, int_max));
     run_cmd->add_option("--threads", run.threads, "Threads for element loops (0: all)")->check(CLI::Range(0, int_max));
     run_cmd->add_flag("-q,--quiet", run.quiet, "Print only warnings and errors");
+    run_cmd->add_option("--resume", run.resume, "Continue the interrupted run in this folder (its checkpoint.bin)");
+    run_cmd->add_option("--checkpoint-every", run.checkpoint_every, "Write a checkpoint every N frames")
+        ->check(CLI::Range(0, int_max));
+    // For tests of the signal path; not part of the documented interface.
+    run_cmd->add_option("--interrupt-after-steps", run.interrupt_after_steps)
+        ->check(CLI::Range(1, int_max))
+        ->group("");
 
     std::filesystem::path validate_scene;
     bool print = false;
@@ -37,6 +44,31 @@ int main(int argc, char** argv)
     std::filesystem::path info_mesh;
     CLI::App* info_cmd = app.add_subcommand("info", "Counts, volume and element quality of a mesh");
     info_cmd->add_option("mesh", info_mesh, "Mesh file")->required();
+
+    TetrahedralizeArguments tet;
+    CLI::App* tet_cmd = app.add_subcommand("tetrahedralize", "Fill a closed surface (.obj, .off, .stl, .ply) with tets");
+    tet_cmd->add_option("surface", tet.input, "Surface mesh file")->required();
+    tet_cmd->add_option("-o,--output", tet.output, "Tet mesh to write: .msh (Gmsh 2.2), .mesh (MEDIT) or .vtu")
+        ->required();
+    tet_cmd->add_option("-q,--quality", tet.max_radius_edge_ratio,
+                        "Largest circumradius / shortest edge of a tet (>= 1; 0: no refinement)")
+        ->capture_default_str();
+    tet_cmd->add_option("--min-dihedral", tet.min_dihedral_degrees, "Smallest dihedral angle, degrees (0: none)")
+        ->capture_default_str();
+    tet_cmd->add_option("-a,--max-volume", tet.max_volume, "Largest tet volume, in the file's units cubed (0: none)")
+        ->capture_default_str();
+    tet_cmd->add_flag("-Y,--preserve-surface", tet.preserve_surface, "Keep the surface triangles exactly");
+    tet_cmd->add_option("--weld-tolerance", tet.weld_tolerance,
+                        "Merge vertices closer than this fraction of the bounding-box diagonal")
+        ->capture_default_str();
+
+    ConvertArguments convert;
+    CLI::App* convert_cmd = app.add_subcommand("convert", "Convert a tet mesh (or a frame .vtu) to .msh, .mesh or .vtu");
+    convert_cmd->add_option("input", convert.input, "Mesh file (any format of `sinew list`)")->required();
+    convert_cmd->add_option("output", convert.output, "Mesh to write: .msh (Gmsh 2.2), .mesh (MEDIT) or .vtu")
+        ->required();
+    convert_cmd->add_flag("--corner-tets", convert.corner_tets, "Take the corner tets of quadratic tets");
+    convert_cmd->add_option("--region-array", convert.region_array, "VTK cell array holding the region tags");
 
     CLI::App* list_cmd = app.add_subcommand("list", "Materials, integrators, solvers and mesh formats");
 
@@ -51,7 +83,7 @@ int main(int argc, char** argv)
     if (argc > 1 && argv[1][0] != '-') {
         std::string names;
         bool known = false;
-        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, list_cmd, docs_cmd}) {
+        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, tet_cmd, convert_cmd, list_cmd, docs_cmd}) {
             known = known || sub->get_name() == argv[1];
             names += (names.empty() ? "" : ", ") + sub->get_name();
         }
@@ -73,6 +105,8 @@ int main(int argc, char** argv)
         if (*run_cmd) return run_command(run);
         if (*validate_cmd) return validate_command(validate_scene, print);
         if (*info_cmd) return info_command(info_mesh);
+        if (*tet_cmd) return tetrahedralize_command(tet);
+        if (*convert_cmd) return convert_command(convert);
         if (*list_cmd) return list_command();
         if (*docs_cmd) return docs_command(topic, docs_output);
     } catch (const sinew::Error& e) {

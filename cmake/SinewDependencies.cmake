@@ -10,3 +10,46 @@ endif()
 if(SINEW_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
+if(SINEW_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+# The Python module: Debian's pybind11 for Debian's own python3, the interpreter apt's numpy, scipy
+# and pytest serve, even when another python3 comes first on PATH. Skipped, saying why, without.
+set(SINEW_PYTHON_FOUND OFF)
+if(SINEW_BUILD_PYTHON AND SINEW_SANITIZE)
+  # A sanitized extension only loads into an interpreter started with the ASan runtime first.
+  message(STATUS "Sinew: the Python module is not built with SINEW_SANITIZE")
+elseif(SINEW_BUILD_PYTHON)
+  if(EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The python3 the Sinew module is built for")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(SINEW_PYTHON_FOUND ON)
+    message(STATUS "Sinew: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}), pybind11 ${pybind11_VERSION}")
+  else()
+    message(WARNING "Sinew: the Python module is not built: "
+                    "${Python3_EXECUTABLE} with its headers (Debian: python3-dev) and pybind11 (Debian: "
+                    "pybind11-dev) were not both found; scripts/install-dependencies.sh installs them "
+                    "(-DSINEW_BUILD_PYTHON=OFF silences this)")
+  endif()
+endif()
+# Mesh formats: Assimp reads surface meshes (OBJ, OFF, STL, PLY); zlib inflates compressed .vtu.
+find_package(assimp CONFIG REQUIRED)
+find_package(ZLIB REQUIRED)
+# The tetrahedral mesher is optional because TetGen is AGPL-3.0-or-later: a build with it is a
+# combined work under the AGPL (README, "Tetrahedralizing surfaces"). OFF leaves it out.
+option(SINEW_WITH_TETGEN "Tetrahedralize surface meshes with TetGen (AGPL-3.0; Debian: libtet1.5-dev)" ON)
+set(SINEW_TETGEN_FOUND OFF)
+if(SINEW_WITH_TETGEN)
+  find_package(TetGen)
+  if(TetGen_FOUND)
+    set(SINEW_TETGEN_FOUND ON)
+  else()
+    message(WARNING "Sinew: TetGen (Debian: libtet1.5-dev) not found; surface meshes cannot be "
+                    "tetrahedralized (-DSINEW_WITH_TETGEN=OFF silences this)")
+  endif()
+endif()

@@ -7,8 +7,12 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libsuitesparse-dev libopenblas-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev libtbb-dev
-  libgtest-dev libgmock-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-meshio
+  pybind11-dev python3-dev python3-pytest python3-scipy python3-matplotlib python3-venv
+  libassimp-dev zlib1g-dev
+  # TetGen (AGPL-3.0) for tetrahedralizing surfaces; optional: -DSINEW_WITH_TETGEN=OFF omits it
+  libtet1.5-dev
 )
 
 missing=()

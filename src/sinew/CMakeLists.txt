@@ -14,3 +14,9 @@ target_link_libraries(sinew
   PRIVATE CHOLMOD::CHOLMOD sinew_warnings)
 target_compile_definitions(sinew PUBLIC SINEW_VERSION="${PROJECT_VERSION}")
 set_target_properties(sinew PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Mesh formats (see cmake/SinewDependencies.cmake).
+target_link_libraries(sinew PRIVATE assimp::assimp ZLIB::ZLIB)
+if(SINEW_TETGEN_FOUND)
+  target_link_libraries(sinew PRIVATE TetGen::TetGen)
+  target_compile_definitions(sinew PRIVATE SINEW_HAVE_TETGEN=1)
+endif()

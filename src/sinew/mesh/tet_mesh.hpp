@@ -21,6 +21,9 @@ struct TetMesh {
     VecXi region;   ///< #T region tag per tet (Gmsh physical group, MEDIT ref); 0 when untagged
     /// Names of region tags where the file gives them (Gmsh $PhysicalNames), tag → name.
     std::map<int, std::string> region_names;
+    /// Per-element scalar arrays from the file (VTK cell data), name → #T values; empty for
+    /// formats that have none. Scenes can take material parameters from them.
+    std::map<std::string, VecX> cell_data;
 
     int num_vertices() const { return static_cast<int>(X.rows()); }
     int num_tets() const { return static_cast<int>(T.rows()); }

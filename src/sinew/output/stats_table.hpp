@@ -18,6 +18,8 @@ public:
     void add_row(std::vector<std::string> values);
     std::size_t num_rows() const { return m_rows.size(); }
     const std::vector<std::string>& columns() const { return m_columns; }
+    /// The rows so far, in order (for checkpoints).
+    const std::vector<std::vector<std::string>>& rows() const { return m_rows; }
 
     /// Writes the whole table to `path` atomically.
     void write_csv(const std::filesystem::path& path) const;

@@ -56,6 +56,27 @@ Selector to_selector(const json& j, const std::string& path)
     return s;
 }
 
+/// Rigid-motion keyframes, checked: non-zero axes (normalized), increasing times.
+std::vector<Keyframe> to_keyframes(const json& list, const std::string& path)
+{
+    std::vector<Keyframe> keyframes;
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const json& kf = list[k];
+        Keyframe key;
+        key.time = kf["time"].get<double>();
+        key.translation = to_vec3(kf["translation"]);
+        key.rotation_axis = to_vec3(kf["rotation_axis"]);
+        key.rotation_degrees = kf["rotation_degrees"].get<double>();
+        const std::string kpath = path + "/" + std::to_string(k);
+        if (!(key.rotation_axis.norm() > 0)) throw SceneError(kpath + "/rotation_axis", "must not be zero");
+        key.rotation_axis.normalize();
+        if (!keyframes.empty() && !(key.time > keyframes.back().time))
+            throw SceneError(kpath + "/time", "keyframe times must increase");
+        keyframes.push_back(key);
+    }
+    return keyframes;
+}
+
 materials::PsdProjection to_projection(const std::string& name)
 {
     if (name == "none") return materials::PsdProjection::NONE;
@@ -101,6 +122,21 @@ Scene convert(const json& j, const std::filesystem::path& source)
         scene.mesh.rotation_degrees = mesh["rotate"]["degrees"].get<double>();
     }
     scene.mesh.translate = to_vec3(mesh["translate"]);
+    scene.mesh.corner_tets = mesh["corner_tets"].get<bool>();
+    if (mesh.contains("region_array")) scene.mesh.region_array = mesh["region_array"].get<std::string>();
+    {
+        const json& t = mesh["tetrahedralize"];
+        MeshSource::Tetrahedralize& out = scene.mesh.tetrahedralize;
+        out.max_radius_edge_ratio = t["max_radius_edge_ratio"].get<double>();
+        if (out.max_radius_edge_ratio != 0 && out.max_radius_edge_ratio < 1)
+            throw SceneError("/mesh/tetrahedralize/max_radius_edge_ratio", "must be ≥ 1, or 0 for no refinement");
+        out.min_dihedral_degrees = t["min_dihedral_degrees"].get<double>();
+        out.max_volume = t["max_volume"].get<double>();
+        out.preserve_surface = t["preserve_surface"].get<bool>();
+        out.weld_tolerance = t["weld_tolerance"].get<double>();
+        const std::filesystem::path cache = t["cache"].get<std::string>();
+        if (!cache.empty()) out.cache_directory = cache.is_absolute() ? cache : base / cache;
+    }
 
     for (std::size_t i = 0; i < j["materials"].size(); ++i) {
         const json& m = j["materials"][i];
@@ -138,20 +174,7 @@ Scene convert(const json& j, const std::filesystem::path& source)
         motion.center = to_vec3(p["center"]);
         const std::string axes = p["axes"].get<std::string>();
         for (int a = 0; a < 3; ++a) motion.axes[a] = axes.find(char('x' + a)) != std::string::npos;
-        for (std::size_t k = 0; k < p["keyframes"].size(); ++k) {
-            const json& kf = p["keyframes"][k];
-            Keyframe key;
-            key.time = kf["time"].get<double>();
-            key.translation = to_vec3(kf["translation"]);
-            key.rotation_axis = to_vec3(kf["rotation_axis"]);
-            key.rotation_degrees = kf["rotation_degrees"].get<double>();
-            const std::string kpath = path + "/keyframes/" + std::to_string(k);
-            if (!(key.rotation_axis.norm() > 0)) throw SceneError(kpath + "/rotation_axis", "must not be zero");
-            key.rotation_axis.normalize();
-            if (!motion.keyframes.empty() && !(key.time > motion.keyframes.back().time))
-                throw SceneError(kpath + "/time", "keyframe times must increase");
-            motion.keyframes.push_back(key);
-        }
+        motion.keyframes = to_keyframes(p["keyframes"], path + "/keyframes");
         scene.prescribed.push_back(std::move(motion));
     }
 
@@ -169,7 +192,50 @@ Scene convert(const json& j, const std::filesystem::path& source)
         spring.target = to_vec3(s["target"]);
         spring.relative = s["relative"].get<bool>();
         spring.stiffness = s["stiffness"].get<double>();
+        const std::string spath = "/loads/springs/" + std::to_string(i);
+        for (std::size_t k = 0; k < s["keyframes"].size(); ++k) {
+            TargetKeyframe key{s["keyframes"][k]["time"].get<double>(), to_vec3(s["keyframes"][k]["target"])};
+            if (!spring.keyframes.empty() && !(key.time > spring.keyframes.back().time))
+                throw SceneError(spath + "/keyframes/" + std::to_string(k) + "/time", "keyframe times must increase");
+            spring.keyframes.push_back(key);
+        }
+        if (s.contains("release_time")) spring.release_time = s["release_time"].get<double>();
         scene.springs.push_back(std::move(spring));
+    }
+
+    const json& contact = j["contact"];
+    scene.contact.dhat = contact["dhat"].get<double>();
+    scene.contact.barrier_stiffness = contact["barrier_stiffness"].get<double>();
+    scene.contact.epsilon_v = contact["epsilon_v"].get<double>();
+    for (std::size_t i = 0; i < contact["obstacles"].size(); ++i) {
+        const json& o = contact["obstacles"][i];
+        const std::string path = "/contact/obstacles/" + std::to_string(i);
+        ObstacleSpec spec;
+        spec.json_path = path;
+        if (o.contains("plane")) {
+            spec.kind = ObstacleSpec::Kind::PLANE;
+            spec.a = to_vec3(o["plane"]["point"]);
+            spec.b = to_vec3(o["plane"]["normal"]);
+            if (!(spec.b.norm() > 0)) throw SceneError(path + "/plane/normal", "must not be zero");
+        } else if (o.contains("sphere")) {
+            spec.kind = ObstacleSpec::Kind::SPHERE;
+            spec.a = to_vec3(o["sphere"]["center"]);
+            spec.radius = o["sphere"]["radius"].get<double>();
+        } else if (o.contains("box")) {
+            spec.kind = ObstacleSpec::Kind::BOX;
+            spec.a = to_vec3(o["box"]["min"]);
+            spec.b = to_vec3(o["box"]["max"]);
+            if ((spec.b - spec.a).minCoeff() <= 0) throw SceneError(path + "/box", "max must exceed min in every coordinate");
+        } else {
+            spec.kind = ObstacleSpec::Kind::MESH;
+            const std::filesystem::path file = o["mesh"]["file"].get<std::string>();
+            spec.file = file.is_absolute() ? file : base / file;
+            spec.scale = o["mesh"]["scale"].get<double>();
+        }
+        spec.friction = o["friction"].get<double>();
+        spec.center = to_vec3(o["center"]);
+        spec.keyframes = to_keyframes(o["keyframes"], path + "/keyframes");
+        scene.contact.obstacles.push_back(std::move(spec));
     }
 
     const json& time = j["time"];
@@ -234,6 +300,14 @@ Scene convert(const json& j, const std::filesystem::path& source)
     scene.output.vtu = output["vtu"].get<bool>();
     scene.output.obj = output["obj"].get<bool>();
     scene.output.stats = output["stats"].get<bool>();
+    scene.output.msh = output["msh"].get<bool>();
+    scene.output.medit = output["medit"].get<bool>();
+    scene.output.pc2 = output["pc2"].get<bool>();
+    if (output.contains("display")) {
+        const std::filesystem::path display = output["display"].get<std::string>();
+        scene.output.display = display.is_absolute() ? display : base / display;
+    }
+    scene.output.checkpoint_every = output["checkpoint_every"].get<int>();
     scene.threads = j["threads"].get<int>();
     return scene;
 }

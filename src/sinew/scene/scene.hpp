@@ -30,6 +30,18 @@ struct MeshSource {
     Vec3 rotation_axis = Vec3::UnitZ();         ///< then a rotation about the origin
     double rotation_degrees = 0;
     Vec3 translate = Vec3::Zero();              ///< then a translation
+    /// Reading options: quadratic tets, the VTK region array, surface meshing (see below).
+    bool corner_tets = false;                   ///< quadratic tets → their corner tets
+    std::string region_array;                   ///< VTK cell array of region tags ("": by name)
+    /// A surface file (.obj, .off, .stl, .ply) is tetrahedralized on load (TetGen's controls).
+    struct Tetrahedralize {
+        double max_radius_edge_ratio = 1.5;
+        double min_dihedral_degrees = 0;
+        double max_volume = 0;                  ///< in the file's units (before `scale`)
+        bool preserve_surface = false;
+        double weld_tolerance = 1e-7;           ///< fraction of the bounding-box diagonal
+        std::filesystem::path cache_directory;  ///< "" : no cache
+    } tetrahedralize;
 };
 
 /// A set of vertices (for boundary conditions and loads) or of elements (for materials),
@@ -86,11 +98,42 @@ struct NodalForce {
     Vec3 force = Vec3::Zero();  ///< total force (N), shared equally by the selected vertices
 };
 
+/// Where a scripted spring's target is at a time (linear in between, held after the last).
+struct TargetKeyframe {
+    double time = 0;
+    Vec3 target = Vec3::Zero();
+};
+
 struct Spring {
     Selector vertices;  ///< each selected vertex gets its own spring
     Vec3 target = Vec3::Zero();  ///< absolute target, or offset from rest when `relative`
     bool relative = false;
     double stiffness = 0;  ///< N/m per spring
+    /// A scripted drag: the target (absolute, or offset when `relative`) moves along these.
+    std::vector<TargetKeyframe> keyframes;
+    double release_time = -1;  ///< the spring is removed from this time on (< 0: never)
+};
+
+/// A kinematic obstacle for contact.
+struct ObstacleSpec {
+    enum class Kind { PLANE, SPHERE, BOX, MESH };
+    Kind kind = Kind::PLANE;
+    Vec3 a = Vec3::Zero();  ///< PLANE: a point; SPHERE: centre; BOX: min corner
+    Vec3 b = Vec3::Zero();  ///< PLANE: normal into free space; BOX: max corner
+    double radius = 0;      ///< SPHERE
+    std::filesystem::path file;  ///< MESH: a surface or tet mesh (its boundary is used)
+    double scale = 1;            ///< MESH: uniform scale of the file's coordinates
+    double friction = 0;         ///< Coulomb coefficient μ
+    Vec3 center = Vec3::Zero();  ///< centre of rotation of the keyframes
+    std::vector<Keyframe> keyframes;  ///< rigid motion; empty: static
+    std::string json_path;
+};
+
+struct ContactSettings {
+    std::vector<ObstacleSpec> obstacles;
+    double dhat = 1e-3;              ///< activation distance, as a fraction of the body's bounding-box diagonal
+    double barrier_stiffness = 0;    ///< κ (N/m); 0: adaptive
+    double epsilon_v = 1e-3;         ///< friction's sliding-velocity threshold (m/s)
 };
 
 struct TimeSettings {
@@ -112,6 +155,13 @@ struct OutputSettings {
     bool vtu = true;
     bool obj = true;
     bool stats = true;
+    bool msh = false;    ///< per-frame Gmsh .msh of the deformed mesh
+    bool medit = false;  ///< per-frame MEDIT .mesh of the deformed mesh
+    bool pc2 = false;    ///< Blender point caches (surface.pc2, display.pc2) of the OBJ sequences
+    /// An embedded display surface (absolute, or relative to the scene file), moved with the
+    /// tets by barycentric coordinates and written per frame as display_NNNNN.obj.
+    std::optional<std::filesystem::path> display;
+    int checkpoint_every = 0;  ///< frames between checkpoints (0: only on SIGINT/SIGTERM)
 };
 
 struct Scene {
@@ -128,6 +178,7 @@ struct Scene {
     time_integration::IntegratorOptions integrator_options;
     materials::PsdProjection projection = materials::PsdProjection::CLAMP;
     bool project_on_demand = true;
+    ContactSettings contact;
     OutputSettings output;
     int threads = 0;  ///< 0: all cores
 };

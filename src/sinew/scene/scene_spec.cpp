@@ -62,6 +62,31 @@ Spec build_scene_spec()
                              .field("axis", Spec::vec3("Rotation axis.").required())
                              .field("degrees", Spec::number("Angle (degrees, right-handed).").required()))
         .field("translate", Spec::vec3("Translation, applied last (m).").default_value(json::array({0, 0, 0})))
+        .field("corner_tets", Spec::boolean("Quadratic tets (VTK tetra10) become their corner tets; "
+                                            "otherwise they are an error.").default_value(false))
+        .field("region_array", Spec::string("VTK files: the integer cell array that holds the region tags "
+                                            "(default: region, RegionId, gmsh:physical, CellEntityIds, "
+                                            "MaterialIds or medit:ref, the first present)."))
+        .field("tetrahedralize",
+               Spec::object("Surface files (.obj, .off, .stl, .ply) are filled with tets by TetGen on load "
+                            "(builds with SINEW_WITH_TETGEN) and cached.")
+                   .field("max_radius_edge_ratio", Spec::number("Quality bound: circumradius / shortest edge "
+                                                                "of each tet (≥ 1; 0: no refinement).")
+                                                       .default_value(1.5).minimum(0))
+                   .field("min_dihedral_degrees", Spec::number("Quality bound: smallest dihedral angle "
+                                                               "(degrees; 0: none).").default_value(0.0)
+                                                      .minimum(0).maximum(70))
+                   .field("max_volume", Spec::number("Size bound: largest tet volume, in the file's units "
+                                                     "cubed (0: none).").default_value(0.0).minimum(0))
+                   .field("preserve_surface", Spec::boolean("Keep the surface triangles exactly (no "
+                                                            "Steiner points on the boundary).").default_value(false))
+                   .field("weld_tolerance", Spec::number("Vertices closer than this fraction of the "
+                                                         "bounding-box diagonal are merged (STL stores "
+                                                         "corners per triangle).").default_value(1e-7).minimum(0))
+                   .field("cache", Spec::string("Folder for finished tetrahedralizations, relative to the "
+                                                "scene file (\"\" disables the cache).")
+                                       .default_value(".sinew-cache"))
+                   .default_value(json::object()))
         .exactly_one_of({"file", "box"});
 
     std::vector<std::string> models = materials::available_materials();
@@ -108,12 +133,51 @@ Spec build_scene_spec()
         .field("target", Spec::vec3("Target point (m), or offset from each vertex's rest position "
                                     "when `relative`.").required())
         .field("relative", Spec::boolean("Target is an offset from the rest position.").default_value(false))
-        .field("stiffness", Spec::number("Stiffness per spring (N/m).").required().minimum(0, true));
+        .field("stiffness", Spec::number("Stiffness per spring (N/m).").required().minimum(0, true))
+        .field("keyframes", Spec::array("A scripted drag: the target (absolute, or an offset when `relative`) "
+                                        "moves linearly through these, and stays at the last.",
+                                        Spec::object("A target at a time.")
+                                            .field("time", Spec::number("Time (s).").required().minimum(0))
+                                            .field("target", Spec::vec3("Target (m).").required()))
+                                .default_value(json::array()))
+        .field("release_time", Spec::number("Release the springs at this time (s); omit to keep them.").minimum(0));
 
     Spec loads = Spec::object("External loads.")
         .field("gravity", Spec::vec3("Acceleration of gravity (m/s²).").default_value(json::array({0, -9.81, 0})))
         .field("forces", Spec::array("Nodal forces.", force).default_value(json::array()))
         .field("springs", Spec::array("Springs to targets.", spring).default_value(json::array()));
+
+    Spec obstacle = Spec::object("A kinematic obstacle the body's surface vertices may not touch.")
+        .field("plane", Spec::object("A half-space; the body stays on the side the normal points to.")
+                            .field("point", Spec::vec3("A point on the plane (m).").required())
+                            .field("normal", Spec::vec3("Normal, into the free side.").required()))
+        .field("sphere", Spec::object("A solid ball.")
+                             .field("center", Spec::vec3("Centre (m).").required())
+                             .field("radius", Spec::number("Radius (m).").required().minimum(0, true)))
+        .field("box", Spec::object("A solid axis-aligned box (before its motion).")
+                          .field("min", Spec::vec3("Minimum corner (m).").required())
+                          .field("max", Spec::vec3("Maximum corner (m).").required()))
+        .field("mesh", Spec::object("A triangle surface: a surface mesh file, or a tet mesh file (its "
+                                    "boundary). Relative to the scene file.")
+                           .field("file", Spec::string("Mesh file.").required())
+                           .field("scale", Spec::number("Uniform scale.").default_value(1.0).minimum(0, true)))
+        .field("friction", Spec::number("Coulomb friction coefficient μ against this obstacle.")
+                               .default_value(0.0).minimum(0))
+        .field("center", Spec::vec3("Centre of rotation of the keyframes (m).").default_value(json::array({0, 0, 0})))
+        .field("keyframes", Spec::array("Rigid motion (as for prescribed vertices); none: static.", keyframe)
+                                .default_value(json::array()))
+        .exactly_one_of({"plane", "sphere", "box", "mesh"});
+    const ContactSettings contact_defaults;
+    Spec contact = Spec::object("Barrier contact with kinematic obstacles (Incremental Potential Contact): "
+                                "no iterate ever touches an obstacle.")
+        .field("obstacles", Spec::array("Obstacles.", obstacle).default_value(json::array()))
+        .field("dhat", Spec::number("Activation distance d̂ of the barrier, as a fraction of the body's "
+                                    "bounding-box diagonal.").default_value(contact_defaults.dhat).minimum(0, true).maximum(1))
+        .field("barrier_stiffness", Spec::number("Barrier stiffness κ (N/m); 0 chooses it from the scene's scale "
+                                                 "and adapts it (docs/contact.md).")
+                                        .default_value(contact_defaults.barrier_stiffness).minimum(0))
+        .field("epsilon_v", Spec::number("Friction: tangential speed below which contact sticks (m/s).")
+                                .default_value(contact_defaults.epsilon_v).minimum(0, true));
 
     Spec time = Spec::object("Time stepping.")
         .field("integrator", Spec::string("Time integrator.")
@@ -191,7 +255,18 @@ Spec build_scene_spec()
         .field("vtu", Spec::boolean("Per-frame .vtu files and a .pvd series for ParaView.").default_value(output_defaults.vtu))
         .field("obj", Spec::boolean("Per-frame boundary surface .obj files (Blender).").default_value(output_defaults.obj))
         .field("stats", Spec::boolean("Per-step stats (stats.csv) and a run summary (summary.json).")
-                            .default_value(output_defaults.stats));
+                            .default_value(output_defaults.stats))
+        .field("msh", Spec::boolean("Per-frame Gmsh .msh (2.2) of the deformed mesh.").default_value(output_defaults.msh))
+        .field("medit", Spec::boolean("Per-frame MEDIT .mesh of the deformed mesh.").default_value(output_defaults.medit))
+        .field("pc2", Spec::boolean("Blender point caches of the OBJ sequences (surface.pc2, and display.pc2 "
+                                    "with `display`), for the Mesh Cache modifier.").default_value(output_defaults.pc2))
+        .field("display", Spec::string("An embedded display surface (.obj, .off, .stl, .ply), relative to the "
+                                       "scene file: each vertex follows the tet that contains it (barycentric "
+                                       "coordinates; the nearest tet for vertices outside), written per frame as "
+                                       "display_NNNNN.obj."))
+        .field("checkpoint_every", Spec::integer("Write a checkpoint (checkpoint.bin, for `sinew run --resume`) "
+                                                 "every this many frames; 0: only when interrupted (SIGINT, SIGTERM).")
+                                       .default_value(output_defaults.checkpoint_every).minimum(0));
 
     return Spec::object("A Sinew scene.")
         .field("name", Spec::string("A short name for the scene.").default_value("scene"))
@@ -201,6 +276,7 @@ Spec build_scene_spec()
         .field("fixed", Spec::array("Fixed vertices.", fixed).default_value(json::array()))
         .field("prescribed", Spec::array("Vertices with prescribed motion.", prescribed).default_value(json::array()))
         .field("loads", loads.default_value(json::object()))
+        .field("contact", contact.default_value(json::object()))
         .field("time", time.default_value(json::object()))
         .field("solver", solver_spec.default_value(json::object()))
         .field("output", output.default_value(json::object()))

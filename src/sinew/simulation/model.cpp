@@ -13,13 +13,29 @@
 #include <sinew/mesh/box_mesh.hpp>
 #include <sinew/mesh/read_mesh.hpp>
 #include <sinew/simulation/selection.hpp>
+#include <sinew/contact/obstacle.hpp>
 
 namespace sinew::simulation {
 namespace {
 
+mesh::ReadOptions read_options(const scene::MeshSource& source)
+{
+    mesh::ReadOptions options;
+    options.corner_tets = source.corner_tets;
+    options.region_array = source.region_array;
+    const scene::MeshSource::Tetrahedralize& t = source.tetrahedralize;
+    options.tetrahedralize.max_radius_edge_ratio = t.max_radius_edge_ratio;
+    options.tetrahedralize.min_dihedral_degrees = t.min_dihedral_degrees;
+    options.tetrahedralize.max_volume = t.max_volume;
+    options.tetrahedralize.preserve_surface = t.preserve_surface;
+    options.surface.weld_tolerance = t.weld_tolerance;
+    options.cache_directory = t.cache_directory;
+    return options;
+}
+
 mesh::TetMesh load_mesh(const scene::MeshSource& source)
 {
-    mesh::TetMesh mesh = source.file ? mesh::read_mesh(*source.file)
+    mesh::TetMesh mesh = source.file ? mesh::read_mesh(*source.file, read_options(source))
                                      : mesh::box_mesh(source.box->min_corner, source.box->max_corner,
                                                       source.box->cells);
     const Mat3 R = Eigen::AngleAxisd(source.rotation_degrees * std::numbers::pi / 180, source.rotation_axis)
@@ -35,10 +51,11 @@ Eigen::Quaterniond rotation_of(const scene::Keyframe& k)
 
 }  // namespace
 
-Vec3 prescribed_position(const PrescribedGroup& group, const Vec3& X, double t)
+RigidMotion keyframe_motion(const std::vector<scene::Keyframe>& keys, double t)
 {
+    RigidMotion motion;
+    if (keys.empty()) return motion;
     static const scene::Keyframe rest{};
-    const auto& keys = group.keyframes;
     // The segment [k0, k1] containing t; before the first keyframe, from the rest pose at 0.
     const scene::Keyframe* k0 = &rest;
     const scene::Keyframe* k1 = &keys.front();
@@ -54,16 +71,26 @@ Vec3 prescribed_position(const PrescribedGroup& group, const Vec3& X, double t)
     }
     const double span = k1->time - k0->time;
     const double s = span > 0 ? std::clamp((t - k0->time) / span, 0.0, 1.0) : 1.0;
-    const Vec3 u = (1 - s) * k0->translation + s * k1->translation;
-    Mat3 R;
+    motion.u = (1 - s) * k0->translation + s * k1->translation;
     if (k0 == &rest || k0->rotation_axis.isApprox(k1->rotation_axis)) {
         const Vec3 axis = (k0 == &rest) ? k1->rotation_axis : k0->rotation_axis;
         const double degrees = (1 - s) * k0->rotation_degrees + s * k1->rotation_degrees;
-        R = Eigen::AngleAxisd(degrees * std::numbers::pi / 180, axis).toRotationMatrix();
+        motion.R = Eigen::AngleAxisd(degrees * std::numbers::pi / 180, axis).toRotationMatrix();
     } else {
-        R = rotation_of(*k0).slerp(s, rotation_of(*k1)).toRotationMatrix();
+        motion.R = rotation_of(*k0).slerp(s, rotation_of(*k1)).toRotationMatrix();
     }
-    return group.center + R * (X - group.center) + u;
+    return motion;
+}
+
+Vec3 prescribed_position(const PrescribedGroup& group, const Vec3& X, double t)
+{
+    return keyframe_motion(group.keyframes, t).apply(X, group.center);
+}
+
+contact::Pose ObstacleMotion::pose(double t) const
+{
+    const RigidMotion m = keyframe_motion(keyframes, t);
+    return {m.R, center - m.R * center + m.u};
 }
 
 Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
@@ -154,9 +181,14 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
     }
     m_handles = &m_potential.add(std::make_unique<energies::SpringHandles>(nv));
     for (const scene::Spring& spring : scene.springs)
-        for (int v : select_vertices(spring.vertices, m_mesh))
-            m_handles->attach(v, spring.relative ? Vec3(m_mesh.X.row(v).transpose() + spring.target) : spring.target,
-                              spring.stiffness);
+        for (int v : select_vertices(spring.vertices, m_mesh)) {
+            const Vec3 offset = spring.relative ? Vec3(m_mesh.X.row(v).transpose()) : Vec3::Zero();
+            const int id = m_handles->attach(v, offset + spring.target, spring.stiffness);
+            if (!spring.keyframes.empty() || spring.release_time >= 0)
+                m_scripted_springs.push_back({id, v, offset, spring.keyframes, spring.release_time, spring.stiffness});
+        }
+
+    if (!scene.contact.obstacles.empty()) build_contact(scene);
 
     m_system.potential = &m_potential;
     m_system.mass = m_mass.get();
@@ -172,6 +204,116 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
         if (m_gravity) m_gravity->set_scale(scale);
         m_forces->set_scale(scale);
     };
+}
+
+void Model::build_contact(const scene::Scene& scene)
+{
+    const double L = (m_mesh.X.colwise().maxCoeff() - m_mesh.X.colwise().minCoeff()).norm();
+    const double dhat = scene.contact.dhat * L;
+    const VecXi surface = mesh::boundary_vertices(m_mesh.T);
+    std::vector<int> vertices(surface.data(), surface.data() + surface.size());
+
+    // κ_min: a surface vertex's share of the body's weight (or of a stress that strains the
+    // body visibly, without gravity) held at one d̂: the barrier is never too soft to stop the
+    // body within its activation distance. κ_max caps the doubling at 10⁶ κ_min.
+    double surface_mass = 0;
+    for (int v : vertices) surface_mass += m_mass->vertex_masses()[v];
+    const double mean_mass = surface_mass / std::max<std::size_t>(1, vertices.size());
+    const double acceleration =
+        std::max(scene.gravity.norm(), 1e-3 * m_system.stiffness_scale / (m_system.density_scale * L));
+    m_kappa_min = mean_mass * acceleration / dhat;
+    m_kappa_max = 1e6 * m_kappa_min;
+    m_adaptive_stiffness = scene.contact.barrier_stiffness <= 0;
+    const double kappa = m_adaptive_stiffness ? m_kappa_min : scene.contact.barrier_stiffness;
+
+    auto contact_term = std::make_unique<contact::ContactPotential>(std::move(vertices), dhat, kappa);
+    for (const scene::ObstacleSpec& spec : scene.contact.obstacles) {
+        std::unique_ptr<contact::Obstacle> obstacle;
+        switch (spec.kind) {
+        case scene::ObstacleSpec::Kind::PLANE: obstacle = contact::make_half_space(spec.a, spec.b); break;
+        case scene::ObstacleSpec::Kind::SPHERE: obstacle = contact::make_sphere(spec.a, spec.radius); break;
+        case scene::ObstacleSpec::Kind::BOX: obstacle = contact::make_box(spec.a, spec.b); break;
+        case scene::ObstacleSpec::Kind::MESH: {
+            const mesh::TetMesh solid = mesh::read_mesh(spec.file);
+            obstacle = contact::make_triangle_mesh(solid.X * spec.scale, mesh::boundary_faces(solid.T));
+            break;
+        }
+        }
+        contact_term->add_obstacle(std::move(obstacle), spec.friction);
+        m_obstacle_motion.push_back({spec.center, spec.keyframes});
+    }
+    for (std::size_t o = 0; o < m_obstacle_motion.size(); ++o)
+        contact_term->obstacles()[o].obstacle->set_pose(m_obstacle_motion[o].pose(0.0));
+    const double min_distance = contact_term->min_distance(m_rest);
+    if (!(min_distance > 0))
+        throw SceneError("/contact/obstacles", fmt::format("the body starts touching or inside an obstacle "
+                                                           "(minimum distance {:.3g} m)", min_distance));
+    m_contact = &m_potential.add(std::move(contact_term));
+    m_friction = &m_potential.add(std::make_unique<contact::FrictionPotential>(scene.contact.epsilon_v));
+}
+
+void Model::begin_step(const time_integration::State& state, double h)
+{
+    const double t_end = state.t + h;
+    for (ScriptedSpring& spring : m_scripted_springs) {
+        if (spring.handle < 0) continue;
+        if (spring.release_time >= 0 && t_end >= spring.release_time) {
+            m_handles->release(spring.handle);
+            spring.handle = -1;
+            continue;
+        }
+        if (spring.keyframes.empty()) continue;
+        const auto& keys = spring.keyframes;
+        Vec3 target = keys.back().target;
+        if (t_end <= keys.front().time) {
+            target = keys.front().target;
+        } else {
+            for (std::size_t k = 0; k + 1 < keys.size(); ++k)
+                if (t_end < keys[k + 1].time) {
+                    const double s = (t_end - keys[k].time) / (keys[k + 1].time - keys[k].time);
+                    target = (1 - s) * keys[k].target + s * keys[k + 1].target;
+                    break;
+                }
+        }
+        m_handles->move(spring.handle, spring.offset + target);
+    }
+    if (!m_contact) return;
+
+    // Friction pairs and their obstacle motion are lagged at the start of the step.
+    auto& obstacles = m_contact->obstacles();
+    for (std::size_t o = 0; o < obstacles.size(); ++o) obstacles[o].obstacle->set_pose(m_obstacle_motion[o].pose(state.t));
+    const std::vector<contact::ContactPotential::Pair> pairs = m_contact->active_pairs(state.q);
+    const double min_distance = m_contact->min_distance(state.q);
+
+    if (m_adaptive_stiffness) {
+        double kappa = m_contact->stiffness();
+        if (!pairs.empty() && !m_had_contact) {
+            // First contact: the κ that best balances the other forces at the start of the
+            // step, κ = −g_Bᵀg / ‖g_B‖² over the free DOFs (g_B the barrier gradient at κ = 1).
+            VecX g_other = VecX::Zero(state.q.size()), g_barrier = VecX::Zero(state.q.size());
+            for (const auto& term : m_potential.terms())
+                if (term.get() != m_contact && term.get() != m_friction) term->add_gradient(state.q, 1.0, g_other);
+            m_contact->add_gradient(state.q, 1.0 / kappa, g_barrier);
+            const VecX a = dofs().restrict_to_free(g_barrier), b = dofs().restrict_to_free(g_other);
+            if (a.squaredNorm() > 0) kappa = std::max(kappa, -a.dot(b) / a.squaredNorm());
+        } else if (min_distance < 1e-2 * m_contact->dhat() && min_distance < m_previous_min_distance) {
+            // Vertices keep closing in on an obstacle: stiffen (IPC §4.3's doubling rule).
+            kappa *= 2;
+        }
+        m_contact->set_stiffness(std::clamp(kappa, m_kappa_min, m_kappa_max));
+    }
+    m_had_contact = m_had_contact || !pairs.empty();
+    m_previous_min_distance = min_distance;
+
+    std::vector<Vec3> motion(pairs.size());
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const ObstacleMotion& om = m_obstacle_motion[pairs[k].obstacle];
+        const contact::Pose now = om.pose(state.t), next = om.pose(t_end);
+        const Vec3 local = now.R.transpose() * (pairs[k].proximity.closest - now.t);
+        motion[k] = next.R * local + next.t - pairs[k].proximity.closest;
+    }
+    m_friction->lag(*m_contact, pairs, motion, state.q, h);
+    for (std::size_t o = 0; o < obstacles.size(); ++o) obstacles[o].obstacle->set_pose(m_obstacle_motion[o].pose(t_end));
 }
 
 void Model::prescribe(double t, VecX& q) const

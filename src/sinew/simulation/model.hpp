@@ -3,6 +3,7 @@
 /// A scene turned into a discretized body: the mesh on its rest shape, materials per element,
 /// mass, fixed and prescribed DOFs with their Hessian pattern, and the potential's terms.
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -10,10 +11,13 @@
 #include <sinew/energies/gravity.hpp>
 #include <sinew/energies/nodal_forces.hpp>
 #include <sinew/energies/potential.hpp>
+#include <sinew/contact/contact_potential.hpp>
+#include <sinew/contact/friction_potential.hpp>
 #include <sinew/energies/spring_handles.hpp>
 #include <sinew/mesh/tet_mesh.hpp>
 #include <sinew/scene/scene.hpp>
 #include <sinew/time_integration/mechanical_system.hpp>
+#include <sinew/time_integration/state.hpp>
 
 namespace sinew::simulation {
 
@@ -25,12 +29,40 @@ struct PrescribedGroup {
     std::array<bool, 3> axes;  ///< coordinates that follow the motion
 };
 
-/// Position at time t of a prescribed vertex at rest position X: c + R(t)(X − c) + u(t), with
-/// u and the rotation angle interpolated linearly between keyframes (from the rest pose at
-/// t = 0 to the first keyframe, the last keyframe held after it). Consecutive keyframes with
-/// the same axis interpolate the angle (so several turns are possible); otherwise the
-/// rotations are interpolated along the shortest arc.
+/// A rigid motion x = c + R (X − c) + u of the points X of a kinematic part.
+struct RigidMotion {
+    Mat3 R = Mat3::Identity();
+    Vec3 u = Vec3::Zero();
+    Vec3 apply(const Vec3& X, const Vec3& center) const { return center + R * (X - center) + u; }
+};
+
+/// The motion at time t along `keyframes`: u and the rotation angle interpolated linearly
+/// between keyframes (from the rest pose at t = 0 to the first keyframe, the last keyframe held
+/// after it). Consecutive keyframes with the same axis interpolate the angle (so several turns
+/// are possible); otherwise the rotations are interpolated along the shortest arc. An empty
+/// list is the identity.
+RigidMotion keyframe_motion(const std::vector<scene::Keyframe>& keyframes, double t);
+
+/// Position at time t of a prescribed vertex at rest position X.
 Vec3 prescribed_position(const PrescribedGroup& group, const Vec3& X, double t);
+
+/// A kinematic obstacle's placement along its keyframes (identity when static).
+struct ObstacleMotion {
+    Vec3 center;
+    std::vector<scene::Keyframe> keyframes;
+    /// The obstacle's pose at time t: its local frame is the scene's frame at rest.
+    contact::Pose pose(double t) const;
+};
+
+/// A spring whose target follows keyframes, or that is released at some time.
+struct ScriptedSpring {
+    int handle;          ///< id in SpringHandles (−1 once released)
+    int vertex;
+    Vec3 offset;         ///< rest position when targets are relative, else zero
+    std::vector<scene::TargetKeyframe> keyframes;
+    double release_time;
+    double stiffness;
+};
 
 /// The discretized body. Not copyable or movable: system() points into it.
 class Model {
@@ -59,10 +91,22 @@ public:
 
     /// Writes the positions prescribed at time t into the fixed DOFs of q.
     void prescribe(double t, VecX& q) const;
+
+    /// Prepares a step from `state` of size h: moves scripted spring targets to t + h, lags the
+    /// friction pairs at the start of the step, adapts the barrier stiffness, and places the
+    /// obstacles at their poses at t + h (where the step's solve must keep the body away).
+    void begin_step(const time_integration::State& state, double h);
+
+    /// The contact terms (null without obstacles).
+    contact::ContactPotential* contact() { return m_contact; }
+    const contact::ContactPotential* contact() const { return m_contact; }
+    const contact::FrictionPotential* friction() const { return m_friction; }
     /// The view integrators advance. Valid while the model lives.
     const time_integration::MechanicalSystem& system() const { return m_system; }
 
 private:
+    void build_contact(const scene::Scene& scene);
+
     mesh::TetMesh m_mesh;
     Triangles m_boundary;
     VecX m_rest;
@@ -76,6 +120,16 @@ private:
     energies::NodalForces* m_forces = nullptr;
     energies::SpringHandles* m_handles = nullptr;
     std::vector<PrescribedGroup> m_prescribed;
+    std::vector<ScriptedSpring> m_scripted_springs;
+    contact::ContactPotential* m_contact = nullptr;
+    contact::FrictionPotential* m_friction = nullptr;
+    std::vector<ObstacleMotion> m_obstacle_motion;
+    /// Adaptive barrier stiffness (docs/contact.md): bounds, and the last minimum distance.
+    bool m_adaptive_stiffness = false;
+    double m_kappa_min = 0;
+    double m_kappa_max = 0;
+    double m_previous_min_distance = std::numeric_limits<double>::infinity();
+    bool m_had_contact = false;
     time_integration::MechanicalSystem m_system;
 };
 

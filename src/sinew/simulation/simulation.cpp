@@ -3,17 +3,33 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <nlohmann/json.hpp>
 
 #include <sinew/common/atomic_file.hpp>
+#include <sinew/common/error.hpp>
 #include <sinew/common/log.hpp>
+#include <sinew/mesh/read_surface.hpp>
+#include <sinew/mesh/write_medit.hpp>
+#include <sinew/mesh/write_msh.hpp>
 #include <sinew/output/obj_writer.hpp>
 #include <sinew/output/vtu_writer.hpp>
+#include <sinew/simulation/checkpoint.hpp>
+#include <sinew/simulation/frame_fields.hpp>
 
 namespace sinew::simulation {
 namespace {
+
+/// Points of a file placed like the scene's mesh: scaled, rotated about the origin, translated.
+Points transformed(const scene::MeshSource& source, const Points& X)
+{
+    const Mat3 R = Eigen::AngleAxisd(source.rotation_degrees * std::numbers::pi / 180, source.rotation_axis)
+                       .toRotationMatrix();
+    return (source.scale * X * R.transpose()).rowwise() + source.translate.transpose();
+}
 
 std::vector<std::string> stats_columns(const energies::Potential& potential)
 {
@@ -43,12 +59,21 @@ Simulation::Simulation(const scene::Scene& scene)
     m_num_steps = std::max(m_num_steps, 1);
     if (scene.time.frame_dt > 0)
         m_steps_per_frame = std::max(1, static_cast<int>(std::llround(scene.time.frame_dt / scene.time.dt)));
+    if (scene.output.display) {
+        mesh::SurfaceMesh surface = mesh::read_surface(*scene.output.display);
+        surface.V = transformed(scene.mesh, surface.V);  // into the frame of the simulation mesh
+        m_display = std::make_unique<DisplayMesh>(std::move(surface), m_model->mesh().X, m_model->mesh().T);
+        if (m_display->num_outside() > 0)
+            warn("{}: {} of {} display vertices lie outside the simulation mesh; they follow the nearest tet",
+                 scene.output.display->string(), m_display->num_outside(), m_display->num_vertices());
+    }
 }
 
 time_integration::StepReport Simulation::advance(double h, int depth)
 {
     using time_integration::StepStatus;
     const time_integration::State before = m_state;
+    m_model->begin_step(m_state, h);
     time_integration::StepReport report = m_integrator->step(m_model->system(), m_state, h);
     const auto& settings = m_scene.time;
     const bool too_many_iterations =
@@ -141,6 +166,7 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index)
             {"velocity", 3, std::vector<double>(m_state.v.data(), m_state.v.data() + m_state.v.size())}};
         std::vector<output::Field> cell_fields = {{"energy_density", 1, std::vector<double>(psi.data(), psi.data() + psi.size())},
                                                   {"J", 1, J}};
+        add_stress_fields(model, m_state.q, point_fields, cell_fields);
         std::vector<output::IntField> int_fields = {
             {"region", std::vector<int>(mesh.region.data(), mesh.region.data() + mesh.region.size())},
             {"material", std::vector<int>(model.material_of_element().data(),
@@ -150,6 +176,37 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index)
         output::write_pvd(directory / "frames.pvd", m_frames);
     }
     if (m_scene.output.obj) output::write_obj(directory / fmt::format("surface_{:05d}.obj", index), x, model.boundary());
+    if (m_scene.output.msh) mesh::write_msh(directory / fmt::format("frame_{:05d}.msh", index), model.mesh(), &x);
+    if (m_scene.output.medit) {
+        mesh::TetMesh deformed = model.mesh();
+        deformed.X = x;
+        mesh::write_medit(directory / fmt::format("frame_{:05d}.mesh", index), deformed);
+    }
+    if (m_display) {
+        const Points y = m_display->positions(m_state.q);
+        output::write_obj(directory / fmt::format("display_{:05d}.obj", index), y, m_display->triangles());
+        if (m_scene.output.pc2) {
+            m_display_cache.truncate(index);
+            m_display_cache.add_frame(y);
+            m_display_cache.write(directory / "display.pc2");
+        }
+    }
+    if (m_scene.output.pc2) {
+        // The same vertices, in the same order, as each surface_NNNNN.obj (write_obj keeps the
+        // vertices the triangles use, in increasing order).
+        if (m_surface_vertices.empty()) {
+            std::vector<bool> used(static_cast<std::size_t>(x.rows()), false);
+            for (Eigen::Index i = 0; i < model.boundary().size(); ++i) used[model.boundary().data()[i]] = true;
+            for (Eigen::Index v = 0; v < x.rows(); ++v)
+                if (used[static_cast<std::size_t>(v)]) m_surface_vertices.push_back(static_cast<int>(v));
+        }
+        Points surface(static_cast<Eigen::Index>(m_surface_vertices.size()), 3);
+        for (std::size_t i = 0; i < m_surface_vertices.size(); ++i)
+            surface.row(static_cast<Eigen::Index>(i)) = x.row(m_surface_vertices[i]);
+        m_surface_cache.truncate(index);
+        m_surface_cache.add_frame(surface);
+        m_surface_cache.write(directory / "surface.pc2");
+    }
 }
 
 RunSummary Simulation::run(const RunOptions& options)
@@ -173,10 +230,17 @@ RunSummary Simulation::run(const RunOptions& options)
     auto write_stats = [&] {
         if (options.write_outputs && m_scene.output.stats) m_stats.write_csv(summary.output_directory / "stats.csv");
     };
-    int frame_index = 0;
-    if (options.write_outputs) write_frame(summary.output_directory, frame_index);
-    ++frame_index;
-    frame_done();
+    // A resumed run has written its frames up to the checkpoint already.
+    int frame_index = m_frames_written;
+    if (frame_index == 0) {
+        if (options.write_outputs) write_frame(summary.output_directory, frame_index);
+        m_frames_written = ++frame_index;
+        frame_done();
+    }
+    auto checkpoint = [&] {
+        summary.checkpoint = summary.output_directory / "checkpoint.bin";
+        save_checkpoint(summary.checkpoint);
+    };
 
     long iterations = 0;
     int warned = 0;
@@ -206,9 +270,17 @@ RunSummary Simulation::run(const RunOptions& options)
         const bool frame_due = (m_steps_taken % m_steps_per_frame == 0) || m_steps_taken == last_step;
         if (frame_due) {
             if (options.write_outputs) write_frame(summary.output_directory, frame_index);
-            ++frame_index;
+            m_frames_written = ++frame_index;
             write_stats();
             frame_done();
+            const int every = m_scene.output.checkpoint_every;
+            if (options.write_outputs && every > 0 && frame_index % every == 0) checkpoint();
+        }
+        if (options.should_stop && options.should_stop()) {
+            write_stats();
+            checkpoint();
+            summary.interrupted = true;
+            break;
         }
     }
     write_stats();
@@ -245,6 +317,85 @@ RunSummary Simulation::run(const RunOptions& options)
         write_file_atomically(summary.output_directory / "summary.json", j.dump(2) + "\n");
     }
     return summary;
+}
+
+void Simulation::save_checkpoint(const std::filesystem::path& path) const
+{
+    Checkpoint c;
+    c.integrator = std::string(m_integrator->name());
+    c.num_vertices = m_model->mesh().num_vertices();
+    c.q = m_state.q;
+    c.v = m_state.v;
+    c.t = m_state.t;
+    c.steps_taken = m_steps_taken;
+    c.frames_written = m_frames_written;
+    c.pvd_frames = m_frames;
+    c.stats_columns = m_stats.columns();
+    c.stats_rows = m_stats.rows();
+    c.handles = m_model->handles().handles();
+    c.integrator_history = m_integrator->save_history();
+    write_checkpoint(path, c);
+}
+
+void Simulation::resume(const std::filesystem::path& checkpoint, const std::filesystem::path& output_directory)
+{
+    const Checkpoint c = read_checkpoint(checkpoint);
+    auto mismatch = [&](const std::string& what) {
+        throw InputError(checkpoint, 0, fmt::format("the checkpoint is of another scene: {}", what));
+    };
+    if (c.integrator != m_integrator->name())
+        mismatch(fmt::format("its integrator is {}, the scene's is {}", c.integrator, m_integrator->name()));
+    if (c.num_vertices != m_model->mesh().num_vertices())
+        mismatch(fmt::format("{} vertices, the scene's mesh has {}", c.num_vertices, m_model->mesh().num_vertices()));
+    if (c.stats_columns != m_stats.columns()) mismatch("its stats columns (potential terms) differ");
+    if (c.steps_taken > m_num_steps) mismatch(fmt::format("{} steps taken of the scene's {}", c.steps_taken, m_num_steps));
+
+    m_state.q = c.q;
+    m_state.v = c.v;
+    m_state.t = c.t;
+    m_steps_taken = c.steps_taken;
+    m_frames_written = c.frames_written;
+    m_frames = c.pvd_frames;
+    m_stats = output::StatsTable(c.stats_columns);
+    for (const auto& row : c.stats_rows) m_stats.add_row(row);
+
+    // Scripted springs move and release by time: bring them to the checkpoint's time first, as
+    // the last step before it did, then make the handles exactly those of the checkpoint.
+    m_model->begin_step(m_state, 0.0);
+    energies::SpringHandles& springs = m_model->handles();
+    const std::map<int, energies::SpringHandles::Handle> now = springs.handles();
+    for (const auto& [id, handle] : now)
+        if (!c.handles.count(id)) springs.release(id);
+    for (const auto& [id, handle] : c.handles) {
+        const auto it = now.find(id);
+        if (it == now.end()) {
+            if (springs.attach(handle.vertex, handle.target, handle.stiffness) != id)
+                mismatch(fmt::format("spring handle {} cannot be recreated with its id", id));
+        } else {
+            if (it->second.vertex != handle.vertex || it->second.stiffness != handle.stiffness)
+                mismatch(fmt::format("spring handle {} differs", id));
+            springs.move(id, handle.target);
+        }
+    }
+    try {
+        m_integrator->load_history(c.integrator_history);
+    } catch (const Error& e) {
+        throw InputError(checkpoint, 0, e.what());
+    }
+
+    // Point caches: the frames up to the checkpoint (the killed run may have written more).
+    auto reload = [&](output::PointCache& cache, const std::filesystem::path& file) {
+        std::error_code error;
+        if (!std::filesystem::exists(file, error)) return;
+        cache = output::PointCache::read(file);
+        if (cache.num_frames() < m_frames_written)
+            throw InputError(file, 0, fmt::format("has {} frames, the checkpoint {}", cache.num_frames(), m_frames_written));
+        cache.truncate(m_frames_written);
+    };
+    if (m_scene.output.pc2) {
+        reload(m_surface_cache, output_directory / "surface.pc2");
+        if (m_display) reload(m_display_cache, output_directory / "display.pc2");
+    }
 }
 
 }  // namespace sinew::simulation

@@ -15,7 +15,9 @@
 #include <optional>
 
 #include <sinew/common/parallel.hpp>
+#include <sinew/output/point_cache.hpp>
 #include <sinew/output/stats_table.hpp>
+#include <sinew/simulation/display_mesh.hpp>
 #include <sinew/simulation/model.hpp>
 #include <sinew/time_integration/time_integrator.hpp>
 
@@ -38,6 +40,9 @@ struct RunOptions {
     bool write_outputs = true;
     /// Called after every frame.
     std::function<void(const Progress&)> on_frame;
+    /// Polled after every step: when it returns true (a signal handler's flag), the run writes
+    /// a checkpoint and stops with summary.interrupted set.
+    std::function<bool()> should_stop;
 };
 
 struct RunSummary {
@@ -53,6 +58,8 @@ struct RunSummary {
     bool diverged = false;
     int diverged_at_step = -1;
     std::string message;           ///< why it diverged
+    bool interrupted = false;      ///< stopped by RunOptions::should_stop, after a checkpoint
+    std::filesystem::path checkpoint;  ///< the last checkpoint written ("" when none)
     std::filesystem::path output_directory;
 };
 
@@ -87,6 +94,17 @@ public:
     /// The stats collected so far, one row per step.
     const output::StatsTable& stats() const { return m_stats; }
 
+    /// Writes everything needed to continue this run (simulation/checkpoint.hpp) to `path`.
+    void save_checkpoint(const std::filesystem::path& path) const;
+    /// Continues from a checkpoint of the same scene: state, step and frame counters, .pvd
+    /// entries, stats rows, spring handles and the integrator's history are restored, so that
+    /// run() reaches the bit-identical state of an uninterrupted run. `output_directory` holds
+    /// the interrupted run's files (its point caches are reloaded and cut to the checkpoint).
+    /// Throws InputError when the checkpoint is unreadable or belongs to another scene.
+    void resume(const std::filesystem::path& checkpoint, const std::filesystem::path& output_directory);
+    /// The embedded display mesh (output.display), or nullptr.
+    const DisplayMesh* display() const { return m_display.get(); }
+
 private:
     void record_stats(const time_integration::StepReport& report);
     /// One step of size h, split recursively while it fails (depth: splits so far).
@@ -102,6 +120,11 @@ private:
     int m_steps_taken = 0;
     output::StatsTable m_stats;
     std::vector<std::pair<double, std::string>> m_frames;  // for the .pvd
+    int m_frames_written = 0;                               // frames 0 … m_frames_written − 1 done
+    std::unique_ptr<DisplayMesh> m_display;
+    output::PointCache m_surface_cache;  // output.pc2: the boundary surface per frame
+    output::PointCache m_display_cache;  // and the display mesh
+    std::vector<int> m_surface_vertices; // the boundary vertices, in surface_NNNNN.obj's order
 };
 
 }  // namespace sinew::simulation

@@ -23,6 +23,21 @@ public:
     bool is_implicit() const override { return true; }
     int order() const override { return 2; }
     StepReport step(const MechanicalSystem& system, State& state, double h) override;
+    std::string save_history() const override
+    {
+    return HistoryWriter().state(m_last).state(m_previous).vector(m_before_previous).number(m_h).integer(m_history).bytes();
+    }
+    void load_history(std::string_view history) override
+    {
+        if (history.empty()) return;  // a checkpoint from before the first step
+    HistoryReader r(history);
+    m_last = r.state();
+    m_previous = r.state();
+    m_before_previous = r.vector();
+    m_h = r.number();
+    m_history = static_cast<int>(r.integer());
+    r.finish();
+    }
 
 private:
     ImplicitSolver m_solver;

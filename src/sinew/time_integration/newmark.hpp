@@ -27,6 +27,19 @@ public:
     bool is_implicit() const override { return true; }
     int order() const override { return m_gamma == 0.5 ? 2 : 1; }
     StepReport step(const MechanicalSystem& system, State& state, double h) override;
+    std::string save_history() const override
+    {
+    return HistoryWriter().state(m_last).vector(m_a).integer(m_have_history ? 1 : 0).bytes();
+    }
+    void load_history(std::string_view history) override
+    {
+        if (history.empty()) return;  // a checkpoint from before the first step
+    HistoryReader r(history);
+    m_last = r.state();
+    m_a = r.vector();
+    m_have_history = r.integer() != 0;
+    r.finish();
+    }
 
 private:
     ImplicitSolver m_solver;

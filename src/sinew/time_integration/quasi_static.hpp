@@ -19,6 +19,15 @@ public:
     int order() const override { return 0; }
     /// Velocities become (qᵗ⁺¹ − qᵗ)/h.
     StepReport step(const MechanicalSystem& system, State& state, double h) override;
+    /// Whether the load ramp of the first step is still to come.
+    std::string save_history() const override { return HistoryWriter().integer(m_first_step ? 1 : 0).bytes(); }
+    void load_history(std::string_view history) override
+    {
+        if (history.empty()) return;
+        HistoryReader r(history);
+        m_first_step = r.integer() != 0;
+        r.finish();
+    }
 
 private:
     optimization::Minimizer m_minimizer;

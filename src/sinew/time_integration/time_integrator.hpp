@@ -3,11 +3,14 @@
 /// A time-stepping scheme: advances a State by one step of size h. Implicit schemes turn the
 /// step into an Objective and minimize it; explicit ones evaluate forces.
 
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include <sinew/common/error.hpp>
 #include <sinew/optimization/settings.hpp>
 #include <sinew/time_integration/mechanical_system.hpp>
 #include <sinew/time_integration/state.hpp>
@@ -24,6 +27,84 @@ public:
     virtual int order() const = 0;
     /// Advances `state` from t to t + h. On DIVERGED the state is left unchanged.
     virtual StepReport step(const MechanicalSystem& system, State& state, double h) = 0;
+
+    /// What the scheme remembers of earlier steps (BDF2's previous states, Newmark's
+    /// acceleration), as bytes, so that a checkpointed run resumes bit-identically; empty for
+    /// schemes that start every step afresh.
+    virtual std::string save_history() const { return {}; }
+    /// Restores what save_history() returned, from a scheme of the same name on the same model.
+    /// Throws Error when the bytes do not fit (another scheme, another mesh, a damaged file).
+    virtual void load_history(std::string_view history)
+    {
+        if (!history.empty()) throw Error("this integrator keeps no history, but the checkpoint has one");
+    }
+};
+
+/// Bytes of a history blob: doubles, ints and vectors in native byte order (a checkpoint is
+/// resumed on the machine kind that wrote it).
+class HistoryWriter {
+public:
+    HistoryWriter& number(double v) { return raw(&v, sizeof v); }
+    HistoryWriter& integer(std::int64_t v) { return raw(&v, sizeof v); }
+    HistoryWriter& vector(const VecX& v)
+    {
+        integer(v.size());
+        return raw(v.data(), sizeof(double) * static_cast<std::size_t>(v.size()));
+    }
+    HistoryWriter& state(const State& s) { return vector(s.q).vector(s.v).number(s.t); }
+    const std::string& bytes() const { return m_bytes; }
+
+private:
+    HistoryWriter& raw(const void* p, std::size_t n)
+    {
+        m_bytes.append(static_cast<const char*>(p), n);
+        return *this;
+    }
+    std::string m_bytes;
+};
+
+/// Reads what a HistoryWriter wrote, in the same order; throws Error past the end.
+class HistoryReader {
+public:
+    explicit HistoryReader(std::string_view bytes) : m_bytes(bytes) {}
+    double number() { return take<double>(); }
+    std::int64_t integer() { return take<std::int64_t>(); }
+    VecX vector()
+    {
+        const std::int64_t n = integer();
+        if (n < 0 || static_cast<std::uint64_t>(n) > (m_bytes.size() - m_pos) / sizeof(double))
+            throw Error("integrator history: a vector runs past the end of the data");
+        VecX v(n);
+        std::memcpy(v.data(), m_bytes.data() + m_pos, sizeof(double) * static_cast<std::size_t>(n));
+        m_pos += sizeof(double) * static_cast<std::size_t>(n);
+        return v;
+    }
+    State state()
+    {
+        State s;
+        s.q = vector();
+        s.v = vector();
+        s.t = number();
+        return s;
+    }
+    /// Throws unless every byte was read.
+    void finish() const
+    {
+        if (m_pos != m_bytes.size()) throw Error("integrator history: unexpected bytes at the end");
+    }
+
+private:
+    template <typename T>
+    T take()
+    {
+        if (m_bytes.size() - m_pos < sizeof(T)) throw Error("integrator history: truncated");
+        T v;
+        std::memcpy(&v, m_bytes.data() + m_pos, sizeof(T));
+        m_pos += sizeof(T);
+        return v;
+    }
+    std::string_view m_bytes;
+    std::size_t m_pos = 0;
 };
 
 /// Names accepted by make_integrator(): backward_euler, bdf2, newmark, implicit_midpoint,

@@ -21,12 +21,13 @@ const std::map<std::string, std::set<std::string>> ALLOWED = {
     {"fem", {"common"}},
     {"materials", {"common"}},
     {"energies", {"common", "fem", "materials"}},
+    {"contact", {"common", "fem", "materials", "energies"}},
     {"optimization", {"common"}},
     {"time_integration", {"common", "fem", "materials", "energies", "optimization"}},
     {"scene", {"common", "fem", "materials", "optimization", "time_integration"}},
     {"output", {"common"}},
-    {"simulation", {"common", "mesh", "fem", "materials", "energies", "optimization", "time_integration",
-                    "scene", "output"}},
+    {"simulation", {"common", "mesh", "fem", "materials", "energies", "contact", "optimization",
+                    "time_integration", "scene", "output"}},
 };
 
 TEST(Architecture, ModulesIncludeOnlyTheModulesBeneathThem)

@@ -177,7 +177,8 @@ const BadFile BAD_FILES[] = {
     {"tetgen_missing_column.node", 2,
      "expected 5 numbers (index, x, y, z, 1 attribute, 0 boundary markers), found 4"},
     // Dispatch
-    {"surface.obj", 0, "unsupported mesh file extension '.obj'; supported are .mesh"},
+    {"points.xyz", 0, "unsupported mesh file extension '.xyz'; supported are .mesh"},
+    {"surface.obj", 0, "a closed surface needs at least 4 vertices and 4 triangles"},
     {"does_not_exist.mesh", 0, "the file does not exist"},
 };
 

@@ -1,0 +1,173 @@
+#include <sinew/contact/contact_potential.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+#include <Eigen/Eigenvalues>
+
+#include <sinew/common/error.hpp>
+#include <sinew/common/parallel.hpp>
+#include <sinew/contact/barrier.hpp>
+
+namespace sinew::contact {
+namespace {
+
+constexpr double CCD_SAFETY = 0.8;  // fraction of the time of impact a step may take
+
+Mat3 project_psd3(const Mat3& H, PsdProjection projection)
+{
+    if (projection == PsdProjection::NONE) return H;
+    Eigen::SelfAdjointEigenSolver<Mat3> eigen(H);
+    Vec3 lambda = eigen.eigenvalues();
+    if (lambda.minCoeff() >= 0) return H;
+    for (int i = 0; i < 3; ++i) lambda[i] = projection == PsdProjection::ABS ? std::abs(lambda[i]) : std::max(lambda[i], 0.0);
+    return eigen.eigenvectors() * lambda.asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+std::mutex& record_mutex()
+{
+    static std::mutex mutex;
+    return mutex;
+}
+
+}  // namespace
+
+ContactPotential::ContactPotential(std::vector<int> surface_vertices, double dhat, double stiffness)
+    : m_vertices(std::move(surface_vertices)), m_dhat(dhat), m_kappa(stiffness),
+      m_min_seen(std::numeric_limits<double>::infinity())
+{
+    if (!(dhat > 0) || !std::isfinite(dhat)) fail("contact dhat must be a positive distance, got {}", dhat);
+    set_stiffness(stiffness);
+}
+
+void ContactPotential::set_stiffness(double kappa)
+{
+    if (!(kappa > 0) || !std::isfinite(kappa)) fail("barrier stiffness must be positive, got {}", kappa);
+    m_kappa = kappa;
+}
+
+int ContactPotential::add_obstacle(std::unique_ptr<Obstacle> obstacle, double friction)
+{
+    if (!(friction >= 0) || !std::isfinite(friction)) fail("friction coefficient must be ≥ 0, got {}", friction);
+    m_obstacles.push_back({std::move(obstacle), friction});
+    return static_cast<int>(m_obstacles.size()) - 1;
+}
+
+void ContactPotential::record(double distance) const
+{
+    std::lock_guard lock(record_mutex());
+    m_min_seen = std::min(m_min_seen, distance);
+}
+
+double ContactPotential::value(const VecX& x) const
+{
+    if (m_obstacles.empty()) return 0;
+    bool infeasible = false;
+    const double sum = deterministic_sum(m_vertices.size(), [&](std::size_t i) {
+        const Vec3 p = x.segment<3>(3 * m_vertices[i]);
+        double vertex_sum = 0;
+        for (const ContactObstacle& o : m_obstacles) {
+            Proximity near;
+            if (!o.obstacle->proximity(p, m_dhat, near)) continue;
+            if (near.distance <= 0) infeasible = true;
+            vertex_sum += barrier(near.distance, m_dhat);
+        }
+        return vertex_sum;
+    });
+    if (infeasible) {
+        std::lock_guard lock(record_mutex());
+        ++m_infeasible;
+    }
+    return m_kappa * sum;
+}
+
+bool ContactPotential::vertex_terms(const Vec3& p, Vec3& g, Mat3* H) const
+{
+    bool any = false;
+    g.setZero();
+    if (H) H->setZero();
+    for (const ContactObstacle& o : m_obstacles) {
+        Proximity near;
+        if (!o.obstacle->proximity(p, m_dhat, near)) continue;
+        record(near.distance);
+        any = true;
+        const double b1 = barrier_first_derivative(near.distance, m_dhat);
+        g += m_kappa * b1 * near.gradient;
+        if (H) {
+            const double b2 = barrier_second_derivative(near.distance, m_dhat);
+            *H += m_kappa * (b2 * near.gradient * near.gradient.transpose() + b1 * near.hessian);
+        }
+    }
+    return any;
+}
+
+void ContactPotential::add_gradient(const VecX& x, double weight, VecX& gradient) const
+{
+    if (m_obstacles.empty()) return;
+    // Each surface vertex is distinct, so the writes never collide.
+    parallel_for(m_vertices.size(), [&](std::size_t i) {
+        const int v = m_vertices[i];
+        Vec3 g;
+        if (vertex_terms(x.segment<3>(3 * v), g, nullptr)) gradient.segment<3>(3 * v) += weight * g;
+    });
+}
+
+void ContactPotential::add_gradient_hessian(const VecX& x, double weight, VecX& gradient,
+                                            const fem::HessianPattern& pattern, std::span<double> values,
+                                            PsdProjection projection) const
+{
+    if (m_obstacles.empty()) return;
+    parallel_for(m_vertices.size(), [&](std::size_t i) {
+        const int v = m_vertices[i];
+        Vec3 g;
+        Mat3 H;
+        if (!vertex_terms(x.segment<3>(3 * v), g, &H)) return;
+        gradient.segment<3>(3 * v) += weight * g;
+        // b'·∇²d is negative semi-definite where the obstacle is convex: project per vertex.
+        pattern.add_vertex_block(v, weight * project_psd3(H, projection), values);
+    });
+}
+
+double ContactPotential::max_step_size(const VecX& x, const VecX& dx) const
+{
+    if (m_obstacles.empty()) return 1.0;
+    std::vector<double> per_vertex(m_vertices.size(), 1.0);
+    parallel_for(m_vertices.size(), [&](std::size_t i) {
+        const int v = m_vertices[i];
+        const Vec3 p = x.segment<3>(3 * v), dp = dx.segment<3>(3 * v);
+        if (dp.squaredNorm() == 0) return;
+        double toi = 1;
+        for (const ContactObstacle& o : m_obstacles) toi = std::min(toi, o.obstacle->time_of_impact(p, dp));
+        per_vertex[i] = toi;
+    });
+    const double toi = *std::min_element(per_vertex.begin(), per_vertex.end());
+    return toi >= 1 ? 1.0 : CCD_SAFETY * toi;
+}
+
+double ContactPotential::min_distance(const VecX& x) const
+{
+    double best = std::numeric_limits<double>::infinity();
+    for (int v : m_vertices)
+        for (const ContactObstacle& o : m_obstacles) {
+            Proximity near;
+            if (o.obstacle->proximity(x.segment<3>(3 * v), std::numeric_limits<double>::infinity(), near))
+                best = std::min(best, near.distance);
+        }
+    return best;
+}
+
+std::vector<ContactPotential::Pair> ContactPotential::active_pairs(const VecX& x) const
+{
+    std::vector<Pair> pairs;
+    for (int v : m_vertices)
+        for (std::size_t o = 0; o < m_obstacles.size(); ++o) {
+            Proximity near;
+            if (m_obstacles[o].obstacle->proximity(x.segment<3>(3 * v), m_dhat, near) && near.distance > 0)
+                pairs.push_back({v, static_cast<int>(o), near});
+        }
+    return pairs;
+}
+
+}  // namespace sinew::contact

@@ -1,0 +1,84 @@
+#pragma once
+/// @file
+/// Barrier contact between the body's surface vertices and kinematic obstacles, after
+/// Incremental Potential Contact (Li et al. 2020):
+///     B(x) = κ Σ_{v ∈ surface} Σ_{o ∈ obstacles} b(d_o(x_v)),   b the log barrier (barrier.hpp)
+/// and its line-search bound: max_step_size() is a conservative continuous collision check
+/// (0.8 × the first time of impact), so no accepted iterate touches an obstacle.
+///
+/// The obstacles hold their pose at the end of the step being solved; the simulation moves
+/// them (and adapts κ) between steps.
+
+#include <memory>
+#include <vector>
+
+#include <sinew/contact/obstacle.hpp>
+#include <sinew/energies/potential_term.hpp>
+
+namespace sinew::contact {
+
+using materials::PsdProjection;
+
+struct ContactObstacle {
+    std::unique_ptr<Obstacle> obstacle;
+    double friction = 0;  ///< Coulomb coefficient μ against this obstacle
+};
+
+class ContactPotential final : public energies::PotentialTerm {
+public:
+    /// @param surface_vertices  the vertices that can touch (the body's boundary vertices)
+    /// @param dhat  activation distance d̂ (m), > 0
+    /// @param stiffness  barrier stiffness κ (N/m), > 0
+    ContactPotential(std::vector<int> surface_vertices, double dhat, double stiffness);
+
+    std::string_view name() const override { return "contact"; }
+    double value(const VecX& x) const override;
+    void add_gradient(const VecX& x, double weight, VecX& gradient) const override;
+    void add_gradient_hessian(const VecX& x, double weight, VecX& gradient,
+                              const fem::HessianPattern& pattern, std::span<double> values,
+                              PsdProjection projection) const override;
+    /// 0.8 × the first time of impact of any surface vertex with any obstacle along dx
+    /// (1 when none): the barrier then keeps the iterate away from contact.
+    double max_step_size(const VecX& x, const VecX& dx) const override;
+
+    /// Adds an obstacle; returns its index.
+    int add_obstacle(std::unique_ptr<Obstacle> obstacle, double friction);
+    std::vector<ContactObstacle>& obstacles() { return m_obstacles; }
+    const std::vector<ContactObstacle>& obstacles() const { return m_obstacles; }
+    const std::vector<int>& surface_vertices() const { return m_vertices; }
+
+    double dhat() const { return m_dhat; }
+    double stiffness() const { return m_kappa; }
+    void set_stiffness(double kappa);
+
+    /// Smallest vertex–obstacle distance at x (+∞ without obstacles).
+    double min_distance(const VecX& x) const;
+    /// Smallest distance seen at any gradient evaluation so far (every Newton iterate) and at
+    /// how many value evaluations a trial point touched or crossed an obstacle (must stay 0:
+    /// the collision check prevents it).
+    double min_distance_seen() const { return m_min_seen; }
+    long infeasible_evaluations() const { return m_infeasible; }
+
+    /// The pairs closer than d̂ at x: (vertex, obstacle, proximity).
+    struct Pair {
+        int vertex;
+        int obstacle;
+        Proximity proximity;
+    };
+    std::vector<Pair> active_pairs(const VecX& x) const;
+
+private:
+    /// Gradient g (3) and Hessian H (3×3) of κ Σ_o b(d_o) at vertex position p; false when no
+    /// obstacle is within d̂.
+    bool vertex_terms(const Vec3& p, Vec3& g, Mat3* H) const;
+    void record(double distance) const;
+
+    std::vector<int> m_vertices;
+    double m_dhat;
+    double m_kappa;
+    std::vector<ContactObstacle> m_obstacles;
+    mutable double m_min_seen;
+    mutable long m_infeasible = 0;
+};
+
+}  // namespace sinew::contact

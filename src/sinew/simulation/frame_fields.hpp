@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// The mechanical fields a frame's .vtu carries beyond positions and energies: Cauchy stress, von
+/// Mises stress, Green–Lagrange strain per tet, and the elastic force on each vertex.
+
+#include <vector>
+
+#include <sinew/output/vtu_writer.hpp>
+#include <sinew/simulation/model.hpp>
+
+namespace sinew::simulation {
+
+/// Appends, for positions q (3#V):
+/// - cell "cauchy_stress" (9 components, row-major σ = P Fᵀ / J, Pa; symmetric for the
+///   isotropic hyperelastic models),
+/// - cell "von_mises" (√(3/2 s:s), s = σ − tr(σ)/3 I, Pa),
+/// - cell "green_strain" (9 components, E = ½(FᵀF − I)),
+/// - point "elastic_force" (3 components, −∂V_el/∂x, N; on fixed vertices the reaction of the
+///   body on its supports).
+void add_stress_fields(const Model& model, const VecX& q, std::vector<output::Field>& point_fields,
+                       std::vector<output::Field>& cell_fields);
+
+}  // namespace sinew::simulation

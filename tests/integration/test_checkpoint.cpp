@@ -1,0 +1,172 @@
+// Checkpoint and resume: a run stopped at a step boundary and continued from its checkpoint
+// reaches the bit-identical state of an uninterrupted run, for every integrator (those that keep
+// history between steps included), through the library and through `sinew run --resume` after a
+// real SIGINT.
+
+#include <sinew/simulation/checkpoint.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <sinew/common/error.hpp>
+#include <sinew/time_integration/time_integrator.hpp>
+
+#include "support/paths.hpp"
+#include "support/run_process.hpp"
+#include "support/scene_fixture.hpp"
+
+namespace sinew::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string scene_json(const std::string& integrator, const fs::path& out, int checkpoint_every = 0)
+{
+    return fmt::format(R"({{
+        "mesh": {{"box": {{"min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "cells": [4, 1, 1]}}}},
+        "materials": [{{"model": "neo_hookean", "youngs_modulus": 5e4, "poisson_ratio": 0.4, "density": 1000}}],
+        "fixed": [{{"select": {{"side": "x_min"}}}}],
+        "loads": {{"springs": [{{"select": {{"side": "x_max"}}, "target": [0, 0.02, 0], "relative": true,
+                               "stiffness": 50}}]}},
+        "time": {{"integrator": "{}", "dt": 0.002, "duration": 0.016, "frame_dt": 0.004}},
+        "output": {{"directory": "{}", "pc2": true, "checkpoint_every": {}}}
+    }})",
+                       integrator, out.generic_string(), checkpoint_every);
+}
+
+/// Stats columns that do not measure wall-clock time (those differ between any two runs).
+std::vector<std::vector<std::string>> timeless(const output::StatsTable& stats)
+{
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& row : stats.rows()) {
+        std::vector<std::string> kept;
+        for (std::size_t c = 0; c < row.size(); ++c)
+            if (stats.columns()[c].find("seconds") == std::string::npos) kept.push_back(row[c]);
+        rows.push_back(kept);
+    }
+    return rows;
+}
+
+class CheckpointTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CheckpointTest, ResumedRunIsBitIdenticalToAnUninterruptedOne)
+{
+    const std::string integrator = GetParam();
+    const fs::path dir = temp_dir("checkpoint_" + integrator);
+    auto straight = simulation_from_text(scene_json(integrator, dir / "straight"));
+    straight->run({});
+
+    auto first = simulation_from_text(scene_json(integrator, dir / "split"));
+    simulation::RunOptions stop_after_3;
+    int steps = 0;
+    stop_after_3.should_stop = [&] { return ++steps == 3; };  // between frames 1 and 2
+    const simulation::RunSummary interrupted = first->run(stop_after_3);
+    ASSERT_TRUE(interrupted.interrupted);
+    ASSERT_EQ(interrupted.checkpoint, dir / "split" / "checkpoint.bin");
+    first.reset();  // the process that ran it is gone
+
+    auto second = simulation_from_text(scene_json(integrator, dir / "split"));
+    second->resume(dir / "split" / "checkpoint.bin", dir / "split");
+    EXPECT_EQ(second->steps_taken(), 3);
+    const simulation::RunSummary rest = second->run({});
+    EXPECT_FALSE(rest.interrupted);
+
+    EXPECT_EQ(second->steps_taken(), straight->steps_taken());
+    EXPECT_TRUE(second->state().q == straight->state().q) << "positions differ after resuming";
+    EXPECT_TRUE(second->state().v == straight->state().v) << "velocities differ after resuming";
+    EXPECT_EQ(second->state().t, straight->state().t);
+    EXPECT_EQ(timeless(second->stats()), timeless(straight->stats()));
+    for (const char* file : {"frame_00004.vtu", "frames.pvd", "surface.pc2", "surface_00004.obj"}) {
+        std::ifstream a(dir / "straight" / file, std::ios::binary), b(dir / "split" / file, std::ios::binary);
+        const std::string x{std::istreambuf_iterator<char>(a), {}}, y{std::istreambuf_iterator<char>(b), {}};
+        EXPECT_FALSE(x.empty()) << file;
+        EXPECT_TRUE(x == y) << file << " differs";
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryIntegrator, CheckpointTest,
+                         ::testing::ValuesIn(time_integration::available_integrators()));
+
+TEST(Checkpoint, DamagedOrForeignCheckpointsAreRejected)
+{
+    const fs::path dir = temp_dir("checkpoint_bad");
+    auto sim = simulation_from_text(scene_json("bdf2", dir));
+    simulation::RunOptions two_steps;
+    two_steps.max_steps = 2;
+    sim->run(two_steps);
+    sim->save_checkpoint(dir / "checkpoint.bin");
+    std::string bytes;
+    {
+        std::ifstream in(dir / "checkpoint.bin", std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    auto expect_error = [&](const std::string& contents, const std::string& problem) {
+        {
+            std::ofstream out(dir / "bad.bin", std::ios::binary);
+            out << contents;
+        }
+        try {
+            simulation::read_checkpoint(dir / "bad.bin");
+            ADD_FAILURE() << "expected an InputError: " << problem;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("bad.bin"), std::string::npos) << e.what();
+        }
+    };
+    expect_error("hello", "not a Sinew checkpoint");
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] ^= 1;
+    expect_error(flipped, "damaged");
+    expect_error(bytes.substr(0, bytes.size() - 9), "damaged");
+
+    auto other = simulation_from_text(scene_json("newmark", dir));
+    try {
+        other->resume(dir / "checkpoint.bin", dir);
+        FAIL() << "a bdf2 checkpoint must not resume a newmark scene";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("its integrator is bdf2, the scene's is newmark"), std::string::npos)
+            << e.what();
+    }
+}
+
+// ---- Through the command line, with a real signal --------------------------------------------
+
+std::string read_bytes(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+TEST(CheckpointCli, SigintCheckpointsAndResumeReachesTheUninterruptedFinalFrame)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path dir = temp_dir("checkpoint_cli");
+    {
+        std::ofstream(dir / "scene.json") << scene_json("bdf2", "unused");
+    }
+    const ProcessResult straight = run_sinew({"run", (dir / "scene.json").string(), "-o", (dir / "a").string(), "-q"});
+    ASSERT_EQ(straight.exit_code, 0) << straight.describe();
+
+    const ProcessResult stopped = run_sinew(
+        {"run", (dir / "scene.json").string(), "-o", (dir / "b").string(), "-q", "--interrupt-after-steps", "5"});
+    ASSERT_TRUE(stopped.exited_normally()) << stopped.describe();
+    EXPECT_EQ(stopped.exit_code, 130) << stopped.describe();
+    EXPECT_NE(stopped.err.find("interrupted by SIGINT at step 5"), std::string::npos) << stopped.describe();
+    EXPECT_NE(stopped.err.find("--resume " + (dir / "b").string()), std::string::npos) << stopped.describe();
+    ASSERT_TRUE(fs::exists(dir / "b" / "checkpoint.bin"));
+    EXPECT_FALSE(fs::exists(dir / "b" / "frame_00004.vtu")) << "the run stopped before its last frame";
+
+    const ProcessResult resumed =
+        run_sinew({"run", (dir / "scene.json").string(), "--resume", (dir / "b").string(), "-q"});
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.describe();
+    for (const char* file : {"frame_00004.vtu", "frame_00002.vtu", "frames.pvd", "surface.pc2"})
+        EXPECT_TRUE(read_bytes(dir / "a" / file) == read_bytes(dir / "b" / file)) << file << " differs";
+}
+
+}  // namespace
+}  // namespace sinew::testing
