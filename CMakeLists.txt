@@ -20,7 +20,7 @@ option(SINEW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SINEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 set(SINEW_ALL_MODULES common mesh fem materials energies contact optimization time_integration scene output
-    simulation)
+    simulation render)
 # Building a subset (e.g. -DSINEW_MODULES="common;mesh") compiles just those modules and their
 # unit tests: handy while one module is under construction.
 # The simulation module uses every other one, so a list naming it means all of them.

@@ -2,4 +2,10 @@ file(GLOB SINEW_APP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 add_executable(sinew_cli ${SINEW_APP_SOURCES})
 set_target_properties(sinew_cli PROPERTIES OUTPUT_NAME sinew)
 target_link_libraries(sinew_cli PRIVATE sinew::sinew CLI11::CLI11 sinew_warnings)
+# `sinew plot` runs app/plot_stats.py with /usr/bin/python3; the script is compiled into the
+# program (plot_script.hpp), so an installed sinew needs no data files beside it.
+file(READ "${CMAKE_CURRENT_SOURCE_DIR}/plot_stats.py" SINEW_PLOT_SCRIPT)
+configure_file(plot_script.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/plot_script.hpp" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plot_stats.py)
+target_include_directories(sinew_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 install(TARGETS sinew_cli RUNTIME DESTINATION bin)

@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "run_pictures.hpp"
 
 #include <cctype>
 #include <csignal>
@@ -128,6 +129,21 @@ int run_command(const RunArguments& arguments)
                          p.step, p.num_steps, rate, clock_time(eta).c_str());
             std::fflush(stderr);
         };
+    // Pictures as the run goes: the renderer starts before the run, so a machine without
+    // OpenGL fails at once, not after the simulation.
+    std::unique_ptr<RunPictures> pictures;
+    if (arguments.render || scene.output.render) {
+        if (!scene.output.vtu)
+            throw SceneError("/output/vtu", "rendering draws the .vtu frames: output.vtu must be true",
+                             arguments.scene.string());
+        const double frame_dt = scene.time.frame_dt > 0 ? scene.time.frame_dt : scene.time.dt;
+        pictures = std::make_unique<RunPictures>(scene.output.render.value_or(scene::OutputSettings::Render{}),
+                                                 output.value_or(scene.output.directory), frame_dt);
+        options.on_frame = [&, progress = options.on_frame](const simulation::Progress& p) {
+            pictures->frame_written(simulation.frames_written() - 1);
+            if (progress) progress(p);
+        };
+    }
     const simulation::RunSummary summary = simulation.run(options);
     if (live) std::fprintf(stderr, "\n");
     std::signal(SIGINT, SIG_DFL);
@@ -152,6 +168,7 @@ int run_command(const RunArguments& arguments)
          summary.max_iterations, summary.total_backtracks,
          summary.not_converged_steps > 0 ? fmt::format(", {} steps not converged", summary.not_converged_steps) : "");
     info("results: {} ({} frames; open frames.pvd in ParaView)", summary.output_directory.string(), summary.frames);
+    if (pictures) pictures->finish();
     return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace sinew::app {
 
@@ -25,6 +26,32 @@ struct RunArguments {
     std::optional<int> checkpoint_every;
     /// For tests of the signal path: raise SIGINT after this many steps of this process.
     std::optional<int> interrupt_after_steps;
+    /// Render PNG frames as the run goes (the scene's output.render settings, or defaults).
+    bool render = false;
+};
+
+struct RenderArguments {
+    std::filesystem::path run_directory;
+    std::filesystem::path output;  ///< folder of the frame_NNNNN.png images
+    std::string field = "displacement";
+    int width = 1280;
+    int height = 720;
+    int samples = 4;
+    std::optional<std::filesystem::path> video;
+    std::optional<double> fps;
+    std::string up = "+y";
+    std::vector<double> view;    ///< 3 components, or empty
+    std::vector<double> eye;     ///< 3 components, or empty
+    std::vector<double> target;  ///< 3 components, or empty
+    std::vector<double> range;   ///< min, max, or empty
+    double fov = 30;
+    bool no_color_bar = false;
+    bool quiet = false;
+};
+
+struct PlotArguments {
+    std::filesystem::path run_directory;
+    std::filesystem::path output;
 };
 
 struct TetrahedralizeArguments {
@@ -51,5 +78,7 @@ int tetrahedralize_command(const TetrahedralizeArguments& arguments);
 int convert_command(const ConvertArguments& arguments);
 int list_command();
 int docs_command(const std::string& topic, const std::optional<std::filesystem::path>& output);
+int render_command(const RenderArguments& arguments);
+int plot_command(const PlotArguments& arguments);
 
 }  // namespace sinew::app

@@ -34,6 +34,8 @@ int main(int argc, char** argv)
     run_cmd->add_option("--interrupt-after-steps", run.interrupt_after_steps)
         ->check(CLI::Range(1, int_max))
         ->group("");
+    run_cmd->add_flag("--render", run.render,
+                      "Render PNG frames as the run goes (into <output>/frames; see output.render)");
 
     std::filesystem::path validate_scene;
     bool print = false;
@@ -70,6 +72,36 @@ int main(int argc, char** argv)
     convert_cmd->add_flag("--corner-tets", convert.corner_tets, "Take the corner tets of quadratic tets");
     convert_cmd->add_option("--region-array", convert.region_array, "VTK cell array holding the region tags");
 
+    RenderArguments render;
+    CLI::App* render_cmd = app.add_subcommand("render", "PNG frames (and an MP4) of a run's surface, headless");
+    render_cmd->add_option("run", render.run_directory, "Run folder (frames.pvd, frame_NNNNN.vtu)")->required();
+    render_cmd->add_option("-o,--output", render.output, "Folder for frame_NNNNN.png")->required();
+    render_cmd->add_option("--field", render.field, "Colour by this field")
+        ->check(CLI::IsMember({"displacement", "energy_density", "J", "region"}))
+        ->capture_default_str();
+    render_cmd->add_option("--width", render.width, "Image width (pixels)")->check(CLI::Range(16, 8192))->capture_default_str();
+    render_cmd->add_option("--height", render.height, "Image height (pixels)")->check(CLI::Range(16, 8192))->capture_default_str();
+    render_cmd->add_option("--samples", render.samples, "Multisampling (1: off)")->check(CLI::Range(1, 16))->capture_default_str();
+    render_cmd->add_option("--video", render.video, "Also write an MP4 of the frames (needs ffmpeg)");
+    render_cmd->add_option("--fps", render.fps, "Video frame rate (default: the run's, 1 / frame_dt)")
+        ->check(CLI::Range(0.1, 240.0));
+    render_cmd->add_option("--up", render.up, "World up axis: the ground's normal")
+        ->check(CLI::IsMember({"+x", "-x", "+y", "-y", "+z", "-z", "x", "y", "z"}))
+        ->capture_default_str();
+    render_cmd->add_option("--view", render.view, "Viewing direction dx dy dz (target to eye)")->expected(3);
+    render_cmd->add_option("--eye", render.eye, "Camera position x y z (overrides the framing)")->expected(3);
+    render_cmd->add_option("--target", render.target, "Point looked at x y z")->expected(3);
+    render_cmd->add_option("--fov", render.fov, "Vertical field of view (degrees)")->check(CLI::Range(1.0, 150.0))
+        ->capture_default_str();
+    render_cmd->add_option("--range", render.range, "Colour range min max (default: over the run)")->expected(2);
+    render_cmd->add_flag("--no-color-bar", render.no_color_bar, "Leave out the colour bar");
+    render_cmd->add_flag("-q,--quiet", render.quiet, "Print only warnings and errors");
+
+    PlotArguments plot;
+    CLI::App* plot_cmd = app.add_subcommand("plot", "PNG plots of a run's stats.csv (matplotlib)");
+    plot_cmd->add_option("run", plot.run_directory, "Run folder (stats.csv)")->required();
+    plot_cmd->add_option("-o,--output", plot.output, "Folder for the plots")->required();
+
     CLI::App* list_cmd = app.add_subcommand("list", "Materials, integrators, solvers and mesh formats");
 
     std::string topic = "scene";
@@ -83,7 +115,8 @@ int main(int argc, char** argv)
     if (argc > 1 && argv[1][0] != '-') {
         std::string names;
         bool known = false;
-        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, tet_cmd, convert_cmd, list_cmd, docs_cmd}) {
+        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, tet_cmd, convert_cmd, render_cmd, plot_cmd, list_cmd,
+                                  docs_cmd}) {
             known = known || sub->get_name() == argv[1];
             names += (names.empty() ? "" : ", ") + sub->get_name();
         }
@@ -107,6 +140,8 @@ int main(int argc, char** argv)
         if (*info_cmd) return info_command(info_mesh);
         if (*tet_cmd) return tetrahedralize_command(tet);
         if (*convert_cmd) return convert_command(convert);
+        if (*render_cmd) return render_command(render);
+        if (*plot_cmd) return plot_command(plot);
         if (*list_cmd) return list_command();
         if (*docs_cmd) return docs_command(topic, docs_output);
     } catch (const sinew::Error& e) {

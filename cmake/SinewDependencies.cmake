@@ -37,6 +37,12 @@ elseif(SINEW_BUILD_PYTHON)
                     "(-DSINEW_BUILD_PYTHON=OFF silences this)")
   endif()
 endif()
+# Pictures (the render module): OpenGL through EGL, headless on Mesa (llvmpipe without a GPU),
+# and libpng. Debian: libegl-dev libgl1-mesa-dri libpng-dev; videos need the ffmpeg program.
+if("render" IN_LIST SINEW_MODULES)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+  find_package(PNG REQUIRED)
+endif()
 # Mesh formats: Assimp reads surface meshes (OBJ, OFF, STL, PLY); zlib inflates compressed .vtu.
 find_package(assimp CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)

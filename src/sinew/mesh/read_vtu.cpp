@@ -109,7 +109,18 @@ public:
             array.values = decode(a, static_cast<std::int64_t>(array.components) * m_num_cells);
             cell_arrays.push_back(std::move(array));
         }
-        return detail::tets_from_vtk(m_source, std::move(X), cells, cell_arrays, options);
+        // Point data keeps every vertex (tets_from_vtk renumbers none), so it passes as is.
+        std::map<std::string, MatX> point_data;
+        for (const ArrayTag& a : m_arrays) {
+            if (a.section != "PointData") continue;
+            const int components = parse_count(a, "NumberOfComponents", "1");
+            const std::vector<double> values = decode(a, static_cast<std::int64_t>(components) * m_num_points);
+            point_data[a.name()] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+                values.data(), m_num_points, components);
+        }
+        TetMesh mesh = detail::tets_from_vtk(m_source, std::move(X), cells, cell_arrays, options);
+        mesh.point_data = std::move(point_data);
+        return mesh;
     }
 
 private:

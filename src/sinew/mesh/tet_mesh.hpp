@@ -24,6 +24,9 @@ struct TetMesh {
     /// Per-element scalar arrays from the file (VTK cell data), name → #T values; empty for
     /// formats that have none. Scenes can take material parameters from them.
     std::map<std::string, VecX> cell_data;
+    /// Per-vertex arrays from the file (VTK XML point data, e.g. a run's `displacement`),
+    /// name → #V×components values; empty for formats and readers that have none.
+    std::map<std::string, MatX> point_data;
 
     int num_vertices() const { return static_cast<int>(X.rows()); }
     int num_tets() const { return static_cast<int>(T.rows()); }

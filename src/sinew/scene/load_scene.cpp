@@ -308,6 +308,16 @@ Scene convert(const json& j, const std::filesystem::path& source)
         scene.output.display = display.is_absolute() ? display : base / display;
     }
     scene.output.checkpoint_every = output["checkpoint_every"].get<int>();
+    if (output.contains("render")) {
+        const json& render = output["render"];
+        OutputSettings::Render settings;
+        settings.field = render.value("field", settings.field);
+        settings.width = render.value("width", settings.width);
+        settings.height = render.value("height", settings.height);
+        settings.directory = render.value("directory", settings.directory.string());
+        settings.video = render.value("video", settings.video.string());
+        scene.output.render = settings;
+    }
     scene.threads = j["threads"].get<int>();
     return scene;
 }

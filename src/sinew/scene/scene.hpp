@@ -162,6 +162,17 @@ struct OutputSettings {
     /// tets by barycentric coordinates and written per frame as display_NNNNN.obj.
     std::optional<std::filesystem::path> display;
     int checkpoint_every = 0;  ///< frames between checkpoints (0: only on SIGINT/SIGTERM)
+    /// Pictures rendered as the run goes (`sinew run --render` asks for the defaults).
+    struct Render {
+        std::string field = "displacement";  ///< displacement, energy_density, J or region
+        int width = 1280;
+        int height = 720;
+        std::filesystem::path directory = "frames";  ///< relative to the output folder
+        /// An MP4 of the frames, relative to the output folder, encoded when the run ends
+        /// (with ffmpeg; without it a warning); empty: none.
+        std::filesystem::path video = "frames.mp4";
+    };
+    std::optional<Render> render;  ///< set when the scene's output has a "render" block
 };
 
 struct Scene {

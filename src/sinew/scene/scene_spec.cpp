@@ -45,6 +45,7 @@ Spec build_scene_spec()
 {
     const TimeSettings time_defaults;
     const OutputSettings output_defaults;
+    const OutputSettings::Render render_defaults;
     const time_integration::IntegratorOptions integrator_defaults;
     const optimization::OptimizerSettings& solver = integrator_defaults.optimizer;
     const optimization::LineSearchSettings& ls = solver.line_search;
@@ -266,7 +267,24 @@ Spec build_scene_spec()
                                        "display_NNNNN.obj."))
         .field("checkpoint_every", Spec::integer("Write a checkpoint (checkpoint.bin, for `sinew run --resume`) "
                                                  "every this many frames; 0: only when interrupted (SIGINT, SIGTERM).")
-                                       .default_value(output_defaults.checkpoint_every).minimum(0));
+                                       .default_value(output_defaults.checkpoint_every).minimum(0))
+        .field("render", Spec::object("Render PNG frames of the surface as the run goes (as `sinew run "
+                                      "--render`; headless OpenGL). The camera frames the first frame; "
+                                      "`sinew render` afterwards frames the whole run.")
+                             .field("field", Spec::string("The field that colours the surface.")
+                                                 .choices({"displacement", "energy_density", "J", "region"})
+                                                 .default_value(render_defaults.field))
+                             .field("width", Spec::integer("Image width in pixels.")
+                                                 .default_value(render_defaults.width).minimum(16).maximum(8192))
+                             .field("height", Spec::integer("Image height in pixels.")
+                                                  .default_value(render_defaults.height).minimum(16).maximum(8192))
+                             .field("directory", Spec::string("Folder of the frame_NNNNN.png images, relative to "
+                                                              "the output folder.")
+                                                     .default_value(render_defaults.directory.string()))
+                             .field("video", Spec::string("Also encode the frames as this MP4 (relative to the "
+                                                          "output folder) when the run ends, with ffmpeg (a "
+                                                          "warning without it); \"\": no video.")
+                                                 .default_value(render_defaults.video.string())));
 
     return Spec::object("A Sinew scene.")
         .field("name", Spec::string("A short name for the scene.").default_value("scene"))

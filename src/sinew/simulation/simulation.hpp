@@ -78,6 +78,8 @@ public:
     int num_steps() const { return m_num_steps; }
     int steps_per_frame() const { return m_steps_per_frame; }
     int steps_taken() const { return m_steps_taken; }
+    /// Frames written so far: the last one is frame_(frames_written() − 1).
+    int frames_written() const { return m_frames_written; }
 
     /// Advances one step of the scene's dt and records its stats row. A step that fails (or
     /// trips the scene's iteration or error limits) is redone as two half steps, recursively,

@@ -28,6 +28,7 @@ const std::map<std::string, std::set<std::string>> ALLOWED = {
     {"output", {"common"}},
     {"simulation", {"common", "mesh", "fem", "materials", "energies", "contact", "optimization",
                     "time_integration", "scene", "output"}},
+    {"render", {"common", "mesh"}},
 };
 
 TEST(Architecture, ModulesIncludeOnlyTheModulesBeneathThem)
