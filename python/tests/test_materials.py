@@ -99,7 +99,8 @@ def test_small_strain_moduli_and_lame_conversions():
     assert "mu" in material.check_parameters([-1.0, 1.0])
     assert material.parameter_names == ["mu", "lambda"]
     assert set(MODELS) == {"linear", "corotated", "stvk", "neo_hookean", "neo_hookean_isochoric",
-                           "stable_neo_hookean"}
+                           "stable_neo_hookean", "mooney_rivlin", "ogden", "fung",
+                           "holzapfel_gasser_ogden"}
 
 
 def test_inversion_and_eigensystem():

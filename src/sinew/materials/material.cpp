@@ -6,10 +6,14 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/materials/corotated.hpp>
+#include <sinew/materials/fung.hpp>
+#include <sinew/materials/holzapfel_gasser_ogden.hpp>
 #include <sinew/materials/isotropic_material.hpp>
 #include <sinew/materials/linear_elasticity.hpp>
+#include <sinew/materials/mooney_rivlin.hpp>
 #include <sinew/materials/neo_hookean.hpp>
 #include <sinew/materials/neo_hookean_isochoric.hpp>
+#include <sinew/materials/ogden.hpp>
 #include <sinew/materials/st_venant_kirchhoff.hpp>
 #include <sinew/materials/stable_neo_hookean.hpp>
 
@@ -29,13 +33,17 @@ struct RegistryEntry {
 };
 
 // The order of available_materials(); append new models at the end.
-constexpr std::array<RegistryEntry, 6> REGISTRY{{
+constexpr std::array<RegistryEntry, 10> REGISTRY{{
     {LinearElasticity::name, &make<LinearElasticity>},
     {Corotated::name, &make<Corotated>},
     {StVenantKirchhoff::name, &make<StVenantKirchhoff>},
     {NeoHookean::name, &make<NeoHookean>},
     {NeoHookeanIsochoric::name, &make<NeoHookeanIsochoric>},
     {StableNeoHookean::name, &make<StableNeoHookean>},
+    {MooneyRivlin::name, &make<MooneyRivlin>},
+    {Ogden::name, &make<Ogden>},
+    {Fung::name, &make<Fung>},
+    {HolzapfelGasserOgden::name, &make<HolzapfelGasserOgden>},
 }};
 
 void check_row_size(const Material& material, std::span<const double> parameters)

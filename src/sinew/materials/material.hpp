@@ -96,9 +96,11 @@ public:
 };
 
 /// Names accepted by make_material(), in a stable order: "linear", "corotated", "stvk",
-/// "neo_hookean", "neo_hookean_isochoric", "stable_neo_hookean" (each model's formula and
+/// "neo_hookean", "neo_hookean_isochoric", "stable_neo_hookean", and the tissue models
+/// "mooney_rivlin", "ogden", "fung", "holzapfel_gasser_ogden" (each model's formula and
 /// parameters are documented in its header: linear_elasticity.hpp, corotated.hpp,
-/// st_venant_kirchhoff.hpp, neo_hookean.hpp, neo_hookean_isochoric.hpp, stable_neo_hookean.hpp).
+/// st_venant_kirchhoff.hpp, neo_hookean.hpp, neo_hookean_isochoric.hpp, stable_neo_hookean.hpp,
+/// mooney_rivlin.hpp, ogden.hpp, fung.hpp, holzapfel_gasser_ogden.hpp).
 std::vector<std::string> available_materials();
 
 /// The model registered under `name`. Throws Error listing the available names if unknown.

@@ -54,12 +54,33 @@ inline std::vector<Sample> sample_deformations(bool with_negative_J)
 inline Mat3 random_rotation(unsigned seed) { return random_deformation_gradient(seed, 0.0); }
 
 /// A parameter row of `material` from Lamé values that vary with `seed` (μ in [0.5, 2],
-/// λ in [0.3, 9.3], all admissible).
+/// λ in [0.3, 9.3], all admissible). Parameters that the Lamé mapping leaves at a neutral
+/// value (the stiffening rate b of fung; the fibres of holzapfel_gasser_ogden, slack there)
+/// are set to seed-dependent values too, so that the checks exercise them.
 inline std::vector<double> sample_row(const Material& material, unsigned seed)
 {
-    const double mu = 0.5 + 1.5 * std::fmod(0.618034 * seed, 1.0);
-    const double lambda = 0.3 + 9.0 * std::fmod(0.414214 * seed + 0.2, 1.0);
-    return material.parameters_from_lame(mu, lambda);
+    const auto fraction = [seed](double step, double offset) {
+        return std::fmod(step * seed + offset, 1.0);
+    };
+    const double mu = 0.5 + 1.5 * fraction(0.618034, 0.0);
+    const double lambda = 0.3 + 9.0 * fraction(0.414214, 0.2);
+    std::vector<double> row = material.parameters_from_lame(mu, lambda);
+    const auto names = material.parameter_names();
+    const Vec3 fibre = random_deformation_gradient(seed + 500, 0.0).col(0);
+    const Vec3 fibre2 = random_deformation_gradient(seed + 600, 0.0).col(1);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::string_view name = names[i];
+        if (name == "b") row[i] = 0.2 + 2.0 * fraction(0.31831, 0.1);
+        if (name == "k1") row[i] = mu * (0.5 + 2.0 * fraction(0.707107, 0.3));
+        if (name == "k2") row[i] = 0.1 + 3.0 * fraction(0.57735, 0.5);
+        if (name == "dispersion") row[i] = 0.3 * fraction(0.223607, 0.0);
+        if (name.starts_with("fibre_")) row[i] = 2.0 * fibre[name.back() - 'x'];
+        if (name.starts_with("fibre2_")) row[i] = seed % 3 == 0 ? 0.0 : fibre2[name.back() - 'x'];
+    }
+    if (material.name() == "fung") {  // keep the small-strain bulk modulus λ + 2μ/3 positive
+        row[2] = lambda - 2.0 * mu * row[1];
+    }
+    return row;
 }
 
 /// "F = …, row = (…)" for failure messages.

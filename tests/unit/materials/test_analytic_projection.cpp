@@ -107,7 +107,9 @@ Errors projection_errors(const Material& material, const Mat3& F, const std::vec
     return errors;
 }
 
-TEST(AnalyticProjection, EveryModelButLinearElasticityHasOne)
+// Linear elasticity needs none (its Hessian is constant); Mooney–Rivlin (II_C is not a function
+// of (I_C, J)) and the anisotropic Holzapfel–Gasser–Ogden use the numeric eigen-clamp.
+TEST(AnalyticProjection, ModelsWithAClosedFormEigensystemHaveOne)
 {
     std::set<std::string> analytic;
     for (const std::string& name : available_materials()) {
@@ -119,7 +121,8 @@ TEST(AnalyticProjection, EveryModelButLinearElasticityHasOne)
         if (material->has_analytic_projection()) analytic.insert(name);
     }
     EXPECT_EQ(analytic, (std::set<std::string>{"corotated", "stvk", "neo_hookean",
-                                               "neo_hookean_isochoric", "stable_neo_hookean"}));
+                                               "neo_hookean_isochoric", "stable_neo_hookean",
+                                               "ogden", "fung"}));
 }
 
 class EveryAnalyticMaterial : public ::testing::TestWithParam<std::string> {};

@@ -88,7 +88,8 @@ TEST_P(EveryMaterialBatch, OnlyRequestedOutputsAreWritten)
     for (std::size_t e = 0; e < N; ++e) {
         EXPECT_EQ(P[e], P_sentinel);
         EXPECT_EQ(H[e], H_sentinel);
-        const std::span<const double> row(input.parameters.data() + e * 2, 2);
+        const std::size_t k = material->num_parameters();
+        const std::span<const double> row(input.parameters.data() + e * k, k);
         EXPECT_EQ(psi[e], material->psi(input.F[e], row));
     }
     // Only the Hessian: ψ and P stay as they were.

@@ -24,30 +24,34 @@ TEST(MaterialRegistry, ListsTheModelsInTheirStableOrder)
     const std::vector<std::string> expected{"linear",      "corotated",
                                             "stvk",        "neo_hookean",
                                             "neo_hookean_isochoric",
-                                            "stable_neo_hookean"};
+                                            "stable_neo_hookean",
+                                            "mooney_rivlin", "ogden",
+                                            "fung",        "holzapfel_gasser_ogden"};
     EXPECT_EQ(available_materials(), expected);
 }
 
 TEST(MaterialRegistry, UnknownNameThrowsListingTheAvailableNames)
 {
     try {
-        (void)make_material("mooney_rivlin");
+        (void)make_material("blatz_ko");
         FAIL() << "expected sinew::Error";
     } catch (const Error& error) {
         const std::string message = error.what();
-        EXPECT_NE(message.find("mooney_rivlin"), std::string::npos) << message;
+        EXPECT_NE(message.find("blatz_ko"), std::string::npos) << message;
         for (const std::string& name : available_materials())
             EXPECT_NE(message.find(name), std::string::npos) << name << " missing: " << message;
     }
 }
 
-TEST(MaterialRegistry, OnlyTheTwoBarrierNeoHookeansRejectInversion)
+TEST(MaterialRegistry, OnlyTheModelsWithALogBarrierRejectInversion)
 {
     std::set<std::string> rejecting;
     for (const std::string& name : available_materials()) {
         if (!make_material(name)->tolerates_inversion()) rejecting.insert(name);
     }
-    EXPECT_EQ(rejecting, (std::set<std::string>{"neo_hookean", "neo_hookean_isochoric"}));
+    EXPECT_EQ(rejecting, (std::set<std::string>{"neo_hookean", "neo_hookean_isochoric",
+                                                "mooney_rivlin", "ogden", "fung",
+                                                "holzapfel_gasser_ogden"}));
 }
 
 TEST(MaterialRegistry, SinglePointCallsCheckTheRowLength)
@@ -78,7 +82,7 @@ TEST_P(EveryMaterial, DescribesItself)
     EXPECT_NE(material().description().find("ψ ="), std::string_view::npos)
         << material().description();
     EXPECT_EQ(material().description().find('\n'), std::string_view::npos);
-    EXPECT_EQ(material().num_parameters(), 2u);
+    EXPECT_GE(material().num_parameters(), 2u);
     EXPECT_EQ(material().parameters_from_lame(1.0, 2.0).size(), material().num_parameters());
 }
 
@@ -251,6 +255,7 @@ TEST_P(EveryMaterial, CheckParametersAcceptsLameRowsAndNamesTheBadParameter)
 {
     const auto names = material().parameter_names();
     EXPECT_EQ(material().check_parameters(material().parameters_from_lame(1e5, 4e5).data()), "");
+    EXPECT_EQ(material().check_parameters(sample_row(material(), 7).data()), "");
     // Auxetic (λ < 0) rows are admissible exactly when their small-strain bulk modulus is
     // positive; with the course mapping of neo_hookean_isochoric that needs λ > 0.
     const std::vector<double> auxetic = material().parameters_from_lame(1e5, -5e4);
@@ -258,20 +263,33 @@ TEST_P(EveryMaterial, CheckParametersAcceptsLameRowsAndNamesTheBadParameter)
               material().small_strain_moduli(auxetic.data()).bulk > 0.0)
         << material().check_parameters(auxetic.data());
 
-    const auto expect_problem = [&](std::vector<double> row, std::string_view parameter) {
-        const std::string problem = material().check_parameters(row.data());
+    const std::vector<double> row = material().parameters_from_lame(1e5, 4e5);
+    const auto expect_problem = [&](const std::vector<double>& bad, std::string_view parameter) {
+        const std::string problem = material().check_parameters(bad.data());
         EXPECT_NE(problem.find(parameter), std::string::npos)
-            << "row (" << row[0] << ", " << row[1] << "): '" << problem << "'";
+            << "row " << describe_input(Mat3::Identity(), bad) << ": '" << problem << "'";
     };
-    std::vector<double> row = material().parameters_from_lame(1e5, 4e5);
-    expect_problem({-row[0], row[1]}, names[0]);                          // negative shear
-    expect_problem({0.0, row[1]}, names[0]);                              // zero shear
-    expect_problem(material().parameters_from_lame(1e5, -2e5), names[1]); // negative bulk
-    expect_problem({std::nan(""), row[1]}, names[0]);
-    expect_problem({row[0], std::numeric_limits<double>::infinity()}, names[1]);
-    // The value itself is in the message.
-    EXPECT_NE(material().check_parameters(std::vector<double>{-3.5, row[1]}.data()).find("-3.5"),
-              std::string::npos);
+    // A non-finite entry anywhere is named.
+    for (std::size_t i = 0; i < row.size(); ++i) {
+        std::vector<double> bad = row;
+        bad[i] = std::nan("");
+        expect_problem(bad, names[i]);
+        bad[i] = std::numeric_limits<double>::infinity();
+        expect_problem(bad, names[i]);
+    }
+    // Negative or zero shear and negative bulk moduli through the Lamé mapping.
+    EXPECT_NE(material().check_parameters(material().parameters_from_lame(-1e5, 4e5).data()), "");
+    EXPECT_NE(material().check_parameters(material().parameters_from_lame(0.0, 4e5).data()), "");
+    EXPECT_NE(material().check_parameters(material().parameters_from_lame(1e5, -2e5).data()), "");
+    // The first parameter (a shear-like modulus in every model) made negative: named, with
+    // its value.
+    std::vector<double> negative = row;
+    negative[0] = -3.5;
+    expect_problem(negative, names[0]);
+    expect_problem(negative, "-3.5");
+    if (row.size() == 2) {
+        expect_problem(material().parameters_from_lame(1e5, -2e5), names[1]);  // negative bulk
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryMaterial, ::testing::ValuesIn(available_materials()),
