@@ -45,6 +45,8 @@ if("render" IN_LIST SINEW_MODULES)
 endif()
 # Mesh formats: Assimp reads surface meshes (OBJ, OFF, STL, PLY); zlib inflates compressed .vtu.
 find_package(assimp CONFIG REQUIRED)
+# Expressions of x, y, z for per-element material parameters (Debian: libmuparser-dev).
+find_package(muparser CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 # The tetrahedral mesher is optional because TetGen is AGPL-3.0-or-later: a build with it is a
 # combined work under the AGPL (README, "Tetrahedralizing surfaces"). OFF leaves it out.

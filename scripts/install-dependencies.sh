@@ -11,6 +11,8 @@ packages=(
   python3 python3-numpy python3-meshio
   pybind11-dev python3-dev python3-pytest python3-scipy python3-matplotlib python3-venv
   libassimp-dev zlib1g-dev
+  # muParser evaluates the spatial expressions of per-element material parameters
+  libmuparser-dev
   # Pictures: headless OpenGL through EGL on Mesa (llvmpipe when there is no GPU), libpng;
   # ffmpeg encodes videos (sinew render --video)
   libegl-dev libgl1-mesa-dri libpng-dev ffmpeg

@@ -16,6 +16,8 @@ target_compile_definitions(sinew PUBLIC SINEW_VERSION="${PROJECT_VERSION}")
 set_target_properties(sinew PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Mesh formats (see cmake/SinewDependencies.cmake).
 target_link_libraries(sinew PRIVATE assimp::assimp ZLIB::ZLIB)
+# Spatial expressions of per-element material fields (scene/spatial_expression.hpp).
+target_link_libraries(sinew PRIVATE muparser::muparser)
 if("render" IN_LIST SINEW_MODULES)
   target_link_libraries(sinew PRIVATE OpenGL::OpenGL OpenGL::EGL PNG::PNG)
 endif()

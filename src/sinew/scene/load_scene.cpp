@@ -1,10 +1,15 @@
 #include <sinew/scene/load_scene.hpp>
 
+#include <algorithm>
 #include <cmath>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <sinew/common/error.hpp>
 #include <sinew/scene/json_reader.hpp>
 #include <sinew/scene/scene_spec.hpp>
+#include <sinew/scene/spatial_expression.hpp>
 
 namespace sinew::scene {
 namespace {
@@ -54,6 +59,29 @@ Selector to_selector(const json& j, const std::string& path)
     }
     s.tolerance = j["tolerance"].get<double>();
     return s;
+}
+
+/// A per-element quantity (Spec::scalar_field); an expression is parsed here so that its
+/// syntax errors name their JSON path.
+ScalarField to_scalar_field(const json& j, const std::string& path)
+{
+    ScalarField field;
+    field.json_path = path;
+    if (j.is_number()) {
+        field.value = j.get<double>();
+    } else if (j.is_string()) {
+        field.kind = ScalarField::Kind::EXPRESSION;
+        field.text = j.get<std::string>();
+        try {
+            (void)SpatialExpression(field.text);
+        } catch (const Error& e) {
+            throw SceneError(path, e.what());
+        }
+    } else {
+        field.kind = ScalarField::Kind::CELL_DATA;
+        field.text = j["cell_data"].get<std::string>();
+    }
+    return field;
 }
 
 /// Rigid-motion keyframes, checked: non-zero axes (normalized), increasing times.
@@ -144,14 +172,40 @@ Scene convert(const json& j, const std::filesystem::path& source)
         MaterialAssignment a;
         a.json_path = path;
         a.model = m["model"].get<std::string>();
-        if (m.contains("youngs_modulus")) {
-            a.youngs_modulus = m["youngs_modulus"].get<double>();
-            a.poisson_ratio = m["poisson_ratio"].get<double>();
-        } else {
-            a.mu = m["mu"].get<double>();
-            a.lambda = m["lambda"].get<double>();
+        const bool young = m.contains("youngs_modulus") || m.contains("poisson_ratio");
+        const bool lame = m.contains("mu") || m.contains("lambda");
+        if (young && lame)
+            throw SceneError(path, "give one Lamé pair: youngs_modulus with poisson_ratio, or mu with lambda, "
+                                   "not both");
+        // A parameter file may complete a pair (the model checks once it is read).
+        for (const auto& [first, second] : {std::pair{"youngs_modulus", "poisson_ratio"}, std::pair{"mu", "lambda"}})
+            if (m.contains(first) != m.contains(second) && !m.contains("parameter_file"))
+                throw SceneError(path, fmt::format("'{}' needs '{}' beside it", m.contains(first) ? first : second,
+                                                   m.contains(first) ? second : first));
+        const auto optional_field = [&](const char* key) -> std::optional<ScalarField> {
+            if (!m.contains(key)) return std::nullopt;
+            return to_scalar_field(m[key], path + "/" + key);
+        };
+        a.youngs_modulus = optional_field("youngs_modulus");
+        a.poisson_ratio = optional_field("poisson_ratio");
+        a.mu = optional_field("mu");
+        a.lambda = optional_field("lambda");
+        if (m.contains("parameters")) {
+            const auto material = materials::make_material(a.model);
+            const auto names = material->parameter_names();
+            for (auto it = m["parameters"].begin(); it != m["parameters"].end(); ++it) {
+                const std::string parameter_path = path + "/parameters/" + it.key();
+                if (std::find(names.begin(), names.end(), it.key()) == names.end())
+                    throw SceneError(parameter_path, fmt::format("'{}' is not a parameter of {}; its parameters: {}",
+                                                                 it.key(), a.model, fmt::join(names, ", ")));
+                a.parameters.emplace_back(it.key(), to_scalar_field(it.value(), parameter_path));
+            }
         }
-        a.density = m["density"].get<double>();
+        if (m.contains("parameter_file")) {
+            const std::filesystem::path file = m["parameter_file"].get<std::string>();
+            a.parameter_file = file.is_absolute() ? file : base / file;
+        }
+        a.density = to_scalar_field(m["density"], path + "/density");
         a.elements = to_selector(m["select"], path + "/select");
         scene.materials.push_back(std::move(a));
     }
@@ -268,6 +322,15 @@ Scene convert(const json& j, const std::filesystem::path& source)
     if (scene.time.duration / scene.time.dt > 1e8)
         throw SceneError("/time/dt", fmt::format("duration / dt = {:.3g} steps is more than 10⁸",
                                                  scene.time.duration / scene.time.dt));
+
+    scene.damping.mass = j["damping"]["mass"].get<double>();
+    scene.damping.stiffness = j["damping"]["stiffness"].get<double>();
+    if ((scene.damping.mass > 0 || scene.damping.stiffness > 0) &&
+        (scene.time.integrator == "quasi_static" || scene.time.integrator == "forward_euler" ||
+         scene.time.integrator == "symplectic_euler"))
+        throw SceneError("/damping", fmt::format("Rayleigh damping is a term of the implicit schemes' step objective "
+                                                 "(backward_euler, bdf2, newmark, implicit_midpoint), not of {}",
+                                                 scene.time.integrator));
 
     const json& solver = j["solver"];
     optimization::OptimizerSettings& o = scene.integrator_options.optimizer;

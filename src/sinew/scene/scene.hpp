@@ -61,15 +61,39 @@ struct Selector {
     std::string json_path;                   ///< where it was written, for messages
 };
 
+/// A per-element quantity of a material entry, evaluated on each of its tets.
+struct ScalarField {
+    enum class Kind {
+        CONSTANT,    ///< `value` everywhere
+        EXPRESSION,  ///< `text` is a muParser expression of the rest centroid x, y, z
+        CELL_DATA,   ///< `text` names a one-component cell array of the mesh file
+    };
+    Kind kind = Kind::CONSTANT;
+    double value = 0;
+    std::string text;
+    std::string json_path;  ///< where it was written, for messages
+};
+
 struct MaterialAssignment {
-    std::string model;                     ///< materials::available_materials()
-    std::optional<double> youngs_modulus;  ///< with poisson_ratio, or
-    std::optional<double> poisson_ratio;
-    std::optional<double> mu;              ///< with lambda
-    std::optional<double> lambda;
-    double density = 1000;
-    Selector elements;                     ///< later assignments override earlier ones
+    std::string model;                          ///< materials::available_materials()
+    std::optional<ScalarField> youngs_modulus;  ///< with poisson_ratio, or
+    std::optional<ScalarField> poisson_ratio;
+    std::optional<ScalarField> mu;              ///< with lambda (the Lamé pair)
+    std::optional<ScalarField> lambda;
+    /// The model's own parameters by name, overriding the row the Lamé pair gives.
+    std::vector<std::pair<std::string, ScalarField>> parameters;
+    /// Per-element values by quantity name: a CSV table or a VTK file's cell arrays (absolute,
+    /// or relative to the scene file).
+    std::optional<std::filesystem::path> parameter_file;
+    ScalarField density{ScalarField::Kind::CONSTANT, 1000, {}, {}};
+    Selector elements;                          ///< later assignments override earlier ones
     std::string json_path;
+};
+
+/// Rayleigh damping: the force −(αM + βK)v, K the stiffness at the start of each step.
+struct DampingSettings {
+    double mass = 0;       ///< α (1/s)
+    double stiffness = 0;  ///< β (s)
 };
 
 struct FixedCondition {
@@ -186,6 +210,7 @@ struct Scene {
     std::vector<NodalForce> forces;
     std::vector<Spring> springs;
     TimeSettings time;
+    DampingSettings damping;
     time_integration::IntegratorOptions integrator_options;
     materials::PsdProjection projection = materials::PsdProjection::CLAMP;
     bool project_on_demand = true;

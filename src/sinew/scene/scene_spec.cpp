@@ -1,5 +1,8 @@
 #include <sinew/scene/scene_spec.hpp>
 
+#include <algorithm>
+#include <optional>
+
 #include <sinew/optimization/linear_solver.hpp>
 #include <sinew/scene/scene.hpp>
 
@@ -33,6 +36,75 @@ Spec selector_spec(const std::string& doc, const std::string& index_doc)
                               .min_items(1))
         .field("indices", Spec::array(index_doc, Spec::integer("An index.").minimum(0)).min_items(1))
         .exactly_one_of({"all", "box", "sphere", "half_space", "side", "regions", "indices"});
+}
+
+/// The meaning of each model parameter a material's `parameters` may set (the formulas are in
+/// the models' headers, src/sinew/materials/<model>.hpp), with bounds that hold for every model
+/// that has it; each model checks its whole row per element as well.
+struct ParameterDoc {
+    const char* name;
+    const char* doc;
+    std::optional<double> minimum{};
+    std::optional<double> maximum{};
+};
+const std::vector<ParameterDoc>& parameter_docs()
+{
+    static const std::vector<ParameterDoc> docs{
+        {"mu", "Shear modulus μ (Pa); for `holzapfel_gasser_ogden` that of the matrix.", 0.0},
+        {"lambda", "The model's volumetric parameter λ (Pa): Lamé's λ, or the coefficient of "
+                   "λ/2 (ln J)² (`fung`: small-strain bulk modulus λ + 2μb + 2μ/3)."},
+        {"C", "`neo_hookean_isochoric`: deviatoric coefficient C (Pa).", 0.0},
+        {"D", "`neo_hookean_isochoric`: volumetric coefficient D (Pa).", 0.0},
+        {"mu_prime", "`stable_neo_hookean`: μ' (Pa).", 0.0},
+        {"lambda_prime", "`stable_neo_hookean`: λ' (Pa)."},
+        {"c10", "`mooney_rivlin`: coefficient of I_C − 3 (Pa).", 0.0},
+        {"c01", "`mooney_rivlin`: coefficient of II_C − 3 (Pa).", 0.0},
+        {"kappa", "Coefficient κ of κ/2 (ln J)² (Pa; `mooney_rivlin`: bulk modulus "
+                  "κ + 4c01 + 4(c10 + c01)/3; `ogden`: κ + 2G/3)."},
+        {"mu1", "`ogden`: μ₁ of the first term (Pa; 0 leaves the term out)."},
+        {"alpha1", "`ogden`: exponent α₁ of the first term (μ₁α₁ > 0)."},
+        {"mu2", "`ogden`: μ₂ (Pa; 0 leaves the term out)."},
+        {"alpha2", "`ogden`: α₂."},
+        {"mu3", "`ogden`: μ₃ (Pa; 0 leaves the term out)."},
+        {"alpha3", "`ogden`: α₃."},
+        {"b", "`fung`: dimensionless stiffening rate b of exp(b (I_C − 3)) (0: Neo-Hookean).", 0.0},
+        {"k1", "`holzapfel_gasser_ogden`: fibre stiffness k₁ (Pa).", 0.0},
+        {"k2", "`holzapfel_gasser_ogden`: dimensionless fibre stiffening k₂.", 0.0},
+        {"dispersion", "`holzapfel_gasser_ogden`: fibre dispersion κ (0: aligned, ⅓: isotropic).", 0.0,
+         1.0 / 3.0},
+        {"fibre_x", "`holzapfel_gasser_ogden`: x of the first fibre direction in the rest shape "
+                    "(normalized per element)."},
+        {"fibre_y", "`holzapfel_gasser_ogden`: y of the first fibre direction."},
+        {"fibre_z", "`holzapfel_gasser_ogden`: z of the first fibre direction."},
+        {"fibre2_x", "`holzapfel_gasser_ogden`: x of the second family's direction (all three 0: "
+                     "one family)."},
+        {"fibre2_y", "`holzapfel_gasser_ogden`: y of the second family's direction."},
+        {"fibre2_z", "`holzapfel_gasser_ogden`: z of the second family's direction."},
+    };
+    return docs;
+}
+
+/// `parameters` of a material: every parameter name of every registered model.
+Spec material_parameters_spec()
+{
+    Spec spec = Spec::object(
+        "The model's own parameters by name (`sinew list`; each model's header gives its formula), "
+        "each a number, an expression of the element centroid or {\"cell_data\": name}. They "
+        "override the row the Lamé pair gives; without a Lamé pair every parameter of the model "
+        "must be given here or in `parameter_file`.");
+    std::vector<std::string> names;
+    for (const std::string& model : materials::available_materials())
+        for (std::string_view name : materials::make_material(model)->parameter_names())
+            if (std::find(names.begin(), names.end(), name) == names.end()) names.emplace_back(name);
+    for (const std::string& name : names) {
+        const auto doc = std::find_if(parameter_docs().begin(), parameter_docs().end(),
+                                      [&](const ParameterDoc& d) { return name == d.name; });
+        Spec field = Spec::scalar_field(doc != parameter_docs().end() ? doc->doc : "A model parameter.");
+        if (doc != parameter_docs().end() && doc->minimum) field.minimum(*doc->minimum);
+        if (doc != parameter_docs().end() && doc->maximum) field.maximum(*doc->maximum);
+        spec.field(name, std::move(field));
+    }
+    return spec;
 }
 
 Spec vertex_selector(const std::string& doc)
@@ -93,19 +165,31 @@ Spec build_scene_spec()
     std::vector<std::string> models = materials::available_materials();
     Spec material = Spec::object("A material model and its parameters over a set of elements. "
                                  "Later entries override earlier ones where they overlap; every "
-                                 "element must end up with a material.")
+                                 "element must end up with a material. Give one Lamé pair "
+                                 "(`youngs_modulus` with `poisson_ratio`, or `mu` with `lambda`), "
+                                 "which the model maps to its small-strain equivalent, and/or the "
+                                 "model's own `parameters`. Every quantity may vary per element: an "
+                                 "expression of the tet's rest centroid (x, y, z; muParser syntax, e.g. "
+                                 "\"1e5 * (1 + 9 * (x^2 + y^2 < 0.01))\"), a cell array of the mesh file, "
+                                 "or a column of `parameter_file`.")
         .field("model", Spec::string("Material model (`sinew list`).").required().choices(models))
-        .field("youngs_modulus", Spec::number("Young's modulus E (Pa), with `poisson_ratio`.").minimum(0, true))
-        .field("poisson_ratio", Spec::number("Poisson's ratio ν, with `youngs_modulus`.")
+        .field("youngs_modulus", Spec::scalar_field("Young's modulus E (Pa), with `poisson_ratio`.").minimum(0, true))
+        .field("poisson_ratio", Spec::scalar_field("Poisson's ratio ν, with `youngs_modulus`.")
                                     .minimum(-1, true).maximum(0.5, true))
-        .field("mu", Spec::number("Lamé shear modulus μ (Pa), with `lambda`.").minimum(0, true))
-        .field("lambda", Spec::number("Lamé first parameter λ (Pa), with `mu`."))
-        .field("density", Spec::number("Mass density ρ (kg/m³).").default_value(material_defaults.density)
+        .field("mu", Spec::scalar_field("Lamé shear modulus μ (Pa), with `lambda`.").minimum(0, true))
+        .field("lambda", Spec::scalar_field("Lamé first parameter λ (Pa), with `mu`."))
+        .field("parameters", material_parameters_spec())
+        .field("parameter_file", Spec::string("Per-element values, relative to the scene file: a CSV file "
+                                              "with a header row naming quantities (`youngs_modulus`, "
+                                              "`poisson_ratio`, `mu`, `lambda`, `density` or the model's "
+                                              "parameters) and one row per tet of the mesh, in its order; or "
+                                              "a .vtu/.vtk whose cell arrays of those names are used. "
+                                              "Its values replace the scene's for the same quantity."))
+        .field("density", Spec::scalar_field("Mass density ρ (kg/m³).").default_value(material_defaults.density.value)
                               .minimum(0, true))
         .field("select", selector_spec("The elements this material applies to (by centroid, or by "
                                        "region).", "Element indices (0-based).")
-                             .default_value(json{{"all", true}}))
-        .exactly_one_pair_of({{"youngs_modulus", "poisson_ratio"}, {"mu", "lambda"}});
+                             .default_value(json{{"all", true}}));
 
     Spec fixed = Spec::object("Vertices held at their rest position (their DOFs are eliminated).")
         .field("select", vertex_selector("The fixed vertices.").required())
@@ -296,6 +380,14 @@ Spec build_scene_spec()
         .field("loads", loads.default_value(json::object()))
         .field("contact", contact.default_value(json::object()))
         .field("time", time.default_value(json::object()))
+        .field("damping", Spec::object("Rayleigh damping, a force −(αM + βK)v with K the stiffness at the "
+                                       "start of each step, as a dissipation term of the implicit schemes' "
+                                       "step objective (docs/solver.md).")
+                              .field("mass", Spec::number("Mass-proportional coefficient α (1/s).")
+                                                 .default_value(0.0).minimum(0))
+                              .field("stiffness", Spec::number("Stiffness-proportional coefficient β (s).")
+                                                      .default_value(0.0).minimum(0))
+                              .default_value(json::object()))
         .field("solver", solver_spec.default_value(json::object()))
         .field("output", output.default_value(json::object()))
         .field("threads", Spec::integer("Threads for element loops (0: all cores). Results do not "

@@ -156,6 +156,20 @@ json Spec::validate(const json& input, const std::string& path) const
         if (!input.is_string() && !input.is_number_integer())
             throw SceneError(path, "expected an integer or a string, got " + kind_of(input));
         return input;
+    case Type::FIELD:
+        if (input.is_number()) {
+            check_number(input.get<double>());
+        } else if (input.is_string()) {
+            if (input.get<std::string>().find_first_not_of(" \t") == std::string::npos)
+                throw SceneError(path, "the expression is empty");
+        } else if (input.is_object()) {
+            if (input.size() != 1 || !input.contains("cell_data") || !input["cell_data"].is_string())
+                throw SceneError(path, "expected {\"cell_data\": \"array name\"}, a number or an expression");
+        } else {
+            throw SceneError(path, "expected a number, an expression (a string) or {\"cell_data\": \"name\"}, got " +
+                                       kind_of(input));
+        }
+        return input;
     case Type::VEC3: {
         if (!input.is_array() || input.size() != 3)
             throw SceneError(path, "expected a list of 3 numbers [x, y, z], got " +
@@ -248,6 +262,7 @@ std::string Spec::type_name() const
     case Type::STRING: return "string";
     case Type::VEC3: return "[x, y, z]";
     case Type::ANY_SCALAR: return "integer or string";
+    case Type::FIELD: return "number, expression or {cell_data}";
     case Type::ARRAY: return "list of " + m_item.front().type_name();
     }
     return "";

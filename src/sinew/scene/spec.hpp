@@ -24,7 +24,7 @@ using nlohmann::json;
 
 class Spec {
 public:
-    enum class Type { OBJECT, NUMBER, INTEGER, BOOLEAN, STRING, ARRAY, VEC3, ANY_SCALAR };
+    enum class Type { OBJECT, NUMBER, INTEGER, BOOLEAN, STRING, ARRAY, VEC3, ANY_SCALAR, FIELD };
 
     static Spec object(std::string doc) { return Spec(Type::OBJECT, std::move(doc)); }
     static Spec number(std::string doc) { return Spec(Type::NUMBER, std::move(doc)); }
@@ -37,6 +37,10 @@ public:
     static Spec vec3(std::string doc) { return Spec(Type::VEC3, std::move(doc)); }
     /// An integer or a string (e.g. a region given by tag or by name).
     static Spec integer_or_string(std::string doc) { return Spec(Type::ANY_SCALAR, std::move(doc)); }
+    /// A per-element quantity: a number (minimum/maximum apply to it), a non-empty string (an
+    /// expression of the element centroid x, y, z, checked where it is evaluated), or
+    /// {"cell_data": "name"} (a per-element array of the mesh file).
+    static Spec scalar_field(std::string doc) { return Spec(Type::FIELD, std::move(doc)); }
 
     /// Adds a key to an object (keys are documented in the order added).
     Spec& field(std::string name, Spec spec);

@@ -39,4 +39,13 @@ void add_stress_fields(const Model& model, const VecX& q, std::vector<output::Fi
     point_fields.push_back(std::move(force));
 }
 
+void add_parameter_fields(const Model& model, std::vector<output::Field>& cell_fields)
+{
+    const auto as_field = [](const std::string& name, const VecX& values) {
+        return output::Field{name, 1, std::vector<double>(values.data(), values.data() + values.size())};
+    };
+    for (const ParameterField& field : model.parameter_fields()) cell_fields.push_back(as_field(field.name, field.values));
+    cell_fields.push_back(as_field("density", model.density()));
+}
+
 }  // namespace sinew::simulation

@@ -20,4 +20,9 @@ namespace sinew::simulation {
 void add_stress_fields(const Model& model, const VecX& q, std::vector<output::Field>& point_fields,
                        std::vector<output::Field>& cell_fields);
 
+/// Appends the material parameters, one cell field per name of Model::parameter_fields()
+/// ("parameter_<name>", NaN on tets whose model lacks it; "shear_modulus", "bulk_modulus" in
+/// Pa) and "density" (kg/m³), so that heterogeneous bodies can be inspected in ParaView.
+void add_parameter_fields(const Model& model, std::vector<output::Field>& cell_fields);
+
 }  // namespace sinew::simulation

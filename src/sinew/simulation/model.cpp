@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <Eigen/Geometry>
 
@@ -13,6 +14,7 @@
 #include <sinew/mesh/box_mesh.hpp>
 #include <sinew/mesh/read_mesh.hpp>
 #include <sinew/simulation/selection.hpp>
+#include <sinew/time_integration/rayleigh_damping.hpp>
 #include <sinew/contact/obstacle.hpp>
 
 namespace sinew::simulation {
@@ -120,6 +122,15 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
     std::vector<energies::MaterialBlock> blocks;
     m_density.resize(nt);
     double stiffness_scale = 0;
+    // Per-tet fields of the parameters for output (NaN on tets whose model lacks one).
+    VecX shear_modulus = VecX::Constant(nt, std::nan(""));
+    VecX bulk_modulus = VecX::Constant(nt, std::nan(""));
+    const auto parameter_field = [&](const std::string& name) -> VecX& {
+        for (ParameterField& field : m_parameter_fields)
+            if (field.name == name) return field.values;
+        m_parameter_fields.push_back({name, VecX::Constant(nt, std::nan(""))});
+        return m_parameter_fields.back().values;
+    };
     for (std::size_t a = 0; a < scene.materials.size(); ++a) {
         const scene::MaterialAssignment& assignment = scene.materials[a];
         energies::MaterialBlock block;
@@ -130,25 +141,26 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
             warn("{}: material {} is overridden everywhere by later materials", assignment.json_path, a);
             continue;
         }
-        materials::Lame lame{0, 0};
-        try {
-            lame = assignment.youngs_modulus
-                       ? materials::lame_from_young_poisson(*assignment.youngs_modulus, *assignment.poisson_ratio)
-                       : materials::Lame{*assignment.mu, *assignment.lambda};
-        } catch (const Error& e) {
-            throw SceneError(assignment.json_path, e.what());
+        const std::optional<ParameterFile> file =
+            assignment.parameter_file ? std::optional(read_parameter_file(*assignment.parameter_file, nt)) : std::nullopt;
+        BlockParameters parameters =
+            block_parameters(assignment, *block.material, m_mesh, block.elements, file ? &*file : nullptr);
+        const auto names = block.material->parameter_names();
+        for (Eigen::Index i = 0; i < parameters.rows.rows(); ++i) {
+            const int e = block.elements[static_cast<std::size_t>(i)];
+            const materials::SmallStrainModuli moduli = block.material->small_strain_moduli(parameters.rows.row(i).data());
+            stiffness_scale = std::max(stiffness_scale, moduli.bulk + 4 * moduli.shear / 3);
+            m_density[e] = parameters.density[i];
+            shear_modulus[e] = moduli.shear;
+            bulk_modulus[e] = moduli.bulk;
+            for (std::size_t k = 0; k < names.size(); ++k)
+                parameter_field("parameter_" + std::string(names[k]))[e] = parameters.rows(i, static_cast<Eigen::Index>(k));
         }
-        const std::vector<double> row = block.material->parameters_from_lame(lame.mu, lame.lambda);
-        const std::string problem = block.material->check_parameters(row.data());
-        if (!problem.empty()) throw SceneError(assignment.json_path, problem);
-        const materials::SmallStrainModuli moduli = block.material->small_strain_moduli(row.data());
-        stiffness_scale = std::max(stiffness_scale, moduli.bulk + 4 * moduli.shear / 3);
-        block.parameters.resize(static_cast<Eigen::Index>(block.elements.size()), static_cast<Eigen::Index>(row.size()));
-        for (Eigen::Index i = 0; i < block.parameters.rows(); ++i)
-            block.parameters.row(i) = Eigen::Map<const Eigen::RowVectorXd>(row.data(), static_cast<Eigen::Index>(row.size()));
-        for (int e : block.elements) m_density[e] = assignment.density;
+        block.parameters = std::move(parameters.rows);
         blocks.push_back(std::move(block));
     }
+    m_parameter_fields.push_back({"shear_modulus", std::move(shear_modulus)});
+    m_parameter_fields.push_back({"bulk_modulus", std::move(bulk_modulus)});
 
     m_mass = std::make_unique<fem::Mass>(m_mesh.T, nv, rest.volume, m_density, scene.time.mass);
     const double total_volume = rest.volume.sum();
@@ -172,6 +184,11 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
     m_pattern = std::make_unique<fem::HessianPattern>(m_mesh.T, nv, fem::DofMap(fixed));
 
     m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(m_mesh.X, m_mesh.T, std::move(rest), std::move(blocks)));
+    if (scene.damping.mass > 0 || scene.damping.stiffness > 0) {
+        m_damping = std::make_unique<time_integration::RayleighDamping>(scene.damping.mass, scene.damping.stiffness, *m_mass,
+                                                                        *m_elastic, m_mesh.T, nv, *m_pattern);
+        m_damping->update_stiffness(m_rest);
+    }
     if (scene.gravity.norm() > 0)
         m_gravity = &m_potential.add(std::make_unique<energies::Gravity>(m_mass->vertex_masses(), scene.gravity));
     m_forces = &m_potential.add(std::make_unique<energies::NodalForces>(nv));
@@ -191,6 +208,7 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
     if (!scene.contact.obstacles.empty()) build_contact(scene);
 
     m_system.potential = &m_potential;
+    m_system.damping = m_damping.get();
     m_system.mass = m_mass.get();
     m_system.pattern = m_pattern.get();
     m_system.rest_positions = &m_rest;
@@ -254,6 +272,7 @@ void Model::build_contact(const scene::Scene& scene)
 
 void Model::begin_step(const time_integration::State& state, double h)
 {
+    if (m_damping) m_damping->update_stiffness(state.q);  // K of the damping is K(qₙ)
     const double t_end = state.t + h;
     for (ScriptedSpring& spring : m_scripted_springs) {
         if (spring.handle < 0) continue;

@@ -16,7 +16,9 @@
 #include <sinew/energies/spring_handles.hpp>
 #include <sinew/mesh/tet_mesh.hpp>
 #include <sinew/scene/scene.hpp>
+#include <sinew/simulation/material_parameters.hpp>
 #include <sinew/time_integration/mechanical_system.hpp>
+#include <sinew/time_integration/rayleigh_damping.hpp>
 #include <sinew/time_integration/state.hpp>
 
 namespace sinew::simulation {
@@ -88,6 +90,10 @@ public:
     const VecXi& material_of_element() const { return m_material_of_element; }
     /// Each tet's mass density (kg/m³).
     const VecX& density() const { return m_density; }
+    /// Per-tet fields of the material parameters, for output: "parameter_<name>" for each
+    /// parameter of each model in the body (NaN on tets of models without it), then
+    /// "shear_modulus" and "bulk_modulus" of each tet's small-strain limit (Pa).
+    const std::vector<ParameterField>& parameter_fields() const { return m_parameter_fields; }
 
     /// Writes the positions prescribed at time t into the fixed DOFs of q.
     void prescribe(double t, VecX& q) const;
@@ -112,6 +118,8 @@ private:
     VecX m_rest;
     VecX m_density;
     VecXi m_material_of_element;
+    std::vector<ParameterField> m_parameter_fields;
+    std::unique_ptr<time_integration::RayleighDamping> m_damping;
     std::unique_ptr<fem::Mass> m_mass;
     std::unique_ptr<fem::HessianPattern> m_pattern;
     energies::Potential m_potential;

@@ -167,6 +167,7 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index)
         std::vector<output::Field> cell_fields = {{"energy_density", 1, std::vector<double>(psi.data(), psi.data() + psi.size())},
                                                   {"J", 1, J}};
         add_stress_fields(model, m_state.q, point_fields, cell_fields);
+        add_parameter_fields(model, cell_fields);
         std::vector<output::IntField> int_fields = {
             {"region", std::vector<int>(mesh.region.data(), mesh.region.data() + mesh.region.size())},
             {"material", std::vector<int>(model.material_of_element().data(),

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <sinew/time_integration/rayleigh_damping.hpp>
+
 namespace sinew::time_integration {
 
 IncrementalPotential::IncrementalPotential(const MechanicalSystem& system, const VecX& q0,
@@ -29,7 +31,9 @@ double IncrementalPotential::value(const VecX& v_free)
     const VecX& v = full_velocity(v_free);
     m_x = m_q0 + m_c * v;
     const VecX dv = v - m_v_tilde;
-    return 0.5 * dv.dot(m_system.mass->multiply(dv)) + m_w * m_system.potential->value(m_x);
+    double value = 0.5 * dv.dot(m_system.mass->multiply(dv)) + m_w * m_system.potential->value(m_x);
+    if (m_system.damping != nullptr) value += m_system.damping->value(v, m_w * m_c);
+    return value;
 }
 
 void IncrementalPotential::gradient(const VecX& v_free, VecX& g)
@@ -38,6 +42,7 @@ void IncrementalPotential::gradient(const VecX& v_free, VecX& g)
     m_x = m_q0 + m_c * v;
     VecX g_full = m_system.mass->multiply(v - m_v_tilde);
     m_system.potential->add_gradient(m_x, m_w * m_c, g_full);
+    if (m_system.damping != nullptr) m_system.damping->add_gradient(v, m_w * m_c, g_full);
     g = m_system.dofs().restrict_to_free(g_full);
 }
 
@@ -70,6 +75,10 @@ void IncrementalPotential::assemble(const VecX& v_free, VecX& g, optimization::S
     VecX g_potential = VecX::Zero(g_full.size());
     m_system.potential->add_gradient_hessian(m_x, m_w * m_c * m_c, g_potential, pattern, values, projection);
     g_full += g_potential / m_c;
+    if (m_system.damping != nullptr) {
+        m_system.damping->add_gradient(v, m_w * m_c, g_full);
+        m_system.damping->add_hessian(m_w * m_c, values);
+    }
     g = m_system.dofs().restrict_to_free(g_full);
 }
 
@@ -93,6 +102,7 @@ double IncrementalPotential::value_scale(const VecX& v_free, double value)
     const VecX dv = v - m_v_tilde;
     double scale = 0.5 * dv.dot(m_system.mass->multiply(dv));
     for (double term : m_system.potential->term_values(m_x)) scale += m_w * std::abs(term);
+    if (m_system.damping != nullptr) scale += m_system.damping->value(v, m_w * m_c);
     return std::max(scale, std::abs(value));
 }
 

@@ -9,6 +9,9 @@
 /// (docs/architecture.md). The unknowns are the free velocities; fixed DOFs move to their
 /// prescribed positions. Multiplying E by 1/c² gives the position form ½‖x − x̃‖²_M/c² + w·V(x)
 /// with x̃ = q₀ + c·ṽ: the same minimizer and the same Newton iterates.
+///
+/// With Rayleigh damping (system.damping, rayleigh_damping.hpp) E gains D(v) = ½ w c vᵀ C v,
+/// C = αM + βK(qₙ) fixed during the step: a quadratic, so E stays one convex-plus-V function.
 
 #include <span>
 

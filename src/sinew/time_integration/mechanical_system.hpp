@@ -11,6 +11,8 @@
 
 namespace sinew::time_integration {
 
+class RayleighDamping;
+
 /// Non-owning view of a discretized body. Every pointer must outlive the integrator's use.
 struct MechanicalSystem {
     const energies::Potential* potential = nullptr;
@@ -43,6 +45,8 @@ struct MechanicalSystem {
     std::function<void(double t, VecX& q)> prescribe;
     /// Scales the external loads (gravity, nodal forces) for quasi-static load increments.
     std::function<void(double scale)> set_load_scale;
+    /// Rayleigh damping, a dissipation term of the implicit step objectives (null: none).
+    const RayleighDamping* damping = nullptr;
 
     const fem::DofMap& dofs() const { return pattern->dofs(); }
     /// ω² = E_ref / (ρ̄ L²): the squared angular frequency scale of the body (1/s²).

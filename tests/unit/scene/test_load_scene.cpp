@@ -39,7 +39,7 @@ TEST(LoadScene, MinimalSceneGetsEveryDefault)
     EXPECT_EQ(scene.mesh.box->min_corner, Vec3::Zero());
     EXPECT_EQ(scene.time.integrator, "backward_euler");
     EXPECT_EQ(scene.gravity, Vec3(0, -9.81, 0));
-    EXPECT_EQ(scene.materials.at(0).density, 1000);
+    EXPECT_EQ(scene.materials.at(0).density.value, 1000);
     EXPECT_EQ(scene.materials.at(0).elements.kind, Selector::Kind::ALL);
     EXPECT_EQ(scene.integrator_options.optimizer.tolerance, optimization::OptimizerSettings{}.tolerance);
     EXPECT_EQ(scene.integrator_options.optimizer.line_search.sufficient_decrease, 1e-4);
@@ -72,7 +72,7 @@ TEST(LoadScene, BadContentNamesTheJsonPath)
         {"two meshes", [](json& j) { j["mesh"]["file"] = "a.msh"; }, "/mesh", "exactly one of file, box"},
         {"no materials", [](json& j) { j["materials"] = json::array(); }, "/materials", "at least 1"},
         {"half a pair", [](json& j) { j["materials"][0].erase("poisson_ratio"); }, "/materials/0", "needs 'poisson_ratio'"},
-        {"both pairs", [](json& j) { j["materials"][0]["mu"] = 1; j["materials"][0]["lambda"] = 1; }, "/materials/0", "several"},
+        {"both pairs", [](json& j) { j["materials"][0]["mu"] = 1; j["materials"][0]["lambda"] = 1; }, "/materials/0", "not both"},
         {"vec3 size", [](json& j) { j["loads"]["gravity"] = json::array({0, 1}); }, "/loads/gravity", "3 numbers"},
         {"cells fraction", [](json& j) { j["mesh"]["box"]["cells"][1] = 1.5; }, "/mesh/box/cells/1", "integer"},
         {"frame_dt", [](json& j) { j["time"]["frame_dt"] = 0.015; }, "/time/frame_dt", "multiple of dt"},
