@@ -158,6 +158,15 @@ double ContactPotential::min_distance(const VecX& x) const
     return best;
 }
 
+std::vector<Vec3> ContactPotential::obstacle_forces(const VecX& x) const
+{
+    std::vector<Vec3> forces(m_obstacles.size(), Vec3::Zero());
+    for (const Pair& pair : active_pairs(x))
+        forces[pair.obstacle] -= m_kappa * barrier_first_derivative(pair.proximity.distance, m_dhat) *
+                                 pair.proximity.gradient;
+    return forces;
+}
+
 std::vector<ContactPotential::Pair> ContactPotential::active_pairs(const VecX& x) const
 {
     std::vector<Pair> pairs;

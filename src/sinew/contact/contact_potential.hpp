@@ -59,6 +59,11 @@ public:
     double min_distance_seen() const { return m_min_seen; }
     long infeasible_evaluations() const { return m_infeasible; }
 
+    /// The force each obstacle's barrier exerts on the body at x, summed over its vertices
+    /// (−κ b′(d) ∇d per pair): the contact force a measuring plate or the ground would feel,
+    /// with the opposite sign.
+    std::vector<Vec3> obstacle_forces(const VecX& x) const;
+
     /// The pairs closer than d̂ at x: (vertex, obstacle, proximity).
     struct Pair {
         int vertex;

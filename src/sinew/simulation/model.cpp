@@ -218,6 +218,7 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
     m_system.projection = scene.projection;
     m_system.project_on_demand = scene.project_on_demand;
     m_system.prescribe = [this](double t, VecX& q) { prescribe(t, q); };
+    m_system.make_feasible_start = [this](VecX& q) { make_feasible_start(q); };
     m_system.set_load_scale = [this](double scale) {
         if (m_gravity) m_gravity->set_scale(scale);
         m_forces->set_scale(scale);
@@ -297,6 +298,8 @@ void Model::begin_step(const time_integration::State& state, double h)
         m_handles->move(spring.handle, spring.offset + target);
     }
     if (!m_contact) return;
+    m_step_begin = state.t;
+    m_step_end = t_end;
 
     // Friction pairs and their obstacle motion are lagged at the start of the step.
     auto& obstacles = m_contact->obstacles();
@@ -333,6 +336,30 @@ void Model::begin_step(const time_integration::State& state, double h)
     }
     m_friction->lag(*m_contact, pairs, motion, state.q, h);
     for (std::size_t o = 0; o < obstacles.size(); ++o) obstacles[o].obstacle->set_pose(m_obstacle_motion[o].pose(t_end));
+}
+
+void Model::make_feasible_start(VecX& q)
+{
+    if (!m_contact) return;
+    auto& obstacles = m_contact->obstacles();
+    const double infinity = std::numeric_limits<double>::infinity();
+    for (std::size_t o = 0; o < obstacles.size(); ++o) {
+        if (m_obstacle_motion[o].keyframes.empty()) continue;
+        contact::Obstacle& obstacle = *obstacles[o].obstacle;
+        const contact::Pose from = m_obstacle_motion[o].pose(m_step_begin);
+        const contact::Pose to = m_obstacle_motion[o].pose(m_step_end);
+        for (int v : m_contact->surface_vertices()) {
+            const Vec3 p = q.segment<3>(3 * v);
+            contact::Proximity at_start, at_end;
+            obstacle.set_pose(from);
+            if (!obstacle.proximity(p, infinity, at_start) || !(at_start.distance > 0)) continue;
+            obstacle.set_pose(to);
+            obstacle.proximity(p, infinity, at_end);
+            if (at_end.distance < at_start.distance && at_end.distance < m_contact->dhat())
+                q.segment<3>(3 * v) = to.R * (from.R.transpose() * (p - from.t)) + to.t;
+        }
+        obstacle.set_pose(to);  // where the step's solve needs it
+    }
 }
 
 void Model::prescribe(double t, VecX& q) const

@@ -103,6 +103,12 @@ public:
     /// obstacles at their poses at t + h (where the step's solve must keep the body away).
     void begin_step(const time_integration::State& state, double h);
 
+    /// Clears the path of the obstacles that move during the step begun last: a surface vertex
+    /// that an obstacle at its end-of-step pose would reach (closer than at the start, and
+    /// within d̂) rides along with it, rigidly, keeping its start distance. The system's
+    /// make_feasible_start.
+    void make_feasible_start(VecX& q);
+
     /// The contact terms (null without obstacles).
     contact::ContactPotential* contact() { return m_contact; }
     const contact::ContactPotential* contact() const { return m_contact; }
@@ -138,6 +144,8 @@ private:
     double m_kappa_max = 0;
     double m_previous_min_distance = std::numeric_limits<double>::infinity();
     bool m_had_contact = false;
+    double m_step_begin = 0;  ///< the step begun last: [m_step_begin, m_step_end]
+    double m_step_end = 0;
     time_integration::MechanicalSystem m_system;
 };
 

@@ -31,14 +31,19 @@ Points transformed(const scene::MeshSource& source, const Points& X)
     return (source.scale * X * R.transpose()).rowwise() + source.translate.transpose();
 }
 
-std::vector<std::string> stats_columns(const energies::Potential& potential)
+std::vector<std::string> stats_columns(const Model& model)
 {
+    const energies::Potential& potential = model.potential();
     std::vector<std::string> columns = {"step", "time", "status", "solver_status", "iterations", "backtracks",
                                         "solve_fallbacks", "substeps", "factorizations", "cg_iterations", "residual",
                                         "initial_residual", "kinetic_energy"};
     for (const auto& term : potential.terms()) columns.push_back(std::string(term->name()) + "_energy");
     columns.insert(columns.end(),
                    {"assembly_seconds", "solve_seconds", "line_search_seconds", "step_seconds", "error_estimate"});
+    // With obstacles: the gap at the end of the step, the smallest gap any Newton iterate of the
+    // run has had (never ≤ 0), the pairs within d̂ and the barrier stiffness of the step.
+    if (model.contact())
+        columns.insert(columns.end(), {"contact_distance", "contact_distance_seen", "contact_pairs", "barrier_stiffness"});
     return columns;
 }
 
@@ -49,7 +54,7 @@ Simulation::Simulation(const scene::Scene& scene)
       m_threads(std::make_unique<ThreadLimit>(static_cast<std::size_t>(scene.threads))),
       m_model(std::make_unique<Model>(scene)),
       m_integrator(time_integration::make_integrator(scene.time.integrator, scene.integrator_options)),
-      m_stats(stats_columns(m_model->potential()))
+      m_stats(stats_columns(*m_model))
 {
     m_state.q = m_model->rest_positions();
     m_state.v = VecX::Zero(m_state.q.size());
@@ -146,6 +151,12 @@ void Simulation::record_stats(const time_integration::StepReport& report)
                            report.solve.line_search_seconds, report.wall_seconds})
         row.push_back(StatsTable::format_value(seconds));
     row.push_back(StatsTable::format_value(report.error_estimate));
+    if (const contact::ContactPotential* contact = m_model->contact()) {
+        row.push_back(StatsTable::format_value(contact->min_distance(m_state.q)));
+        row.push_back(StatsTable::format_value(contact->min_distance_seen()));
+        row.push_back(std::to_string(contact->active_pairs(m_state.q).size()));
+        row.push_back(StatsTable::format_value(contact->stiffness()));
+    }
     m_stats.add_row(std::move(row));
 }
 
@@ -311,6 +322,11 @@ RunSummary Simulation::run(const RunOptions& options)
                             {"not_converged_steps", summary.not_converged_steps},
                             {"diverged", summary.diverged},
                             {"threads", max_threads()}};
+        if (const contact::ContactPotential* contact = m_model->contact()) {
+            j["contact_distance_seen"] = contact->min_distance_seen();
+            j["contact_infeasible_evaluations"] = contact->infeasible_evaluations();
+            j["contact_dhat"] = contact->dhat();
+        }
         if (summary.diverged) {
             j["diverged_at_step"] = summary.diverged_at_step;
             j["message"] = summary.message;

@@ -12,7 +12,7 @@ StepReport ImplicitMidpoint::step(const MechanicalSystem& system, State& state, 
     if (system.prescribe) system.prescribe(state.t + h, q_end);
     const VecX q_mid_target = 0.5 * (state.q + q_end);
     ImplicitResult result;
-    m_solver.solve(system, state.q, state.v, 0.5 * h, 1.0, q_mid_target, state.v, result, report);
+    m_solver.solve(system, state.q, state.v, 0.5 * h, 1.0, q_mid_target, state.v, state.q, result, report);
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.status == StepStatus::DIVERGED) return report;
     State next{2 * result.x - state.q, 2 * result.v - state.v, state.t + h};

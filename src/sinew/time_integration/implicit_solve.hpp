@@ -37,10 +37,15 @@ public:
 
     /// Minimizes E from the initial guess v_guess (3#V; its fixed entries are ignored).
     /// @param q_target  3#V positions whose fixed entries x must reach
+    /// @param q_start   3#V positions at the start of the step: where the solve starts instead
+    ///                  when the guess is infeasible (E infinite there: a barrier crossed, an
+    ///                  element inverted), since the start of a step is feasible by construction
     /// Fills report.solve and report.status (OK, NOT_CONVERGED; DIVERGED when the objective
-    /// is not finite at the guess or the result is not sane). `result` is valid unless DIVERGED.
+    /// is not finite at the guess nor at q_start, or the result is not sane). `result` is
+    /// valid unless DIVERGED.
     void solve(const MechanicalSystem& system, const VecX& q0, const VecX& v_tilde, double c, double w,
-               const VecX& q_target, const VecX& v_guess, ImplicitResult& result, StepReport& report);
+               const VecX& q_target, const VecX& v_guess, const VecX& q_start, ImplicitResult& result,
+               StepReport& report);
 
     optimization::Minimizer& minimizer() { return m_minimizer; }
 

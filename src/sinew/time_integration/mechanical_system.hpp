@@ -45,6 +45,10 @@ struct MechanicalSystem {
     std::function<void(double t, VecX& q)> prescribe;
     /// Scales the external loads (gravity, nodal forces) for quasi-static load increments.
     std::function<void(double scale)> set_load_scale;
+    /// Moves the positions at the start of a step out of the way of obstacles that move into
+    /// them during the step (the vertices in their path ride along with them), so the solve
+    /// can start from a feasible point; null or a no-op without moving obstacles.
+    std::function<void(VecX& q)> make_feasible_start;
     /// Rayleigh damping, a dissipation term of the implicit step objectives (null: none).
     const RayleighDamping* damping = nullptr;
 

@@ -1,6 +1,7 @@
 #include <sinew/time_integration/quasi_static.hpp>
 
 #include <chrono>
+#include <cmath>
 
 #include <sinew/common/error.hpp>
 #include <sinew/time_integration/static_potential.hpp>
@@ -20,7 +21,10 @@ StepReport QuasiStatic::step(const MechanicalSystem& system, State& state, doubl
     VecX q_target = state.q;
     if (system.prescribe) system.prescribe(state.t + h, q_target);
     StaticPotential objective(system, q_target);
-    VecX x = system.dofs().restrict_to_free(state.q);
+    // An obstacle that moves into the body during the step has its path cleared first.
+    VecX cleared = state.q;
+    if (system.make_feasible_start) system.make_feasible_start(cleared);
+    VecX x = system.dofs().restrict_to_free(cleared);
 
     const int increments = (m_first_step && system.set_load_scale) ? m_load_increments : 1;
     for (int k = 1; k <= increments; ++k) {

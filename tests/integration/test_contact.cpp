@@ -1,0 +1,206 @@
+// Contact scenes against analytic expectations: a body dropped on the ground never touches it
+// (in any frame or any Newton iterate) and comes to rest; a block on an incline sticks below the
+// friction angle and slides with a = g(sin θ − μ cos θ) above it; a ball squeezed between the
+// ground and a descending plate stays intersection-free and its contact forces balance.
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <sinew/mesh/box_mesh.hpp>
+#include <sinew/mesh/write_medit.hpp>
+
+#include "support/paths.hpp"
+#include "support/scene_fixture.hpp"
+
+namespace sinew::testing {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double GRAVITY = 9.81;
+
+struct ContactRun {
+    double min_distance_in_frames = std::numeric_limits<double>::infinity();
+    int failed_steps = 0;
+};
+
+/// Steps the whole scene, checking the gap to every obstacle after every step.
+ContactRun run_checking_every_step(simulation::Simulation& sim, const std::function<void()>& after_step = {})
+{
+    ContactRun run;
+    for (int s = 0; s < sim.num_steps(); ++s) {
+        const time_integration::StepReport report = sim.step();
+        if (!report.ok()) ++run.failed_steps;
+        run.min_distance_in_frames = std::min(run.min_distance_in_frames, sim.model().contact()->min_distance(sim.state().q));
+        if (after_step) after_step();
+    }
+    return run;
+}
+
+double total_mass(const simulation::Simulation& sim) { return sim.model().mass().vertex_masses().sum(); }
+
+Vec3 centroid(const simulation::Simulation& sim, const VecX& field)
+{
+    const VecX& m = sim.model().mass().vertex_masses();
+    Vec3 sum = Vec3::Zero();
+    for (int v = 0; v < field.size() / 3; ++v) sum += m[v] * field.segment<3>(3 * v);
+    return sum / m.sum();
+}
+
+TEST(Contact, DroppedBodyNeverTouchesTheGroundAndComesToRest)
+{
+    auto sim = simulation_from_text(R"({
+        "mesh": {"box": {"min": [-0.05, 0.05, -0.05], "max": [0.05, 0.15, 0.05], "cells": [3, 3, 3]}},
+        "materials": [{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}],
+        "contact": {"obstacles": [{"plane": {"point": [0, 0, 0], "normal": [0, 1, 0]}, "friction": 0.5}]},
+        "time": {"dt": 0.01, "duration": 1.5}
+    })");
+    const double dhat = sim->model().contact()->dhat();
+    const ContactRun run = run_checking_every_step(*sim);
+    const contact::ContactPotential& contact = *sim->model().contact();
+    EXPECT_EQ(run.failed_steps, 0);
+    // Every frame and every Newton iterate (each gradient evaluation records its gap) stayed
+    // off the ground, and no line-search trial point crossed it.
+    EXPECT_GT(run.min_distance_in_frames, 0);
+    EXPECT_GT(contact.min_distance_seen(), 0);
+    EXPECT_EQ(contact.infeasible_evaluations(), 0);
+    // It landed (the barrier is active) and is at rest on the ground, within d̂ of it.
+    EXPECT_LT(contact.min_distance(sim->state().q), dhat);
+    EXPECT_GT(contact.active_pairs(sim->state().q).size(), 0u);
+    const double kinetic = sim->model().mass().kinetic_energy(sim->state().v);
+    const double drop_energy = total_mass(*sim) * GRAVITY * 0.05;
+    EXPECT_LT(kinetic, 1e-6 * drop_energy) << "still moving at the end";
+    // Resting on the ground: the ground carries the weight.
+    const Vec3 ground_force = contact.obstacle_forces(sim->state().q)[0];
+    EXPECT_NEAR(ground_force.y(), total_mass(*sim) * GRAVITY, 0.01 * total_mass(*sim) * GRAVITY);
+}
+
+// Gravity tilted by θ instead of the ground: the block slides along +x.
+std::string incline_scene(double degrees, double mu)
+{
+    const double theta = degrees * std::numbers::pi / 180;
+    return fmt::format(R"({{
+        "mesh": {{"box": {{"min": [0, 0.0001, 0], "max": [0.1, 0.05, 0.1], "cells": [2, 1, 2]}}}},
+        "materials": [{{"model": "stable_neo_hookean", "youngs_modulus": 1e6, "poisson_ratio": 0.3, "density": 1000}}],
+        "loads": {{"gravity": [{}, {}, 0]}},
+        "contact": {{"obstacles": [{{"plane": {{"point": [0, 0, 0], "normal": [0, 1, 0]}}, "friction": {}}}],
+                    "epsilon_v": 1e-4}},
+        "time": {{"dt": 0.005, "duration": 0.5}}
+    }})",
+                       GRAVITY * std::sin(theta), -GRAVITY * std::cos(theta), mu);
+}
+
+struct Slide {
+    double acceleration = 0;  ///< least-squares slope of the centroid's v_x over the second half
+    double distance = 0;      ///< centroid travel along x
+    double max_speed_late = 0;
+};
+
+Slide slide(double degrees, double mu)
+{
+    auto sim = simulation_from_text(incline_scene(degrees, mu));
+    const double x0 = centroid(*sim, sim->state().q).x();
+    std::vector<double> t, vx;
+    const ContactRun run = run_checking_every_step(*sim, [&] {
+        t.push_back(sim->state().t);
+        vx.push_back(centroid(*sim, sim->state().v).x());
+    });
+    EXPECT_EQ(run.failed_steps, 0);
+    EXPECT_GT(run.min_distance_in_frames, 0);
+    EXPECT_GT(sim->model().contact()->min_distance_seen(), 0);
+    // Fit v_x = v0 + a t after the landing transient.
+    const std::size_t from = t.size() / 2;
+    double st = 0, sv = 0, stt = 0, stv = 0;
+    const double n = static_cast<double>(t.size() - from);
+    Slide out;
+    for (std::size_t i = from; i < t.size(); ++i) {
+        st += t[i], sv += vx[i], stt += t[i] * t[i], stv += t[i] * vx[i];
+        out.max_speed_late = std::max(out.max_speed_late, std::abs(vx[i]));
+    }
+    out.acceleration = (n * stv - st * sv) / (n * stt - st * st);
+    out.distance = centroid(*sim, sim->state().q).x() - x0;
+    return out;
+}
+
+TEST(Contact, BlockOnAnInclineSlidesWithTheCoulombAcceleration)
+{
+    const double mu = 0.5, degrees = 35;  // tan 35° = 0.70 > μ
+    const double theta = degrees * std::numbers::pi / 180;
+    const double expected = GRAVITY * (std::sin(theta) - mu * std::cos(theta));
+    const Slide s = slide(degrees, mu);
+    std::printf("incline %g°, μ = %g: a = %.4f m/s², analytic %.4f\n", degrees, mu, s.acceleration, expected);
+    EXPECT_NEAR(s.acceleration, expected, 0.02 * expected) << "a = g(sin θ − μ cos θ) = " << expected;
+}
+
+TEST(Contact, BlockOnAnInclineSticksBelowTheFrictionAngle)
+{
+    const double mu = 0.5, degrees = 20;  // tan 20° = 0.36 < μ
+    const Slide stick = slide(degrees, mu);
+    const Slide frictionless = slide(degrees, 0.0);
+    std::printf("incline %g°, μ = %g: travel %.3g m, max late speed %.3g m/s; frictionless travel %.3g m\n",
+                degrees, mu, stick.distance, stick.max_speed_late, frictionless.distance);
+    // Smoothed friction lets a sticking contact creep below ε_v = 1e-4 m/s; that is all.
+    EXPECT_LT(stick.max_speed_late, 1e-4);
+    EXPECT_LT(std::abs(stick.distance), 1e-3 * frictionless.distance);
+    EXPECT_NEAR(frictionless.acceleration, GRAVITY * std::sin(degrees * std::numbers::pi / 180), 0.02 * GRAVITY);
+}
+
+/// A ball of radius r centred at c: a cube mesh pushed out radially onto the sphere.
+fs::path ball_mesh(const fs::path& dir, double r, const Vec3& c)
+{
+    mesh::TetMesh m = mesh::box_mesh(Vec3::Constant(-1), Vec3::Constant(1), Vec3i::Constant(5));
+    for (int v = 0; v < m.num_vertices(); ++v) {
+        const Vec3 p = m.X.row(v).transpose();
+        const double norm = p.norm();
+        const Vec3 on_ball = norm > 0 ? Vec3(p * (p.cwiseAbs().maxCoeff() / norm)) : p;
+        m.X.row(v) = (c + r * on_ball).transpose();
+    }
+    const fs::path path = dir / "ball.mesh";
+    mesh::write_medit(path, m);
+    return path;
+}
+
+TEST(Contact, BallSqueezedByADescendingPlateStaysApartAndItsForcesBalance)
+{
+    const fs::path dir = temp_dir("contact_squeeze");
+    const double r = 0.05;
+    const fs::path ball = ball_mesh(dir, r, Vec3(0, r + 1e-4, 0));
+    auto sim = simulation_from_text(fmt::format(R"({{
+        "mesh": {{"file": "{}"}},
+        "materials": [{{"model": "neo_hookean", "youngs_modulus": 5e4, "poisson_ratio": 0.4, "density": 1000}}],
+        "contact": {{"obstacles": [
+            {{"plane": {{"point": [0, 0, 0], "normal": [0, 1, 0]}}, "friction": 0.5}},
+            {{"box": {{"min": [-0.1, 0.1003, -0.1], "max": [0.1, 0.13, 0.1]}}, "friction": 0.5,
+              "keyframes": [{{"time": 0, "translation": [0, 0, 0]}}, {{"time": 0.4, "translation": [0, -0.02, 0]}}]}}
+        ]}},
+        "time": {{"integrator": "quasi_static", "dt": 0.02, "duration": 0.6}}
+    }})",
+                                                ball.generic_string()));
+    const ContactRun run = run_checking_every_step(*sim);
+    const contact::ContactPotential& contact = *sim->model().contact();
+    EXPECT_EQ(run.failed_steps, 0);
+    EXPECT_GT(run.min_distance_in_frames, 0);
+    EXPECT_GT(contact.min_distance_seen(), 0);
+    EXPECT_EQ(contact.infeasible_evaluations(), 0);
+
+    // Squeezed by 20% of its diameter: the plate pushes down several times harder than the ball
+    // weighs (Hertz's estimate for two contacts sharing the 2 cm is ≈ 18 N, four weights), and
+    // the ground carries both. (Friction holds the ball in place: without it, a quasi-static
+    // ball between two planes could slide and spin freely, a singular problem.)
+    const std::vector<Vec3> forces = contact.obstacle_forces(sim->state().q);
+    const double weight = total_mass(*sim) * GRAVITY;
+    const double plate_push = -forces[1].y();
+    std::printf("squeeze: plate push %.4g N, ground %.4g N, weight %.4g N, closest gap seen %.3g m (d̂ %.3g m)\n",
+                plate_push, forces[0].y(), weight, contact.min_distance_seen(), contact.dhat());
+    EXPECT_GT(plate_push, 3 * weight);
+    EXPECT_NEAR(forces[0].y(), plate_push + weight, 1e-3 * plate_push);
+    EXPECT_NEAR(forces[0].x() + forces[1].x(), 0, 1e-3 * plate_push);
+    EXPECT_NEAR(forces[0].z() + forces[1].z(), 0, 1e-3 * plate_push);
+}
+
+}  // namespace
+}  // namespace sinew::testing
