@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <sinew/common/error.hpp>
 #include <sinew/mesh/box_mesh.hpp>
 #include <sinew/mesh/write_medit.hpp>
 
@@ -200,6 +201,100 @@ TEST(Contact, BallSqueezedByADescendingPlateStaysApartAndItsForcesBalance)
     EXPECT_NEAR(forces[0].y(), plate_push + weight, 1e-3 * plate_push);
     EXPECT_NEAR(forces[0].x() + forces[1].x(), 0, 1e-3 * plate_push);
     EXPECT_NEAR(forces[0].z() + forces[1].z(), 0, 1e-3 * plate_push);
+}
+
+TEST(Contact, BodyComesToRestOnATriangleMeshObstacleFromASurfaceFile)
+{
+    // The unit cube of tests/data/surface as a static STL obstacle; a small block falls on its top.
+    auto sim = simulation_from_text(fmt::format(R"({{
+        "mesh": {{"box": {{"min": [0.35, 1.01, 0.35], "max": [0.65, 1.1, 0.65], "cells": [3, 1, 3]}}}},
+        "materials": [{{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}}],
+        "contact": {{"obstacles": [{{"mesh": {{"file": "{}"}}, "friction": 0.3}}]}},
+        "time": {{"dt": 0.01, "duration": 0.6}}
+    }})",
+                                                test_data("surface/cube_ascii.stl").generic_string()));
+    EXPECT_EQ(sim->model().contact()->obstacles()[0].obstacle->kind(), "mesh");
+    const ContactRun run = run_checking_every_step(*sim);
+    const contact::ContactPotential& contact = *sim->model().contact();
+    EXPECT_EQ(run.failed_steps, 0);
+    EXPECT_GT(contact.min_distance_seen(), 0);
+    EXPECT_EQ(contact.infeasible_evaluations(), 0);
+    // On top of the cube, not through it: every vertex above y = 1, the lowest within d̂.
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int v = 0; v < sim->state().q.size() / 3; ++v) lowest = std::min(lowest, sim->state().q[3 * v + 1]);
+    EXPECT_GT(lowest, 1.0);
+    EXPECT_LT(lowest, 1.0 + contact.dhat());
+    const Vec3 support = contact.obstacle_forces(sim->state().q)[0];
+    EXPECT_NEAR(support.y(), total_mass(*sim) * GRAVITY, 0.02 * total_mass(*sim) * GRAVITY);
+}
+
+// ---- Interaction: spring handles between steps, and a scripted drag in a scene ----------------
+
+TEST(Interaction, HandlesAttachMoveAndReleaseBetweenSteps)
+{
+    auto sim = simulation_from_text(R"({
+        "mesh": {"box": {"min": [0, 0, 0], "max": [0.4, 0.05, 0.05], "cells": [8, 1, 1]}},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.3, "density": 1000}],
+        "fixed": [{"select": {"side": "x_min"}}],
+        "loads": {"gravity": [0, 0, 0]},
+        "time": {"dt": 0.01, "duration": 10}
+    })");
+    // The free corner vertex (largest x, then y, then z).
+    const VecX& rest = sim->model().rest_positions();
+    int tip = 0;
+    for (int v = 1; v < rest.size() / 3; ++v)
+        if ((rest.segment<3>(3 * v) - rest.segment<3>(3 * tip)).dot(Vec3(1, 1e-3, 1e-6)) > 0) tip = v;
+    const Vec3 start = rest.segment<3>(3 * tip);
+    energies::SpringHandles& handles = sim->model().handles();
+    const int id = handles.attach(tip, start, 200.0);
+    // Drag the target up 5 cm over 20 steps, as a mouse would, then hold.
+    for (int s = 1; s <= 60; ++s) {
+        handles.move(id, start + Vec3(0, 0.05 * std::min(1.0, s / 20.0), 0));
+        ASSERT_TRUE(sim->step().ok());
+    }
+    const double lifted = sim->state().q[3 * tip + 1] - start.y();
+    EXPECT_GT(lifted, 0.01) << "the drag moved the tip";
+    EXPECT_LT(lifted, 0.05) << "a spring, not a constraint: the beam resists";
+    handles.release(id);
+    EXPECT_TRUE(handles.handles().empty());
+    EXPECT_THROW(handles.move(id, start), Error);
+    for (int s = 0; s < 200; ++s) ASSERT_TRUE(sim->step().ok());
+    EXPECT_LT(std::abs(sim->state().q[3 * tip + 1] - start.y()), 0.2 * lifted) << "released, it springs back";
+}
+
+TEST(Interaction, ScriptedDragFollowsItsKeyframesAndLetsGoAtTheReleaseTime)
+{
+    auto sim = simulation_from_text(R"({
+        "mesh": {"box": {"min": [0, 0, 0], "max": [0.4, 0.05, 0.05], "cells": [8, 1, 1]}},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.3, "density": 1000}],
+        "fixed": [{"select": {"side": "x_min"}}],
+        "loads": {"gravity": [0, 0, 0],
+                  "springs": [{"select": {"side": "x_max"}, "target": [0, 0, 0], "relative": true, "stiffness": 100,
+                               "keyframes": [{"time": 0, "target": [0, 0, 0]}, {"time": 0.3, "target": [0, 0.04, 0]}],
+                               "release_time": 0.6}]},
+        "time": {"dt": 0.01, "duration": 2.0}
+    })");
+    const energies::SpringHandles& handles = sim->model().handles();
+    const std::size_t attached = handles.handles().size();
+    ASSERT_EQ(attached, 4u) << "one spring per x_max vertex";
+    double lifted_at_release = 0;
+    for (int s = 1; s <= sim->num_steps(); ++s) {
+        ASSERT_TRUE(sim->step().ok());
+        const double t = sim->state().t;
+        if (t < 0.6 - 1e-9) {
+            EXPECT_EQ(handles.handles().size(), attached);
+            // Each target moved linearly to 4 cm over 0.3 s and then held.
+            for (const auto& [id, h] : handles.handles()) {
+                const double expected = 0.04 * std::min(1.0, t / 0.3);
+                EXPECT_NEAR(h.target.y() - sim->model().rest_positions()[3 * h.vertex + 1], expected, 1e-12);
+            }
+            const int v = handles.handles().begin()->second.vertex;
+            lifted_at_release = sim->state().q[3 * v + 1] - sim->model().rest_positions()[3 * v + 1];
+        } else {
+            EXPECT_TRUE(handles.handles().empty()) << "released at t = 0.6";
+        }
+    }
+    EXPECT_GT(lifted_at_release, 0.01);
 }
 
 }  // namespace

@@ -8,14 +8,15 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/common/log.hpp>
+#include <sinew/contact/obstacle.hpp>
 #include <sinew/fem/element_kinematics.hpp>
 #include <sinew/materials/lame.hpp>
 #include <sinew/mesh/boundary_faces.hpp>
 #include <sinew/mesh/box_mesh.hpp>
 #include <sinew/mesh/read_mesh.hpp>
+#include <sinew/mesh/read_surface.hpp>
 #include <sinew/simulation/selection.hpp>
 #include <sinew/time_integration/rayleigh_damping.hpp>
-#include <sinew/contact/obstacle.hpp>
 
 namespace sinew::simulation {
 namespace {
@@ -253,8 +254,15 @@ void Model::build_contact(const scene::Scene& scene)
         case scene::ObstacleSpec::Kind::SPHERE: obstacle = contact::make_sphere(spec.a, spec.radius); break;
         case scene::ObstacleSpec::Kind::BOX: obstacle = contact::make_box(spec.a, spec.b); break;
         case scene::ObstacleSpec::Kind::MESH: {
-            const mesh::TetMesh solid = mesh::read_mesh(spec.file);
-            obstacle = contact::make_triangle_mesh(solid.X * spec.scale, mesh::boundary_faces(solid.T));
+            // A surface file is the obstacle's surface as it is (open surfaces too); a tet
+            // mesh file gives its boundary.
+            if (mesh::is_surface_file(spec.file)) {
+                const mesh::SurfaceMesh obstacle_surface = mesh::read_surface(spec.file);
+                obstacle = contact::make_triangle_mesh(obstacle_surface.V * spec.scale, obstacle_surface.F);
+            } else {
+                const mesh::TetMesh solid = mesh::read_mesh(spec.file);
+                obstacle = contact::make_triangle_mesh(solid.X * spec.scale, mesh::boundary_faces(solid.T));
+            }
             break;
         }
         }
