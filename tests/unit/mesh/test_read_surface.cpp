@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <ostream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -203,6 +204,9 @@ const SharedSurface SHARED_SURFACES[] = {
     {"trimesh_featuretype.stl", 1722, 3476, 11.63},
     {"polyfem_octocat-coarse.ply", 1270, 2536, 23640},  // README: 1,416 in the file, 1,270 used
 };
+
+// What ctest prints for GetParam().
+void PrintTo(const SharedSurface& surface, std::ostream* os) { *os << surface.file; }
 
 class SharedSurfaceTest : public ::testing::TestWithParam<SharedSurface> {};
 

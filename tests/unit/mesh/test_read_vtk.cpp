@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,8 @@ struct VtuEncoding {
     bool big_endian = false;
     bool one_stream = false;  // header and data in one base64 stream
 };
+// What ctest prints for GetParam().
+void PrintTo(const VtuEncoding& encoding, std::ostream* os) { *os << encoding.name; }
 
 std::string base64(const std::string& bytes)
 {
