@@ -291,10 +291,16 @@ void LiveRenderer::render(const std::filesystem::path& vtu)
     if (!m_boundary) m_boundary = boundary_surface(mesh.T);
     const Surface surface = frame_surface(mesh, *m_boundary, m_options.field, vtu);
     if (!m_view) {
+        // Seen from where the first frame's own box is seen best (a beam from its long side),
+        // framing that box grown on every side by 35 % of its half-diagonal.
         const auto [lo, hi] = surface_box(surface.x, surface.F);
-        const Vec3 center = 0.5 * (lo + hi);
-        const double radius = std::max(0.5 * (hi - lo).norm(), 1e-9);
-        m_view = view_of(center - Vec3::Constant(radius), center + Vec3::Constant(radius), m_options);
+        const double margin = std::max(0.35 * 0.5 * (hi - lo).norm(), 1e-9);
+        RenderOptions options = m_options;
+        if (!options.view_direction) {
+            const View first = view_of(lo, hi, m_options);
+            options.view_direction = first.camera.eye - first.camera.target;
+        }
+        m_view = view_of(lo - Vec3::Constant(margin), hi + Vec3::Constant(margin), options);
     }
     // The range only grows, so colours never mean less than they did in an earlier frame.
     std::vector<VecX> values = {surface.values};

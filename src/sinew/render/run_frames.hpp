@@ -89,9 +89,10 @@ RenderSummary render_run(const std::filesystem::path& run_directory, const std::
                          const RenderOptions& options, const std::function<void(int, int)>& on_frame = {});
 
 /// Renders frames one at a time as a run writes them (`sinew run --render`). The view is fixed
-/// by the first frame: its bounding box grown to a cube around its bounding sphere, so that a
-/// body moving within about its own size stays in the picture; the colour range only grows (each
-/// image's bar shows its range) unless options.range fixes it.
+/// by the first frame: seen as render_run would see that frame alone, framing its bounding box
+/// grown on every side by 35 % of its half-diagonal, so that a body moving within about a
+/// third of its size stays in the picture; the colour range only grows (each image's bar shows
+/// its range) unless options.range fixes it.
 class LiveRenderer {
 public:
     /// @throws RenderUnavailable without OpenGL

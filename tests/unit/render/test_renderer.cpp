@@ -152,7 +152,21 @@ TEST(Renderer, PerFaceCategoriesShowDistinctColours)
     beam.scale.map = ColorMap::CATEGORICAL;
     beam.scale.categories = {0, 3};
     const Image image = renderer->render(beam.surface, beam.view, beam.scale);
-    EXPECT_EQ(image.width, W);
+    // Pixels near each category's colour (shading darkens them, so compare hue by channel order).
+    auto near_hue = [](const std::uint8_t* p, const Color& c) {
+        int order_p = (p[0] > p[1]) + 2 * (p[1] > p[2]) + 4 * (p[0] > p[2]);
+        int order_c = (c[0] > c[1]) + 2 * (c[1] > c[2]) + 4 * (c[0] > c[2]);
+        return saturated(p) && order_p == order_c;
+    };
+    int first = 0, second = 0;
+    const int bar_left = bar_columns(W, H).first - 4;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < bar_left; ++x) {
+            first += near_hue(image.pixel(x, y), color_of(ColorMap::CATEGORICAL, 0));
+            second += near_hue(image.pixel(x, y), color_of(ColorMap::CATEGORICAL, 3));
+        }
+    EXPECT_GT(first, 100);
+    EXPECT_GT(second, 100);
 }
 
 TEST(Renderer, AFieldOfTheWrongSizeIsAnError)
