@@ -102,17 +102,18 @@ TEST(RayleighDamping, StiffnessProportionalDampingDampsEachModeByItsFrequency)
 /// A cantilever of linear material (quadratic V, constant K): every step's energy balance
 /// can be written in closed form.
 std::unique_ptr<simulation::Simulation> cantilever(const std::string& model, double alpha, double beta,
-                                                   const std::string& mass = "lumped")
+                                                   const std::string& mass = "lumped",
+                                                   const std::string& integrator = "backward_euler")
 {
     return testing::simulation_from_text(fmt::format(R"({{
       "mesh": {{"box": {{"max": [0.3, 0.1, 0.1], "cells": [3, 1, 1]}}}},
       "materials": [{{"model": "{}", "youngs_modulus": 1e4, "poisson_ratio": 0.3}}],
       "fixed": [{{"select": {{"side": "x_min"}}}}],
       "loads": {{"gravity": [0, 0, 0]}},
-      "time": {{"integrator": "backward_euler", "dt": 0.01, "duration": 1, "mass": "{}"}},
+      "time": {{"integrator": "{}", "dt": 0.01, "duration": 1, "mass": "{}"}},
       "damping": {{"mass": {}, "stiffness": {}}},
       "solver": {{"tolerance": 1e-13}}
-    }})", model, mass, alpha, beta));
+    }})", model, integrator, mass, alpha, beta));
 }
 
 void perturb(VecX& x, unsigned seed, double amplitude)
@@ -158,6 +159,41 @@ TEST(RayleighDamping, EachStepDissipatesTheDampingWorkPlusBackwardEulersOwn)
             dissipated += damping_work;
         }
         EXPECT_GT(dissipated, 0.1 * E0);
+    }
+}
+
+TEST(RayleighDamping, EveryImplicitSchemeLosesEnergyFasterWithIt)
+{
+    // Newmark (¼, ½) and implicit midpoint conserve a linear body's energy, BDF2 nearly so;
+    // with damping each loses energy step by step, and far more than without.
+    for (const std::string integrator : {"newmark", "implicit_midpoint", "bdf2", "backward_euler"}) {
+        double remaining[2] = {0, 0};
+        for (int damped = 0; damped < 2; ++damped) {
+            auto sim = cantilever("linear", damped ? 3.0 : 0.0, damped ? 2e-3 : 0.0, "lumped", integrator);
+            const auto& model = sim->model();
+            const auto energy = [&] {
+                return 0.5 * sim->state().v.dot(model.mass().multiply(sim->state().v)) +
+                       model.elastic().value(sim->state().q);
+            };
+            VecX u = VecX::Zero(sim->state().q.size());
+            perturb(u, 7, 0.005);
+            for (int i = 0; i < u.size(); ++i)
+                if (model.dofs().is_fixed(i)) u[i] = 0;
+            sim->state().q += u;
+            const double E0 = energy();
+            double previous = E0;
+            for (int step = 0; step < 20; ++step) {
+                const auto report = sim->step();
+                ASSERT_TRUE(report.ok()) << integrator << ": " << report.message;
+                const double E = energy();
+                if (damped) {
+                    EXPECT_LT(E, previous) << integrator << ", step " << step;
+                }
+                previous = E;
+            }
+            remaining[damped] = previous / E0;
+        }
+        EXPECT_LT(remaining[1], 0.5 * remaining[0]) << integrator;
     }
 }
 
