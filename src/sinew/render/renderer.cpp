@@ -311,7 +311,8 @@ View view_of_box(const Vec3& lo, const Vec3& hi, double aspect, const Vec3& up, 
     if (direction) {
         d = *direction;
     } else {
-        // Look across the thinnest horizontal axis, so a beam is seen from its long side.
+        // Look across the thinnest horizontal axis, so a beam is seen from its long side, in a
+        // three-quarter view from above: what is in front (a held end) hides little behind it.
         const Vec3 extent = hi - lo;
         int front = -1;
         for (int a = 0; a < 3; ++a) {
@@ -320,7 +321,7 @@ View view_of_box(const Vec3& lo, const Vec3& hi, double aspect, const Vec3& up, 
         }
         const Vec3 f = Vec3::Unit(front);
         const Vec3 side = view.up.cross(f).normalized();
-        d = f + 0.45 * view.up + 0.4 * side;
+        d = f + 0.6 * view.up + 0.7 * side;
     }
     // Fit to 70 % of the width: the colour bar takes the right edge.
     view.camera = frame_box(lo, hi, 0.7 * aspect, d, view.up);

@@ -54,8 +54,8 @@ struct View {
     Vec3 hi{1, 1, 1};     ///< (the whole run): the ground lies under it, the shadow map covers it
 };
 
-/// The default view of a box: seen from the front (across its thinnest horizontal extent),
-/// a little from the side and above, framed by frame_box.
+/// The default view of a box: a three-quarter view from above, mostly across its thinnest
+/// horizontal extent (a beam from its long side), framed by frame_box.
 /// @param up  world up (unit), e.g. (0, 1, 0) for gravity along −y
 /// @param direction  overrides the viewing direction (target → eye) when set
 View view_of_box(const Vec3& lo, const Vec3& hi, double aspect, const Vec3& up,
