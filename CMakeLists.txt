@@ -18,9 +18,20 @@ option(SINEW_BUILD_APP "Build the sinew command-line program" ON)
 option(SINEW_BUILD_PYTHON "Build the Python module (python/) when pybind11 and python3's headers are found" ON)
 option(SINEW_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(SINEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SINEW_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang; see fuzz/README.md)" OFF)
+if(SINEW_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SINEW_BUILD_FUZZERS needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Everything, the library included, is instrumented for coverage and sanitized; any UBSan
+  # report aborts, so the fuzzer keeps it as a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 set(SINEW_ALL_MODULES common mesh fem materials energies contact optimization time_integration scene output
-    simulation render)
+    simulation render fitting)
 # Building a subset (e.g. -DSINEW_MODULES="common;mesh") compiles just those modules and their
 # unit tests: handy while one module is under construction.
 # The simulation module uses every other one, so a list naming it means all of them.
@@ -37,6 +48,9 @@ include(SinewDependencies)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
 add_subdirectory(src/sinew)
+if(SINEW_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 if(SINEW_BUILD_APP AND "simulation" IN_LIST SINEW_MODULES)
   add_subdirectory(app)
 endif()

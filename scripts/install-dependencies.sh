@@ -18,6 +18,8 @@ packages=(
   libegl-dev libgl1-mesa-dri libpng-dev ffmpeg
   # TetGen (AGPL-3.0) for tetrahedralizing surfaces; optional: -DSINEW_WITH_TETGEN=OFF omits it
   libtet1.5-dev
+  # clang with libFuzzer and the sanitizer runtimes for the fuzz targets (fuzz/README.md)
+  clang libclang-rt-14-dev
 )
 
 missing=()

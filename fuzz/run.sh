@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets into build-fuzz/ (clang, ASan + UBSan) and runs each for
+# SECONDS_PER_TARGET seconds (default 30), seeded from tests/data, the examples' scenes and
+# ../shared/meshes when present. Prints per target: executions, exec/s, time, findings.
+# Exits non-zero when any target found a crash, a hang, a leak or a sanitizer report; the
+# inputs are in build-fuzz/findings/<target>/. See fuzz/README.md.
+#   fuzz/run.sh [SECONDS_PER_TARGET] [TARGET...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds="${1:-30}"
+shift || true
+all_targets=(fuzz_read_medit fuzz_read_gmsh fuzz_read_tetgen fuzz_read_vtk fuzz_read_vtu
+             fuzz_read_surface fuzz_scene)
+if [ "$#" -gt 0 ]; then targets=("$@"); else targets=("${all_targets[@]}"); fi
+build=build-fuzz
+jobs="${SINEW_FUZZ_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+
+if [ ! -f "$build/build.ninja" ]; then
+  cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DSINEW_BUILD_FUZZERS=ON -DSINEW_BUILD_TESTS=OFF -DSINEW_BUILD_APP=OFF \
+    -DSINEW_BUILD_PYTHON=OFF -DSINEW_BUILD_BENCHMARKS=OFF \
+    "-DSINEW_MODULES=common;mesh;fem;materials;energies;optimization;time_integration;scene"
+fi
+cmake --build "$build" -j "$jobs" --target "${targets[@]}"
+
+shared=../shared/meshes
+if [ -d "$shared" ]; then
+  echo "Seeds: tests/data, examples and $shared"
+else
+  echo "Seeds: tests/data and examples ($shared is absent, skipped)"
+  shared=""
+fi
+
+# Seed files for a target: every file matching the patterns, up to 1 MiB (larger ones would
+# be cut to -max_len anyway).
+seed() {  # seed TARGET PATTERN...
+  local dir="$build/seeds/$1"; shift
+  rm -rf "$dir"; mkdir -p "$dir"
+  local f
+  for f in "$@"; do
+    [ -f "$f" ] || continue
+    [ "$(stat -c %s "$f")" -le 1048576 ] || continue
+    cp "$f" "$dir/$(echo "$f" | tr '/' '_')"
+  done
+}
+shopt -s nullglob
+mesh_dirs=(tests/data/mesh tests/data/mesh/bad tests/data/scenes examples/* ${shared:+"$shared"})
+globs() { local d e; for d in "${mesh_dirs[@]}"; do for e in "$@"; do echo "$d"/*."$e"; done; done; }
+seed fuzz_read_medit $(globs mesh)
+seed fuzz_read_gmsh $(globs msh)
+seed fuzz_read_vtk $(globs vtk)
+seed fuzz_read_vtu $(globs vtu)
+seed fuzz_read_surface tests/data/surface/* $(globs obj off stl ply)
+seed fuzz_scene tests/data/scenes/*.json examples/*/*.json
+# TetGen: the .node text, a NUL byte, the .ele text.
+rm -rf "$build/seeds/fuzz_read_tetgen"; mkdir -p "$build/seeds/fuzz_read_tetgen"
+for node in $(globs node); do
+  ele="${node%.node}.ele"
+  [ -f "$ele" ] || continue
+  { cat "$node"; printf '\0'; cat "$ele"; } > "$build/seeds/fuzz_read_tetgen/$(echo "${node%.node}" | tr '/' '_')"
+done
+
+max_len() {
+  case "$1" in
+    fuzz_scene) echo 16384 ;;
+    *) echo 65536 ;;
+  esac
+}
+
+# Leaks inside Debian's Assimp are not Sinew's (fuzz/lsan.supp says which).
+export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+
+status=0
+summary=()
+for target in "${targets[@]}"; do
+  corpus="$build/corpus/$target"
+  findings="$build/findings/$target"
+  log="$build/logs/$target.log"
+  mkdir -p "$corpus" "$findings" "$(dirname "$log")"
+  start=$(date +%s)
+  rc=0
+  "$build/fuzz/$target" -max_total_time="$seconds" -timeout=10 -max_len="$(max_len "$target")" \
+    -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" "$build/seeds/$target" \
+    > "$log" 2>&1 || rc=$?
+  elapsed=$(( $(date +%s) - start ))
+  runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
+  speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  found=$(find "$findings" -type f | wc -l)
+  line=$(printf '%-18s %10s execs %7s exec/s %5ss  findings: %s' "$target" "${runs:-?}" "${speed:-?}" "$elapsed" "$found")
+  echo "$line"
+  summary+=("$line")
+  if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
+    status=1
+    echo "  FINDING (exit $rc); log: $log; inputs: $findings/" >&2
+    grep -m 5 -E '^==[0-9]+==ERROR|runtime error|deadly signal|timeout|out-of-memory|terminate called' "$log" >&2 || true
+  fi
+done
+echo
+echo "Fuzzing summary (${seconds} s per target):"
+printf '  %s\n' "${summary[@]}"
+exit "$status"
