@@ -25,11 +25,7 @@ StepReport BackwardEuler::step(const MechanicalSystem& system, State& state, dou
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.status == StepStatus::DIVERGED) return report;
     State next{std::move(result.x), std::move(result.v), state.t + h};
-    if (!state_is_sane(system, next)) {
-        report.status = StepStatus::DIVERGED;
-        report.message = "the state became non-finite or ran away";
-        return report;
-    }
+    if (!accept_if_sane(system, next, report)) return report;
     state = std::move(next);
     return report;
 }

@@ -24,11 +24,7 @@ StepReport Bdf2::step(const MechanicalSystem& system, State& state, double h)
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.status == StepStatus::DIVERGED) return report;
     State next{std::move(result.x), std::move(result.v), state.t + h};
-    if (!state_is_sane(system, next)) {
-        report.status = StepStatus::DIVERGED;
-        report.message = "the state became non-finite or ran away";
-        return report;
-    }
+    if (!accept_if_sane(system, next, report)) return report;
     if (m_history >= 2) {
         const VecX extrapolated = 3 * state.q - 3 * m_previous.q + m_before_previous;
         const double rms = std::sqrt((next.q - extrapolated).squaredNorm() / double(next.q.size()));

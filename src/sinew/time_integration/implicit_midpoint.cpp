@@ -16,11 +16,7 @@ StepReport ImplicitMidpoint::step(const MechanicalSystem& system, State& state, 
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.status == StepStatus::DIVERGED) return report;
     State next{2 * result.x - state.q, 2 * result.v - state.v, state.t + h};
-    if (!state_is_sane(system, next)) {
-        report.status = StepStatus::DIVERGED;
-        report.message = "the state became non-finite or ran away";
-        return report;
-    }
+    if (!accept_if_sane(system, next, report)) return report;
     state = std::move(next);
     return report;
 }

@@ -32,11 +32,7 @@ StepReport Newmark::step(const MechanicalSystem& system, State& state, double h)
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.status == StepStatus::DIVERGED) return report;
     State next{std::move(result.x), std::move(result.v), state.t + h};
-    if (!state_is_sane(system, next)) {
-        report.status = StepStatus::DIVERGED;
-        report.message = "the state became non-finite or ran away";
-        return report;
-    }
+    if (!accept_if_sane(system, next, report)) return report;
     VecX a_next = (next.v - v_hat) / (gamma * h);
     const double rms = std::sqrt((a_next - m_a).squaredNorm() / double(a_next.size()));
     report.error_estimate = std::abs(beta - 1.0 / 6.0) * h * h * rms / system.length_scale;

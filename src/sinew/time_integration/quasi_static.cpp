@@ -58,11 +58,7 @@ StepReport QuasiStatic::step(const MechanicalSystem& system, State& state, doubl
     }
     State next{objective.positions(x), VecX(), state.t + h};
     next.v = (next.q - state.q) / h;
-    if (!state_is_sane(system, next)) {
-        report.status = StepStatus::DIVERGED;
-        report.message = "the state became non-finite or ran away";
-        return report;
-    }
+    if (!accept_if_sane(system, next, report)) return report;
     state = std::move(next);
     if (!report.solve.converged()) {
         report.status = StepStatus::NOT_CONVERGED;

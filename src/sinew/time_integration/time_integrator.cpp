@@ -52,4 +52,12 @@ bool state_is_sane(const MechanicalSystem& system, const State& state)
     return ((state.q - *system.rest_positions).cwiseAbs().maxCoeff() <= limit);
 }
 
+bool accept_if_sane(const MechanicalSystem& system, const State& next, StepReport& report)
+{
+    if (state_is_sane(system, next)) return true;
+    report.status = StepStatus::DIVERGED;
+    report.message = "the state became non-finite or ran away";
+    return false;
+}
+
 }  // namespace sinew::time_integration

@@ -130,4 +130,8 @@ std::unique_ptr<TimeIntegrator> make_integrator(std::string_view name, const Int
 /// explicit schemes use to call a run diverged.
 bool state_is_sane(const MechanicalSystem& system, const State& state);
 
+/// state_is_sane(system, next), or false with `report` marked DIVERGED ("the state became
+/// non-finite or ran away"): how the implicit schemes vet the state a solve leads to.
+bool accept_if_sane(const MechanicalSystem& system, const State& next, StepReport& report);
+
 }  // namespace sinew::time_integration
