@@ -29,6 +29,8 @@ const std::map<std::string, std::set<std::string>> ALLOWED = {
     {"simulation", {"common", "mesh", "fem", "materials", "energies", "contact", "optimization",
                     "time_integration", "scene", "output"}},
     {"render", {"common", "mesh"}},
+    {"fitting", {"common", "mesh", "fem", "materials", "energies", "contact", "optimization",
+                 "time_integration", "scene", "output", "simulation"}},
 };
 
 TEST(Architecture, ModulesIncludeOnlyTheModulesBeneathThem)

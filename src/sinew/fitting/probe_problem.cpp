@@ -1,0 +1,347 @@
+#include <sinew/fitting/probe_problem.hpp>
+
+#include <cmath>
+#include <set>
+
+#include <Eigen/Geometry>
+#include <Eigen/SparseCholesky>
+#include <fmt/format.h>
+
+#include <sinew/common/error.hpp>
+#include <sinew/fem/element_kinematics.hpp>
+#include <sinew/fem/hessian_pattern.hpp>
+#include <sinew/simulation/model.hpp>
+#include <sinew/simulation/simulation.hpp>
+
+namespace sinew::fitting {
+namespace {
+
+/// Models whose ψ is linear in E at fixed ν (every parameter they derive from (μ, λ) is a
+/// modulus and ψ is linear in those): ∂g/∂E is then g/E exactly.
+const std::set<std::string> LINEAR_IN_E = {"linear", "corotated", "stvk", "neo_hookean", "neo_hookean_isochoric",
+                                           "stable_neo_hookean"};
+
+/// The scene set up for one-step quasi-static probe solves.
+scene::Scene quasi_static_scene(const scene::Scene& original)
+{
+    scene::Scene s = original;
+    s.time.integrator = "quasi_static";
+    s.time.dt = 1.0;
+    s.time.duration = 1.0;
+    s.time.frame_dt = 0;
+    s.time.split_above_iterations = 0;
+    s.time.error_tolerance = 0;
+    s.damping = scene::DampingSettings{};
+    // The sensitivities hold at equilibrium: solve tightly (round-off-limited is accepted).
+    s.integrator_options.optimizer.tolerance = 1e-11;
+    s.output.display.reset();
+    s.output.render.reset();
+    return s;
+}
+
+}  // namespace
+
+std::vector<int> probe_footprint(const Points& X, const Triangles& boundary, const std::vector<bool>& fixed,
+                                 const Vec3& contact, double radius)
+{
+    std::set<int> vertices;
+    for (int f = 0; f < boundary.rows(); ++f)
+        for (int a = 0; a < 3; ++a) {
+            const int v = boundary(f, a);
+            if (fixed[3 * v] || fixed[3 * v + 1] || fixed[3 * v + 2]) continue;
+            if ((X.row(v).transpose() - contact).norm() <= radius) vertices.insert(v);
+        }
+    return {vertices.begin(), vertices.end()};
+}
+
+struct ProbeProblem::Impl {
+    scene::Scene base;                 // quasi-static version of the scene
+    std::unique_ptr<simulation::Model> model;  // on the scene's own materials
+    std::vector<bool> fixed;           // 3#V DOFs fixed by the scene (not by probes)
+    std::unique_ptr<fem::HessianPattern> pattern;  // over the DOFs not in `fixed`
+    std::vector<std::vector<int>> footprints;      // per measurement
+};
+
+ProbeProblem::ProbeProblem(const scene::Scene& scene, MeasurementSet set, Grouping grouping)
+    : m_scene(scene), m_set(std::move(set)), m_impl(std::make_unique<Impl>())
+{
+    if (!scene.contact.obstacles.empty())
+        throw SceneError("/contact", "probe simulations do not model contact: remove the obstacles", scene.source.string());
+    m_impl->base = quasi_static_scene(scene);
+    m_impl->model = std::make_unique<simulation::Model>(m_impl->base);
+    const simulation::Model& model = *m_impl->model;
+    const mesh::TetMesh& mesh = model.mesh();
+    const int n = static_cast<int>(mesh.X.rows());
+    m_impl->fixed.assign(3 * static_cast<std::size_t>(n), false);
+    for (int i = 0; i < 3 * n; ++i) m_impl->fixed[static_cast<std::size_t>(i)] = model.dofs().is_fixed(i);
+    m_impl->pattern = std::make_unique<fem::HessianPattern>(mesh.T, n, fem::DofMap(m_impl->fixed));
+
+    attach_markers(mesh.X, mesh.T, m_set);
+    for (const Measurement& m : m_set.measurements) {
+        std::vector<int> footprint = probe_footprint(mesh.X, model.boundary(), m_impl->fixed, m.contact, m.radius);
+        if (footprint.empty())
+            throw InputError(m_set.source, 0,
+                             fmt::format("{}: no free surface vertex within radius {} of the contact point ({}, {}, {})",
+                                         m.json_path, m.radius, m.contact.x(), m.contact.y(), m.contact.z()));
+        m_impl->footprints.push_back(std::move(footprint));
+    }
+    m_warm.resize(m_set.measurements.size());
+
+    // Groups: material entries that keep at least one tet.
+    const int num_materials = static_cast<int>(scene.materials.size());
+    std::vector<int> count(static_cast<std::size_t>(num_materials), 0);
+    for (int e = 0; e < model.material_of_element().size(); ++e) ++count[static_cast<std::size_t>(model.material_of_element()[e])];
+    m_group_of_material.assign(static_cast<std::size_t>(num_materials), -1);
+    auto constant_E = [&](int i) {
+        const auto& E = scene.materials[static_cast<std::size_t>(i)].youngs_modulus;
+        return E && E->kind == scene::ScalarField::Kind::CONSTANT ? E->value : std::nan("");
+    };
+    if (grouping == Grouping::HOMOGENEOUS) {
+        ParameterGroup g;
+        g.name = "body";
+        double log_sum = 0;
+        for (int i = 0; i < num_materials; ++i) {
+            if (count[static_cast<std::size_t>(i)] == 0) continue;
+            m_group_of_material[static_cast<std::size_t>(i)] = 0;
+            g.materials.push_back(i);
+            g.num_elements += count[static_cast<std::size_t>(i)];
+            log_sum += count[static_cast<std::size_t>(i)] * std::log(constant_E(i));
+        }
+        g.initial_youngs_modulus = std::exp(log_sum / g.num_elements);
+        m_groups.push_back(g);
+    } else {
+        for (int i = 0; i < num_materials; ++i) {
+            if (count[static_cast<std::size_t>(i)] == 0) continue;
+            m_group_of_material[static_cast<std::size_t>(i)] = static_cast<int>(m_groups.size());
+            ParameterGroup g;
+            g.name = fmt::format("material_{}", i);
+            g.materials = {i};
+            g.num_elements = count[static_cast<std::size_t>(i)];
+            g.initial_youngs_modulus = constant_E(i);
+            m_groups.push_back(g);
+        }
+    }
+    m_group_of_element.resize(model.material_of_element().size());
+    for (int e = 0; e < m_group_of_element.size(); ++e)
+        m_group_of_element[e] = m_group_of_material[static_cast<std::size_t>(model.material_of_element()[e])];
+}
+
+ProbeProblem::~ProbeProblem() = default;
+
+const mesh::TetMesh& ProbeProblem::mesh() const
+{
+    return m_impl->model->mesh();
+}
+
+VecX ProbeProblem::initial_theta() const
+{
+    VecX theta(num_parameters());
+    for (int k = 0; k < num_parameters(); ++k) theta[k] = std::log(m_groups[static_cast<std::size_t>(k)].initial_youngs_modulus);
+    return theta;
+}
+
+scene::Scene ProbeProblem::scene_with(const VecX& theta) const
+{
+    scene::Scene s = m_impl->base;
+    for (std::size_t i = 0; i < s.materials.size(); ++i) {
+        const int k = m_group_of_material[i];
+        if (k < 0) continue;
+        scene::MaterialAssignment& material = s.materials[i];
+        const std::string source = m_scene.source.string();
+        if (!LINEAR_IN_E.count(material.model))
+            throw SceneError(material.json_path + "/model",
+                             fmt::format("fitting Young's modulus needs a model whose energy is linear in it at fixed "
+                                         "Poisson's ratio (linear, corotated, stvk, neo_hookean, neo_hookean_isochoric, "
+                                         "stable_neo_hookean), not '{}'", material.model),
+                             source);
+        if (!material.youngs_modulus || !material.poisson_ratio || material.mu || material.lambda)
+            throw SceneError(material.json_path,
+                             "fitting needs youngs_modulus (the initial guess) and poisson_ratio (held fixed)", source);
+        if (material.youngs_modulus->kind != scene::ScalarField::Kind::CONSTANT)
+            throw SceneError(material.youngs_modulus->json_path, "fitting needs a number as the initial Young's modulus",
+                             source);
+        if (!material.parameters.empty() || material.parameter_file)
+            throw SceneError(material.json_path, "fitting sets Young's modulus: remove the model parameters and "
+                                                 "parameter_file of this material", source);
+        material.youngs_modulus->value = std::exp(theta[k]);
+    }
+    return s;
+}
+
+ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, bool with_jacobian, MatX* dx_dtheta,
+                                VecX* dforce_dtheta)
+{
+    const Measurement& m = m_set.measurements[static_cast<std::size_t>(index)];
+    const std::vector<int>& footprint = m_impl->footprints[static_cast<std::size_t>(index)];
+    scene::Scene s = materials_scene;
+    scene::Selector probe;
+    probe.kind = scene::Selector::Kind::INDICES;
+    probe.indices = footprint;
+    probe.json_path = m.json_path;
+    const bool prescribed = m.displacement.has_value();
+    if (prescribed) {
+        scene::PrescribedMotion motion;
+        motion.vertices = probe;
+        scene::Keyframe key;
+        key.time = 1.0;
+        key.translation = *m.displacement * m.direction;
+        motion.keyframes = {key};
+        motion.json_path = m.json_path;
+        s.prescribed.push_back(motion);
+    } else {
+        scene::NodalForce load;
+        load.vertices = probe;
+        load.force = *m.force * m.direction;
+        s.forces.push_back(load);
+    }
+    simulation::Simulation sim(s);
+    VecX& warm = m_warm[static_cast<std::size_t>(index)];
+    if (warm.size() == sim.state().q.size()) sim.state().q = warm;
+    const time_integration::StepReport report = sim.step();
+    ++m_simulations;
+    if (report.status != time_integration::StepStatus::OK)
+        throw Error(fmt::format("{}: measurement '{}': the probe's equilibrium was not found ({}{}{})",
+                                m_set.source.string(), m.name, time_integration::to_string(report.status),
+                                report.message.empty() ? "" : ": ", report.message));
+    const simulation::Model& model = sim.model();
+    ProbeResult result;
+    result.x = sim.state().q;
+    warm = result.x;
+    result.footprint = footprint;
+    const mesh::TetMesh& mesh = model.mesh();
+    for (const Marker& k : m.markers) {
+        Vec3 p = Vec3::Zero();
+        for (int a = 0; a < 4; ++a) p += k.barycentric[static_cast<std::size_t>(a)] * result.x.segment<3>(3 * mesh.T(k.tet, a));
+        result.marker_positions.push_back(p);
+    }
+    // The probe holds the footprint where it is against ∇V: its force on the body is +∇V there.
+    VecX g = VecX::Zero(result.x.size());
+    model.potential().add_gradient(result.x, 1.0, g);
+    if (prescribed)
+        for (int v : footprint) result.force += m.direction.dot(g.segment<3>(3 * v));
+    else
+        result.force = *m.force;
+    if (!with_jacobian) return result;
+
+    // ∂g/∂θ_k: the elastic gradient of group k's elements (ψ linear in E_k, θ_k = log E_k).
+    const int p = num_parameters();
+    const int n3 = static_cast<int>(result.x.size());
+    MatX D = MatX::Zero(n3, p);
+    const std::vector<Mat3> P = model.elastic().stresses(result.x);
+    const fem::RestShape& rest = model.elastic().rest_shape();
+    for (int e = 0; e < mesh.T.rows(); ++e) {
+        const int k = m_group_of_element[e];
+        if (k < 0) continue;
+        const Vec12 ge = fem::element_gradient(P[static_cast<std::size_t>(e)], rest.Dm_inv[static_cast<std::size_t>(e)], rest.volume[e]);
+        for (int a = 0; a < 4; ++a) D.block<3, 1>(3 * mesh.T(e, a), k) += ge.segment<3>(3 * a);
+    }
+
+    // The exact Hessian over every DOF the scene leaves free, split into F (free in this
+    // measurement) and P (the prescribed footprint).
+    const fem::HessianPattern& pattern = *m_impl->pattern;
+    const fem::DofMap& dofs = pattern.dofs();
+    Eigen::SparseMatrix<double> H = pattern.make_matrix();
+    VecX scratch = VecX::Zero(n3);
+    model.potential().add_gradient_hessian(result.x, 1.0, scratch, pattern,
+                                           std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())),
+                                           materials::PsdProjection::NONE);
+    std::vector<bool> in_footprint(static_cast<std::size_t>(n3), false);
+    if (prescribed)
+        for (int v : footprint)
+            for (int c = 0; c < 3; ++c) in_footprint[static_cast<std::size_t>(3 * v + c)] = true;
+    std::vector<int> f_index(static_cast<std::size_t>(dofs.num_free()), -1);
+    std::vector<int> f_full;  // full DOF of each F index
+    for (int i = 0; i < dofs.num_free(); ++i) {
+        const int full = dofs.full_index(i);
+        if (in_footprint[static_cast<std::size_t>(full)]) continue;
+        f_index[static_cast<std::size_t>(i)] = static_cast<int>(f_full.size());
+        f_full.push_back(full);
+    }
+    const int nF = static_cast<int>(f_full.size());
+    std::vector<Eigen::Triplet<double>> ff;
+    std::vector<Eigen::Triplet<double>> pf;  // rows: full DOF index
+    for (int col = 0; col < H.outerSize(); ++col)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(H, col); it; ++it) {
+            const int r = static_cast<int>(it.row());
+            const int fr = f_index[static_cast<std::size_t>(r)];
+            const int fc = f_index[static_cast<std::size_t>(col)];
+            if (fr >= 0 && fc >= 0) {
+                ff.emplace_back(fr, fc, it.value());
+                if (fr != fc) ff.emplace_back(fc, fr, it.value());
+            } else if (fr < 0 && fc >= 0) {
+                pf.emplace_back(dofs.full_index(r), fc, it.value());
+            } else if (fr >= 0 && fc < 0) {
+                pf.emplace_back(dofs.full_index(col), fr, it.value());
+            }
+        }
+    Eigen::SparseMatrix<double> H_FF(nF, nF);
+    H_FF.setFromTriplets(ff.begin(), ff.end());
+    Eigen::SparseMatrix<double> H_PF(n3, nF);
+    H_PF.setFromTriplets(pf.begin(), pf.end());
+    MatX rhs(nF, p);
+    for (int i = 0; i < nF; ++i) rhs.row(i) = -D.row(f_full[static_cast<std::size_t>(i)]);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(H_FF);
+    if (factor.info() != Eigen::Success)
+        throw Error(fmt::format("{}: measurement '{}': the Hessian at equilibrium is singular (is the body held?)",
+                                m_set.source.string(), m.name));
+    const MatX S = factor.solve(rhs);
+    MatX& dx = *dx_dtheta;
+    dx = MatX::Zero(n3, p);
+    for (int i = 0; i < nF; ++i) dx.row(f_full[static_cast<std::size_t>(i)]) = S.row(i);
+    VecX& df = *dforce_dtheta;
+    df = VecX::Zero(p);
+    if (prescribed) {
+        const MatX coupling = H_PF * S + D;  // rows of footprint DOFs are what matters
+        for (int v : footprint) df += (m.direction.transpose() * coupling.block(3 * v, 0, 3, p)).transpose();
+    }
+    return result;
+}
+
+ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, const std::vector<int>& which)
+{
+    if (theta.size() != num_parameters()) fail("evaluate: {} parameters given, the problem has {}", theta.size(), num_parameters());
+    const scene::Scene s = scene_with(theta);
+    ProbeEvaluation out;
+    out.measurements = which;
+    if (out.measurements.empty())
+        for (int i = 0; i < static_cast<int>(m_set.measurements.size()); ++i) out.measurements.push_back(i);
+    int rows = 0;
+    for (int i : out.measurements) {
+        const Measurement& m = m_set.measurements[static_cast<std::size_t>(i)];
+        rows += 3 * static_cast<int>(m.markers.size()) + ((m.force && m.displacement) ? 1 : 0);
+    }
+    const int p = num_parameters();
+    out.residuals = VecX::Zero(rows);
+    if (with_jacobian) out.jacobian = MatX::Zero(rows, p);
+    int row = 0;
+    for (int i : out.measurements) {
+        const Measurement& m = m_set.measurements[static_cast<std::size_t>(i)];
+        MatX dx;
+        VecX df;
+        ProbeResult result = solve(i, s, with_jacobian, &dx, &df);
+        const mesh::TetMesh& mesh = m_impl->model->mesh();
+        for (std::size_t j = 0; j < m.markers.size(); ++j) {
+            const Marker& k = m.markers[j];
+            out.residuals.segment<3>(row) = (result.marker_positions[j] - k.measured) / k.sigma;
+            if (with_jacobian)
+                for (int a = 0; a < 4; ++a)
+                    out.jacobian.block(row, 0, 3, p) +=
+                        k.barycentric[static_cast<std::size_t>(a)] / k.sigma * dx.block(3 * mesh.T(k.tet, a), 0, 3, p);
+            row += 3;
+        }
+        if (m.force && m.displacement) {
+            out.residuals[row] = (result.force - *m.force) / m.force_sigma;
+            if (with_jacobian) out.jacobian.row(row) = df.transpose() / m.force_sigma;
+            ++row;
+        }
+        out.results.push_back(std::move(result));
+    }
+    return out;
+}
+
+ProbeResult ProbeProblem::simulate_scene_materials(int index)
+{
+    return solve(index, m_impl->base, false, nullptr, nullptr);
+}
+
+}  // namespace sinew::fitting
