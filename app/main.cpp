@@ -8,6 +8,7 @@
 #include <sinew/common/error.hpp>
 
 #include "commands.hpp"
+#include "fit_commands.hpp"
 
 int main(int argc, char** argv)
 {
@@ -102,6 +103,9 @@ int main(int argc, char** argv)
     plot_cmd->add_option("run", plot.run_directory, "Run folder (stats.csv)")->required();
     plot_cmd->add_option("-o,--output", plot.output, "Folder for the plots")->required();
 
+    FitCommands fitting;
+    add_fit_commands(app, fitting);
+
     CLI::App* list_cmd = app.add_subcommand("list", "Materials, integrators, solvers and mesh formats");
 
     std::string topic = "scene";
@@ -115,8 +119,8 @@ int main(int argc, char** argv)
     if (argc > 1 && argv[1][0] != '-') {
         std::string names;
         bool known = false;
-        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, tet_cmd, convert_cmd, render_cmd, plot_cmd, list_cmd,
-                                  docs_cmd}) {
+        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, tet_cmd, convert_cmd, render_cmd, plot_cmd, fitting.capture,
+                                  fitting.fit, list_cmd, docs_cmd}) {
             known = known || sub->get_name() == argv[1];
             names += (names.empty() ? "" : ", ") + sub->get_name();
         }
@@ -142,6 +146,7 @@ int main(int argc, char** argv)
         if (*convert_cmd) return convert_command(convert);
         if (*render_cmd) return render_command(render);
         if (*plot_cmd) return plot_command(plot);
+        if (const std::optional<int> status = run_fit_commands(fitting)) return *status;
         if (*list_cmd) return list_command();
         if (*docs_cmd) return docs_command(topic, docs_output);
     } catch (const sinew::Error& e) {

@@ -1,0 +1,112 @@
+#include "fit_commands.hpp"
+
+#include <cstdio>
+
+#include <fmt/format.h>
+
+#include <sinew/common/error.hpp>
+#include <sinew/common/log.hpp>
+#include <sinew/fitting/capture_synth.hpp>
+#include <sinew/fitting/fit.hpp>
+#include <sinew/scene/load_scene.hpp>
+
+namespace sinew::app {
+namespace {
+
+/// Errors found after loading (a selector that selects nothing) know the JSON path but not the
+/// file: name it.
+template <typename Body>
+auto naming_scene(const std::filesystem::path& scene, const Body& body)
+{
+    try {
+        return body();
+    } catch (const SceneError& e) {
+        if (std::string(e.what()).find(scene.string()) == std::string::npos)
+            throw e.with_source(scene.string());
+        throw;
+    }
+}
+
+int capture_command(const CaptureArguments& a)
+{
+    const scene::Scene scene = scene::load_scene(a.scene);
+    fitting::CaptureOptions options;
+    options.measurements = a.measurements;
+    options.markers = a.markers;
+    options.noise = a.noise;
+    options.depth = a.depth;
+    options.radius = a.radius;
+    options.seed = a.seed;
+    const fitting::MeasurementSet set =
+        naming_scene(a.scene, [&] { return fitting::capture_synth(scene, options, a.output); });
+    std::size_t markers = 0;
+    for (const fitting::Measurement& m : set.measurements) markers += m.markers.size();
+    std::printf("%zu measurements, %zu marker observations, noise %g -> %s\n", set.measurements.size(), markers,
+                a.noise, (a.output / "measurements.json").string().c_str());
+    return 0;
+}
+
+int fit_command(const FitArguments& a)
+{
+    const scene::Scene scene = scene::load_scene(a.scene);
+    fitting::MeasurementSet set = fitting::read_measurements(a.measurements);
+    const fitting::Grouping grouping =
+        a.parameters == "homogeneous" ? fitting::Grouping::HOMOGENEOUS : fitting::Grouping::PER_REGION;
+    fitting::FitOptions options;
+    options.max_iterations = a.max_iterations;
+    options.leave_one_out = !a.no_validation;
+    return naming_scene(a.scene, [&] {
+        fitting::ProbeProblem problem(scene, std::move(set), grouping);
+        const fitting::FitResult result = fitting::fit(problem, options);
+        fitting::write_fit(a.output, problem, result);
+        for (std::size_t k = 0; k < problem.groups().size(); ++k)
+            std::printf("%-12s E = %.6g ± %.3g Pa (%d tets, from %.6g)\n", problem.groups()[k].name.c_str(),
+                        result.youngs_modulus[static_cast<Eigen::Index>(k)],
+                        result.youngs_modulus_std[static_cast<Eigen::Index>(k)], problem.groups()[k].num_elements,
+                        problem.groups()[k].initial_youngs_modulus);
+        std::printf("cost %.6g after %zu iterations%s; %d simulations in %.2f s -> %s\n", result.cost,
+                    result.history.size() - 1, result.converged ? "" : " (not converged)", result.simulations,
+                    result.wall_seconds, (a.output / "summary.json").string().c_str());
+        if (!result.converged) warn("the fit stopped at --max-iterations {} before converging", a.max_iterations);
+        return 0;
+    });
+}
+
+}  // namespace
+
+void add_fit_commands(CLI::App& app, FitCommands& c)
+{
+    CaptureArguments& ca = c.capture_arguments;
+    c.capture = app.add_subcommand("capture-synth", "Synthetic probe measurements of a scene's material, with noise");
+    c.capture->add_option("scene", ca.scene, "Scene file (JSON): the ground truth")->required();
+    c.capture->add_option("-o,--output", ca.output, "Folder for measurements.json and the marker CSVs")->required();
+    c.capture->add_option("--noise", ca.noise, "Noise σ, as a fraction of the probe displacement (markers) and force")
+        ->check(CLI::NonNegativeNumber)->capture_default_str();
+    c.capture->add_option("--measurements", ca.measurements, "Probe sites")->check(CLI::Range(1, 1000))->capture_default_str();
+    c.capture->add_option("--markers", ca.markers, "Surface markers")->check(CLI::Range(1, 100000))->capture_default_str();
+    c.capture->add_option("--seed", ca.seed, "Random seed")->capture_default_str();
+    c.capture->add_option("--depth", ca.depth, "Probe displacement, fraction of the bounding-box diagonal")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    c.capture->add_option("--radius", ca.radius, "Probe footprint radius, fraction of the bounding-box diagonal")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+
+    FitArguments& fa = c.fit_arguments;
+    c.fit = app.add_subcommand("fit", "Fit Young's moduli to probe measurements (Levenberg-Marquardt, exact Jacobian)");
+    c.fit->add_option("scene", fa.scene, "Scene file (JSON): its materials are the initial guess")->required();
+    c.fit->add_option("measurements", fa.measurements, "measurements.json")->required();
+    c.fit->add_option("-o,--output", fa.output, "Folder for the fit's results")->required();
+    c.fit->add_option("--parameters", fa.parameters, "One Young's modulus per material entry, or one for the body")
+        ->check(CLI::IsMember({"per-region", "homogeneous"}))->capture_default_str();
+    c.fit->add_option("--max-iterations", fa.max_iterations, "Levenberg-Marquardt iterations")
+        ->check(CLI::Range(1, 1000))->capture_default_str();
+    c.fit->add_flag("--no-validation", fa.no_validation, "Skip the leave-one-measurement-out fits");
+}
+
+std::optional<int> run_fit_commands(const FitCommands& c)
+{
+    if (c.capture && *c.capture) return capture_command(c.capture_arguments);
+    if (c.fit && *c.fit) return fit_command(c.fit_arguments);
+    return std::nullopt;
+}
+
+}  // namespace sinew::app

@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// `sinew capture-synth` and `sinew fit` (docs/fitting.md): synthetic probe measurements of a
+/// scene, and Young's moduli fitted to measurements.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace sinew::app {
+
+struct CaptureArguments {
+    std::filesystem::path scene;
+    std::filesystem::path output;
+    double noise = 0.01;
+    int measurements = 4;
+    int markers = 40;
+    std::uint64_t seed = 1;
+    double depth = 0.03;
+    double radius = 0.08;
+};
+
+struct FitArguments {
+    std::filesystem::path scene;
+    std::filesystem::path measurements;
+    std::filesystem::path output;
+    std::string parameters = "per-region";
+    int max_iterations = 30;
+    bool no_validation = false;
+};
+
+/// The two subcommands and their arguments (filled by CLI11 when parsing).
+struct FitCommands {
+    CLI::App* capture = nullptr;
+    CLI::App* fit = nullptr;
+    CaptureArguments capture_arguments;
+    FitArguments fit_arguments;
+};
+
+/// Registers capture-synth and fit on `app`; `commands` must outlive the parse.
+void add_fit_commands(CLI::App& app, FitCommands& commands);
+
+/// Runs the chosen one: its exit status, or nothing when neither was chosen.
+std::optional<int> run_fit_commands(const FitCommands& commands);
+
+}  // namespace sinew::app
