@@ -206,10 +206,12 @@ SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOpt
     if (extension == ".stl") check_stl(path, text);
 
     Assimp::Importer importer;
-    importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     // No JoinIdenticalVertices: it compares normals too (an OBJ with per-face normals would stay
-    // split), so welding is done below on positions alone.
-    const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure;
+    // split), so welding is done below on positions alone. No Triangulate or SortByPType
+    // either: on faces a malformed file leaves inconsistent, they end the process with an
+    // assertion of Debian's Assimp (found by fuzz/fuzz_read_surface), so polygons are fanned
+    // below, with their indices checked.
+    const unsigned flags = aiProcess_ValidateDataStructure;
     const aiScene* scene =
         importer.ReadFileFromMemory(text.data(), text.size(), flags, extension.substr(1).c_str());
     if (scene == nullptr)
@@ -231,10 +233,16 @@ SurfaceMesh read_surface(const std::filesystem::path& path, const SurfaceReadOpt
             }
             for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
                 const aiFace& face = mesh->mFaces[f];
-                if (face.mNumIndices != 3) continue;
-                triangles.push_back({base + static_cast<int>(face.mIndices[0]),
-                                     base + static_cast<int>(face.mIndices[1]),
-                                     base + static_cast<int>(face.mIndices[2])});
+                if (face.mNumIndices < 3 || face.mIndices == nullptr) continue;  // points, lines
+                for (unsigned k = 0; k < face.mNumIndices; ++k)
+                    if (face.mIndices[k] >= mesh->mNumVertices)
+                        throw InputError(path, 0,
+                                         fmt::format("face {} refers to vertex {} but its mesh has {} vertices",
+                                                     f, face.mIndices[k], mesh->mNumVertices));
+                for (unsigned k = 1; k + 1 < face.mNumIndices; ++k)
+                    triangles.push_back({base + static_cast<int>(face.mIndices[0]),
+                                         base + static_cast<int>(face.mIndices[k]),
+                                         base + static_cast<int>(face.mIndices[k + 1])});
             }
         }
         for (unsigned c = 0; c < node->mNumChildren; ++c) self(self, node->mChildren[c], transform);

@@ -124,6 +124,23 @@ TEST(ReadSurface, MalformedFilesGiveInputErrors)
     }
 }
 
+// Inputs found by fuzz/fuzz_read_surface that once ended the process (an assertion inside
+// Assimp's triangulation): each must now read, or fail with an InputError, and never abort.
+TEST(ReadSurface, FuzzFindingsReadOrFailCleanly)
+{
+    for (const char* file : {"surface/fuzz_comment_in_faces.ply"}) {
+        SCOPED_TRACE(file);
+        try {
+            const SurfaceMesh surface = read_surface(testing::test_data(file));
+            ASSERT_GT(surface.F.rows(), 0);
+            EXPECT_GE(surface.F.minCoeff(), 0);
+            EXPECT_LT(surface.F.maxCoeff(), surface.V.rows());
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("fuzz_"), std::string::npos) << e.what();
+        }
+    }
+}
+
 TEST(SurfaceMesh, OpenSurfacesAreRejectedBeforeMeshing)
 {
     const SurfaceMesh open = read_surface(testing::test_data("surface/open_box.off"));
