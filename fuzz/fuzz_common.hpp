@@ -6,6 +6,7 @@
 /// (another exception, a crash, a sanitizer report, a hang) is a finding.
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -28,11 +29,17 @@ inline void silence_log()
     (void)done;
 }
 
-/// A folder of this process in /dev/shm (the temp folder when there is none).
+/// A folder of this process in $SINEW_FUZZ_SCRATCH (fuzz/run.sh makes one in /dev/shm and
+/// removes it), else in /dev/shm, else in the temp folder.
 inline const std::filesystem::path& scratch_dir()
 {
     static const std::filesystem::path dir = [] {
         std::error_code ec;
+        if (const char* scratch = std::getenv("SINEW_FUZZ_SCRATCH"); scratch != nullptr && *scratch != 0) {
+            std::filesystem::path d = std::filesystem::path(scratch) / std::to_string(::getpid());
+            std::filesystem::create_directories(d);
+            return d;
+        }
         std::filesystem::path base = "/dev/shm";
         if (!std::filesystem::is_directory(base, ec)) base = std::filesystem::temp_directory_path();
         auto d = base / ("sinew-fuzz-" + std::to_string(::getpid()));

@@ -71,6 +71,11 @@ max_len() {
 # Leaks inside Debian's Assimp are not Sinew's (fuzz/lsan.supp says which).
 export LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 
+# Readers that take a path get their inputs through files in tmpfs, removed at the end.
+SINEW_FUZZ_SCRATCH="$(mktemp -d "$([ -d /dev/shm ] && echo /dev/shm || echo "${TMPDIR:-/tmp}")/sinew-fuzz.XXXXXX")"
+export SINEW_FUZZ_SCRATCH
+trap 'rm -rf "$SINEW_FUZZ_SCRATCH"' EXIT
+
 status=0
 summary=()
 for target in "${targets[@]}"; do
