@@ -85,7 +85,10 @@ for target in "${targets[@]}"; do
   mkdir -p "$corpus" "$findings" "$(dirname "$log")"
   start=$(date +%s)
   rc=0
-  "$build/fuzz/$target" -max_total_time="$seconds" -timeout=10 -max_len="$(max_len "$target")" \
+  # A fixed seed (SINEW_FUZZ_SEED, default 1): the same inputs mutate the same way on every
+  # machine, so a short run in CI repeats what a longer run here already explored.
+  "$build/fuzz/$target" -seed="${SINEW_FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 \
+    -max_len="$(max_len "$target")" \
     -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" "$build/seeds/$target" \
     > "$log" 2>&1 || rc=$?
   elapsed=$(( $(date +%s) - start ))
