@@ -64,7 +64,8 @@ TEST(Fitting, JacobianMatchesCentralDifferencesOfTheWholePipeline)
     const MatX fd = fd_jacobian([&](const VecX& t) { return problem.evaluate(t, false).residuals; }, theta, 1e-4);
     const double error = relative_error(at.jacobian, fd);
     std::printf("measured: Jacobian vs central differences, relative error %.3g\n", error);
-    // Measured: 2.2e-8 (the step's O(h²) error and the equilibrium tolerance 1e-11).
+    // Measured: 2.2e-8 (the step's O(h²) error and the equilibrium tolerance 1e-11); 2.0e-8 for
+    // the force probe below.
     EXPECT_LT(error, 1e-5) << "exact:\n" << describe(at.jacobian.topRows(6)) << "\ncentral differences:\n"
                            << describe(fd.topRows(6));
     // Each column on its own (the inclusion's column is the small one).
@@ -72,6 +73,24 @@ TEST(Fitting, JacobianMatchesCentralDifferencesOfTheWholePipeline)
     // The force rows (last of each measurement) are part of it: both measurements have one.
     EXPECT_EQ(at.residuals.size(), 3 * static_cast<Eigen::Index>(problem.measurements().measurements[0].markers.size() +
                                                                   problem.measurements().measurements[1].markers.size()) + 2);
+}
+
+// The same with the probe as a force BC (a measurement with a force and no displacement): the
+// footprint is free and loaded, the markers alone are residuals.
+TEST(Fitting, JacobianMatchesCentralDifferencesWithAForceProbe)
+{
+    fitting::MeasurementSet set = capture("fit_jacobian_force", 2, 15, 0.01);
+    for (fitting::Measurement& m : set.measurements) m.displacement.reset();
+    fitting::ProbeProblem problem(scene_from_text(block_scene(3e4, 3e4)), std::move(set), fitting::Grouping::PER_REGION);
+    const VecX theta = problem.initial_theta();
+    const fitting::ProbeEvaluation at = problem.evaluate(theta, true);
+    EXPECT_EQ(at.residuals.size(), 3 * static_cast<Eigen::Index>(problem.measurements().measurements[0].markers.size() +
+                                                                  problem.measurements().measurements[1].markers.size()));
+    const MatX fd = fd_jacobian([&](const VecX& t) { return problem.evaluate(t, false).residuals; }, theta, 1e-4);
+    const double error = relative_error(at.jacobian, fd);
+    std::printf("measured: force probe, Jacobian vs central differences, relative error %.3g\n", error);
+    EXPECT_LT(error, 1e-5) << "exact:\n" << describe(at.jacobian.topRows(6)) << "\ncentral differences:\n"
+                           << describe(fd.topRows(6));
 }
 
 TEST(Fitting, PerRegionFitRecoversBothModuliAtOnePercentNoise)
