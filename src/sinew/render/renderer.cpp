@@ -191,7 +191,8 @@ std::string format_value(double v)
 }  // namespace
 
 struct Renderer::Impl {
-    OffscreenContext context;
+    std::optional<OffscreenContext> context;  // empty: the caller's current context
+    std::string description;
     int width = 0;
     int height = 0;
     int samples = 1;
@@ -203,8 +204,18 @@ struct Renderer::Impl {
     GLuint resolve_fbo = 0, resolve_color = 0;
     GLuint shadow_fbo = 0, shadow_texture = 0;
 
-    Impl(int w, int h, int s) : width(w), height(h), samples(s)
+    Impl(int w, int h, int s, bool own_context) : width(w), height(h), samples(s)
     {
+        if (own_context) {
+            context.emplace();
+            description = context->description();
+        } else {
+            const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+            const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+            if (renderer == nullptr || version == nullptr)
+                throw RenderUnavailable("render: no OpenGL context is current on this thread");
+            description = fmt::format("{}, OpenGL {}", renderer, version);
+        }
         scene_program = link(SCENE_VERTEX, SCENE_FRAGMENT);
         depth_program = link(DEPTH_VERTEX, DEPTH_FRAGMENT);
         for (auto [vao, vbo] : {std::pair{&body_vao, &body_vbo}, std::pair{&ground_vao, &ground_vbo}}) {
@@ -370,19 +381,62 @@ Renderer::Renderer(int width, int height, int samples)
 {
     if (width < 16 || height < 16 || width > 8192 || height > 8192)
         fail("render: image size {}×{} is outside 16…8192 pixels", width, height);
-    m_impl = std::make_unique<Impl>(width, height, samples);
+    m_impl = std::make_unique<Impl>(width, height, samples, true);
+}
+
+Renderer::Renderer(int width, int height, int samples, UseCurrentContext)
+{
+    if (width < 16 || height < 16 || width > 8192 || height > 8192)
+        fail("render: image size {}×{} is outside 16…8192 pixels", width, height);
+    m_impl = std::make_unique<Impl>(width, height, samples, false);
 }
 
 Renderer::~Renderer() = default;
 
 int Renderer::width() const { return m_impl->width; }
 int Renderer::height() const { return m_impl->height; }
-const std::string& Renderer::device() const { return m_impl->context.description(); }
+const std::string& Renderer::device() const { return m_impl->description; }
 
 Image Renderer::render(const Surface& surface, const View& view, const ColorScale& scale)
 {
     Impl& gl = *m_impl;
-    gl.context.make_current();
+    draw(surface, view, scale);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl.resolve_fbo);
+    glBlitFramebuffer(0, 0, gl.width, gl.height, 0, 0, gl.width, gl.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.resolve_fbo);
+    std::vector<std::uint8_t> rgba(static_cast<std::size_t>(gl.width) * static_cast<std::size_t>(gl.height) * 4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, gl.width, gl.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (const GLenum error = glGetError(); error != GL_NO_ERROR) fail("render: OpenGL error 0x{:x}", error);
+
+    Image image(gl.width, gl.height);
+    for (int y = 0; y < gl.height; ++y) {  // OpenGL's rows run bottom to top
+        const std::uint8_t* row = rgba.data() + 4 * static_cast<std::size_t>(gl.width) * static_cast<std::size_t>(gl.height - 1 - y);
+        for (int x = 0; x < gl.width; ++x)
+            for (int c = 0; c < 3; ++c) image.pixel(x, y)[c] = row[4 * x + c];
+    }
+    if (scale.show_bar) draw_color_bar(image, scale);
+    return image;
+}
+
+void Renderer::present(const Surface& surface, const View& view, const ColorScale& scale)
+{
+    Impl& gl = *m_impl;
+    draw(surface, view, scale);
+    // Resolving the multisampled image straight into the window's single-sampled back buffer.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.msaa_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, gl.width, gl.height, 0, 0, gl.width, gl.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (const GLenum error = glGetError(); error != GL_NO_ERROR) fail("render: OpenGL error 0x{:x}", error);
+}
+
+void Renderer::draw(const Surface& surface, const View& view, const ColorScale& scale)
+{
+    Impl& gl = *m_impl;
+    if (gl.context) gl.context->make_current();
     const Eigen::Index nv = surface.x.rows();
     const Eigen::Index nf = surface.F.rows();
     if (nf > 0 && (surface.F.minCoeff() < 0 || surface.F.maxCoeff() >= nv))
@@ -509,25 +563,6 @@ Image Renderer::render(const Surface& surface, const View& view, const ColorScal
     glBindVertexArray(gl.body_vao);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(3 * nf));
     glBindVertexArray(0);
-
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.msaa_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gl.resolve_fbo);
-    glBlitFramebuffer(0, 0, gl.width, gl.height, 0, 0, gl.width, gl.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, gl.resolve_fbo);
-    std::vector<std::uint8_t> rgba(static_cast<std::size_t>(gl.width) * static_cast<std::size_t>(gl.height) * 4);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, gl.width, gl.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (const GLenum error = glGetError(); error != GL_NO_ERROR) fail("render: OpenGL error 0x{:x}", error);
-
-    Image image(gl.width, gl.height);
-    for (int y = 0; y < gl.height; ++y) {  // OpenGL's rows run bottom to top
-        const std::uint8_t* row = rgba.data() + 4 * static_cast<std::size_t>(gl.width) * static_cast<std::size_t>(gl.height - 1 - y);
-        for (int x = 0; x < gl.width; ++x)
-            for (int c = 0; c < 3; ++c) image.pixel(x, y)[c] = row[4 * x + c];
-    }
-    if (scale.show_bar) draw_color_bar(image, scale);
-    return image;
 }
 
 void draw_color_bar(Image& image, const ColorScale& scale)

@@ -61,7 +61,12 @@ struct View {
 View view_of_box(const Vec3& lo, const Vec3& hi, double aspect, const Vec3& up,
                  const std::optional<Vec3>& direction = std::nullopt);
 
-/// Renders surfaces offscreen with OpenGL 3.3 (headless EGL, see OffscreenContext).
+/// Asks a Renderer to draw with the OpenGL 3.3 context current on the calling thread (a
+/// window's) instead of creating its own headless one.
+struct UseCurrentContext {};
+
+/// Renders surfaces offscreen with OpenGL 3.3 (headless EGL, see OffscreenContext), or into
+/// the window of an existing context (UseCurrentContext, then present()).
 ///
 /// The output depends only on the inputs and the OpenGL implementation: the same surface and
 /// view give the same bytes. Not thread-safe; use one renderer per thread.
@@ -71,6 +76,9 @@ public:
     /// @param samples  multisampling (1: off, 4: smooth edges)
     /// @throws RenderUnavailable when there is no OpenGL; Error for a bad size
     Renderer(int width, int height, int samples = 4);
+    /// The same, drawing with the context current on this thread, which must stay current
+    /// (and alive) whenever the renderer is used or destroyed. width, height: its framebuffer's.
+    Renderer(int width, int height, int samples, UseCurrentContext);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
@@ -80,12 +88,19 @@ public:
     ///         index is out of range
     Image render(const Surface& surface, const View& view, const ColorScale& scale);
 
+    /// Draws `surface` as render() does, without the colour bar (it is drawn on the CPU), into
+    /// the current context's default framebuffer (a window's back buffer, width × height).
+    void present(const Surface& surface, const View& view, const ColorScale& scale);
+
     int width() const;
     int height() const;
     /// The OpenGL implementation, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 …".
     const std::string& device() const;
 
 private:
+    /// Both passes (shadow map, then the multisampled image) into the renderer's framebuffers.
+    void draw(const Surface& surface, const View& view, const ColorScale& scale);
+
     struct Impl;
     std::unique_ptr<Impl> m_impl;
 };
