@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "fit_commands.hpp"
+#include "viewer/view_command.hpp"
 
 int main(int argc, char** argv)
 {
@@ -103,6 +104,17 @@ int main(int argc, char** argv)
     plot_cmd->add_option("run", plot.run_directory, "Run folder (stats.csv)")->required();
     plot_cmd->add_option("-o,--output", plot.output, "Folder for the plots")->required();
 
+    ViewArguments view;
+    CLI::App* view_cmd = app.add_subcommand("view", "Interactive window: play, drag the body with the mouse, edit dt, E, integrator");
+    view_cmd->add_option("scene", view.scene, "Scene file (JSON)")->required();
+    view_cmd->add_option("--script", view.script, "Play these timed actions instead of the mouse, then quit");
+    view_cmd->add_option("--screenshot", view.screenshot, "PNG for the script's screenshot (else its last frame)");
+    view_cmd->add_option("--report", view.report, "Write steps, grabs and their final positions (JSON) on exit");
+    view_cmd->add_option("--width", view.width, "Window width (pixels)")->check(CLI::Range(64, 8192))->capture_default_str();
+    view_cmd->add_option("--height", view.height, "Window height (pixels)")->check(CLI::Range(64, 8192))->capture_default_str();
+    view_cmd->add_option("--samples", view.samples, "Multisampling (1: off)")->check(CLI::Range(1, 16))->capture_default_str();
+    view_cmd->add_flag("--paused", view.paused, "Start paused");
+
     FitCommands fitting;
     add_fit_commands(app, fitting);
 
@@ -119,8 +131,8 @@ int main(int argc, char** argv)
     if (argc > 1 && argv[1][0] != '-') {
         std::string names;
         bool known = false;
-        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, tet_cmd, convert_cmd, render_cmd, plot_cmd, fitting.capture,
-                                  fitting.fit, list_cmd, docs_cmd}) {
+        for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, tet_cmd, convert_cmd, render_cmd, plot_cmd, view_cmd,
+                                  fitting.capture, fitting.fit, list_cmd, docs_cmd}) {
             known = known || sub->get_name() == argv[1];
             names += (names.empty() ? "" : ", ") + sub->get_name();
         }
@@ -146,6 +158,15 @@ int main(int argc, char** argv)
         if (*convert_cmd) return convert_command(convert);
         if (*render_cmd) return render_command(render);
         if (*plot_cmd) return plot_command(plot);
+        if (*view_cmd) {
+#ifdef SINEW_HAVE_VIEWER
+            return view_command(view);
+#else
+            std::fprintf(stderr, "error: this sinew was built without the viewer (GLFW and Dear ImGui: "
+                                 "scripts/install-dependencies.sh, then configure with -DSINEW_WITH_VIEWER=ON)\n");
+            return EXIT_BAD_INPUT;
+#endif
+        }
         if (const std::optional<int> status = run_fit_commands(fitting)) return *status;
         if (*list_cmd) return list_command();
         if (*docs_cmd) return docs_command(topic, docs_output);

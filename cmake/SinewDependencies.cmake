@@ -43,6 +43,22 @@ if("render" IN_LIST SINEW_MODULES)
   find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
   find_package(PNG REQUIRED)
 endif()
+# The interactive viewer (`sinew view`, app/viewer/): a GLFW window and Dear ImGui (Debian:
+# libglfw3-dev libimgui-dev). Optional: without them the program is built without `sinew view`.
+option(SINEW_WITH_VIEWER "Build the interactive viewer, sinew view (GLFW, Dear ImGui)" ON)
+set(SINEW_VIEWER_FOUND OFF)
+if(SINEW_WITH_VIEWER AND SINEW_BUILD_APP AND "render" IN_LIST SINEW_MODULES)
+  find_package(glfw3 3.3 CONFIG QUIET)
+  find_package(ImGui QUIET)
+  if(glfw3_FOUND AND ImGui_FOUND)
+    set(SINEW_VIEWER_FOUND ON)
+    message(STATUS "Sinew: the viewer (sinew view) with GLFW ${glfw3_VERSION} and Dear ImGui")
+  else()
+    message(WARNING "Sinew: the viewer (sinew view) is not built: GLFW (Debian: libglfw3-dev) and "
+                    "Dear ImGui (Debian: libimgui-dev) were not both found; scripts/install-dependencies.sh "
+                    "installs them (-DSINEW_WITH_VIEWER=OFF silences this)")
+  endif()
+endif()
 # Mesh formats: Assimp reads surface meshes (OBJ, OFF, STL, PLY); zlib inflates compressed .vtu.
 find_package(assimp CONFIG REQUIRED)
 # Expressions of x, y, z for per-element material parameters (Debian: libmuparser-dev).

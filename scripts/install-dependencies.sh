@@ -16,6 +16,9 @@ packages=(
   # Pictures: headless OpenGL through EGL on Mesa (llvmpipe when there is no GPU), libpng;
   # ffmpeg encodes videos (sinew render --video)
   libegl-dev libgl1-mesa-dri libpng-dev ffmpeg
+  # The interactive viewer (sinew view; optional: -DSINEW_WITH_VIEWER=OFF omits it): GLFW and
+  # Dear ImGui; Xvfb and xauth run its test without a display (xvfb-run)
+  libglfw3-dev libimgui-dev xvfb xauth
   # TetGen (AGPL-3.0) for tetrahedralizing surfaces; optional: -DSINEW_WITH_TETGEN=OFF omits it
   libtet1.5-dev
   # clang with libFuzzer and the sanitizer runtimes for the fuzz targets (fuzz/README.md)
