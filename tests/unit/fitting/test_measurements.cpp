@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <ostream>
 
 #include "support/paths.hpp"
 
@@ -92,6 +93,12 @@ struct BadCase {
     std::string csv;
     std::vector<std::string> expected;  ///< substrings of the message
 };
+
+/// ctest shows the case's name instead of its bytes.
+void PrintTo(const BadCase& c, std::ostream* os)
+{
+    *os << c.name;
+}
 
 class BadMeasurementFile : public ::testing::TestWithParam<BadCase> {};
 
