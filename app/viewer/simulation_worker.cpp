@@ -214,6 +214,7 @@ void SimulationWorker::apply(const Command& c)
         scene::Scene edited = s.scene;
         if (c.dt > 0) edited.time.dt = c.dt;
         if (!c.integrator.empty()) edited.time.integrator = c.integrator;
+        if (!c.linear_solver.empty()) edited.integrator_options.optimizer.linear_solver = c.linear_solver;
         if (c.youngs_modulus > 0)
             for (scene::MaterialAssignment& m : edited.materials)
                 if (m.youngs_modulus && m.youngs_modulus->kind == scene::ScalarField::Kind::CONSTANT)
@@ -226,7 +227,8 @@ void SimulationWorker::apply(const Command& c)
             s.scene = previous;
             throw;
         }
-        s.message = fmt::format("rebuilt: {}, dt {:g} s (state kept)", s.scene.time.integrator, s.scene.time.dt);
+        s.message = fmt::format("rebuilt: {} with {}, dt {:g} s (state kept)", s.scene.time.integrator,
+                                s.scene.integrator_options.optimizer.linear_solver, s.scene.time.dt);
         break;
     }
     }

@@ -38,7 +38,7 @@ struct Command {
         ATTACH,       ///< grab `vertex` with a spring of `stiffness` to `target`
         MOVE,         ///< move the grabbed vertex's target
         RELEASE,      ///< let go
-        SET_PARAMETERS,  ///< new dt, integrator, Young's modulus: rebuild, keeping the state
+        SET_PARAMETERS,  ///< new dt, integrator, linear solver, Young's modulus: rebuild, keeping the state
     };
     Kind kind = PLAY;
     int vertex = -1;
@@ -46,6 +46,7 @@ struct Command {
     double stiffness = 0;
     double dt = 0;
     std::string integrator;
+    std::string linear_solver;  ///< Newton's linear solver ("": leave it)
     double youngs_modulus = 0;  ///< 0: leave the materials as they are
 };
 

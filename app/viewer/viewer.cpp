@@ -19,6 +19,7 @@
 #include <imgui.h>
 #include <nlohmann/json.hpp>
 
+#include <sinew/optimization/linear_solver.hpp>
 #include <sinew/render/image.hpp>
 #include <sinew/render/offscreen_context.hpp>
 #include <sinew/render/renderer.hpp>
@@ -261,6 +262,11 @@ int view_command(const ViewArguments& arguments)
         const std::vector<std::string> integrators = time_integration::available_integrators();
         int integrator = static_cast<int>(std::find(integrators.begin(), integrators.end(), scene.time.integrator) -
                                           integrators.begin());
+        const std::vector<std::string> solvers = optimization::available_linear_solvers();
+        int solver = static_cast<int>(
+            std::find(solvers.begin(), solvers.end(), scene.integrator_options.optimizer.linear_solver) -
+            solvers.begin());
+        if (solver >= static_cast<int>(solvers.size())) solver = 0;
         double youngs = reference_youngs_modulus(scene);
         const bool youngs_editable = editable_youngs_modulus(scene);
         // The grab's spring: about as stiff as the body is to a load spread over a fifth of it.
@@ -367,6 +373,14 @@ int view_command(const ViewArguments& arguments)
                     }
                 ImGui::EndCombo();
             }
+            if (ImGui::BeginCombo("linear solver", solvers[static_cast<std::size_t>(solver)].c_str())) {
+                for (int i = 0; i < static_cast<int>(solvers.size()); ++i)
+                    if (ImGui::Selectable(solvers[static_cast<std::size_t>(i)].c_str(), i == solver)) {
+                        solver = i;
+                        rebuild = true;
+                    }
+                ImGui::EndCombo();
+            }
             if (youngs_editable) {
                 ImGui::InputDouble("E (Pa)", &youngs, 0, 0, "%.3e");
                 rebuild |= ImGui::IsItemDeactivatedAfterEdit();
@@ -377,6 +391,7 @@ int view_command(const ViewArguments& arguments)
                 Command c = command(Command::SET_PARAMETERS);
                 c.dt = dt;
                 c.integrator = integrators[static_cast<std::size_t>(integrator)];
+                c.linear_solver = solvers[static_cast<std::size_t>(solver)];
                 c.youngs_modulus = youngs_editable ? youngs : 0;
                 worker.send(c);
             }
