@@ -92,6 +92,7 @@ void check_ply_header(const std::filesystem::path& path, std::string_view text)
         long line = 0;
         std::uint64_t fixed_bytes = 0;    // bytes of its scalar properties
         std::uint64_t min_list_bytes = 0; // smallest size of its list properties (3 entries)
+        int properties = 0;
     };
     std::vector<Element> elements;
     auto type_size = [&](std::string_view type) -> std::uint64_t {
@@ -126,9 +127,18 @@ void check_ply_header(const std::filesystem::path& path, std::string_view text)
             } else {
                 elements.back().fixed_bytes += type_size(type);
             }
+            ++elements.back().properties;
+        } else if (keyword != "comment" && keyword != "obj_info") {
+            // Assimp skips what it does not know, so a misspelt 'property' would leave an
+            // element of empty records that it then reads billions of times.
+            s.fail("unknown PLY header line {}", detail::quote_token(keyword));
         }
         s.skip_rest_of_line();
     }
+    for (const Element& e : elements)
+        if (e.count > 0 && e.properties == 0)
+            throw InputError(path, e.line, fmt::format("PLY element '{}' has {} entries but no properties",
+                                                       e.name, e.count));
     s.skip_rest_of_line();
     if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
         s.fail("unknown PLY format {}", detail::quote_token(format));

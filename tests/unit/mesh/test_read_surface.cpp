@@ -109,6 +109,12 @@ TEST(ReadSurface, MalformedFilesGiveInputErrors)
         {fixtures::write_bytes(dir / "garbage.ply", "ply\nformat ascii 1.0\nelement vertex x\nend_header\n"), 3,
          "expected element count (an integer), found 'x'"},
         {testing::test_data("surface/index_out_of_range.off"), 12, "face uses vertex 9, but there are 8 (numbered from 0)"},
+        // Found by fuzz/fuzz_read_surface: a misspelt 'property' left 2·10⁹ empty vertex
+        // records, which Assimp read for minutes.
+        {testing::test_data("surface/fuzz_misspelt_property.ply"), 4, "unknown PLY header line 'prope'"},
+        {fixtures::write_bytes(dir / "no_properties.ply",
+                               "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nend_header\n"),
+         3, "PLY element 'vertex' has 2000000000 entries but no properties"},
     };
     for (const Bad& b : bad) {
         SCOPED_TRACE(b.path.string());
