@@ -158,10 +158,25 @@ int run_command(const RunArguments& arguments)
         return EXIT_SIGNAL_BASE + signal;
     }
 
+    const auto resume_hint = [&] {
+        if (!summary.checkpoint.empty())
+            std::fprintf(stderr, "the last good state (step %d, t = %.6g s) is in %s\n", simulation.steps_taken(),
+                         simulation.state().t, summary.checkpoint.c_str());
+    };
     if (summary.diverged) {
         std::fprintf(stderr, "error: %s\n", summary.message.c_str());
+        if (summary.failure) std::fprintf(stderr, "%s", simulation::describe(*summary.failure).c_str());
         std::fprintf(stderr, "frames up to the last good state are in %s\n", summary.output_directory.c_str());
+        resume_hint();
         return EXIT_DIVERGED;
+    }
+    if (summary.out_of_time) {
+        std::fprintf(stderr, "stopped at the wall-time budget (time.max_wall_seconds = %g s) after step %d\n",
+                     scene.time.max_wall_seconds, simulation.steps_taken());
+        resume_hint();
+        std::fprintf(stderr, "continue with: sinew run %s --resume %s\n", arguments.scene.c_str(),
+                     summary.output_directory.c_str());
+        return EXIT_OUT_OF_TIME;
     }
     info("{} steps in {:.2f} s ({:.1f} steps/s), {:.2f} iterations per step (max {}), {} backtracks{}",
          summary.steps, summary.wall_seconds, summary.steps_per_second, summary.mean_iterations,

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// The sinew command-line program's subcommands. Each returns the process exit status:
-/// 0 success, 1 bad input (the message names the file, line or JSON path), 3 a run diverged.
+/// 0 success, 1 bad input (the message names the file, line or JSON path), 3 a run stopped on
+/// a failed step, 4 a run stopped at its wall-time budget.
 
 #include <filesystem>
 #include <optional>
@@ -12,6 +13,7 @@ namespace sinew::app {
 
 inline constexpr int EXIT_BAD_INPUT = 1;
 inline constexpr int EXIT_DIVERGED = 3;
+inline constexpr int EXIT_OUT_OF_TIME = 4;
 /// An interrupted run exits with 128 + the signal's number (130 for SIGINT, 143 for SIGTERM).
 inline constexpr int EXIT_SIGNAL_BASE = 128;
 

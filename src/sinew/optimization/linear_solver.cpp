@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/common/resources.hpp>
 
 namespace sinew::optimization {
 namespace {
@@ -21,7 +22,17 @@ public:
         m_solver.cholmod().print = 0;
     }
     std::string_view name() const override { return "cholmod"; }
-    void analyze_pattern(const SparseMatrix& A) override { m_solver.analyzePattern(A); }
+    void analyze_pattern(const SparseMatrix& A) override
+    {
+        m_solver.analyzePattern(A);
+        // The analysis knows the factor's size before any of it is allocated: a factor that
+        // cannot fit fails here, with the figure, not in an allocation mid-run. Supernodes
+        // store a little more than nnz(L) (relaxed amalgamation): 25% margin.
+        const double nonzeros = m_solver.cholmod().lnz;
+        check_memory(1.25 * sizeof(double) * nonzeros,
+                     fmt::format("the Cholesky factor of the {0}×{0} Hessian ({1:.3g} nonzeros)", A.rows(), nonzeros),
+                     "solver.linear_solver = \"pcg\" needs no factor, or use a coarser mesh");
+    }
     bool factorize(const SparseMatrix& A) override
     {
         m_solver.factorize(A);

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/common/resources.hpp>
 #include <sinew/scene/json_reader.hpp>
 #include <sinew/scene/scene_spec.hpp>
 #include <sinew/scene/spatial_expression.hpp>
@@ -140,6 +141,12 @@ Scene convert(const json& j, const std::filesystem::path& source)
         if (tets > 2e8)
             throw SceneError("/mesh/box/cells", fmt::format("{:.3g} tets is more than this build handles "
                                                             "(2e8; about {:.0f} GB of memory)", tets, tets * 1.5e-6));
+        // About 1.5 kB per tet for a run with a direct solver (bench/: peak memory per tet).
+        try {
+            check_memory(1.5e3 * tets, fmt::format("a box of {:.3g} tets", tets), "use fewer cells");
+        } catch (const Error& e) {
+            throw SceneError("/mesh/box/cells", e.what());
+        }
         scene.mesh.box = box;
     }
     scene.mesh.scale = mesh["scale"].get<double>();
@@ -299,6 +306,8 @@ Scene convert(const json& j, const std::filesystem::path& source)
     scene.time.frame_dt = time["frame_dt"].get<double>();
     scene.time.max_splits = time["max_splits"].get<int>();
     scene.time.split_above_iterations = time["split_above_iterations"].get<int>();
+    scene.time.on_not_converged = time["on_not_converged"].get<std::string>();
+    scene.time.max_wall_seconds = time["max_wall_seconds"].get<double>();
     scene.time.error_tolerance = time["error_tolerance"].get<double>();
     scene.integrator_options.newmark_beta = time["newmark"]["beta"].get<double>();
     scene.integrator_options.newmark_gamma = time["newmark"]["gamma"].get<double>();

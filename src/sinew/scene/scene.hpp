@@ -172,6 +172,13 @@ struct TimeSettings {
     int max_splits = 4;
     int split_above_iterations = 0;  ///< 0: split on failure only
     double error_tolerance = 0;      ///< 0: no error control
+    /// A step whose solve still has not converged at the deepest split: "stop" ends the run
+    /// with a diagnostic and a checkpoint of the last good state; "continue" keeps its last
+    /// iterate, warns and goes on.
+    std::string on_not_converged = "stop";
+    /// Wall-clock budget of a run (s): past it the run stops at the next step with a
+    /// checkpoint it can be resumed from; 0: none.
+    double max_wall_seconds = 0;
 };
 
 struct OutputSettings {

@@ -287,7 +287,17 @@ Spec build_scene_spec()
         .field("error_tolerance", Spec::number("Second-order schemes (bdf2, newmark): also split steps whose local "
                                                "error estimate (RMS position error over the body size) exceeds "
                                                "this; 0 turns error control off.")
-                                      .default_value(time_defaults.error_tolerance).minimum(0));
+                                      .default_value(time_defaults.error_tolerance).minimum(0))
+        .field("on_not_converged", Spec::string("A step whose solve has not converged even at the deepest split: "
+                                                "`stop` ends the run (exit status 3) naming the step and its worst "
+                                                "elements, with a checkpoint of the last good state; `continue` keeps "
+                                                "the last iterate, warns and goes on.")
+                                       .choices({"stop", "continue"})
+                                       .default_value(time_defaults.on_not_converged))
+        .field("max_wall_seconds", Spec::number("Wall-clock budget of the run (s): past it the run stops after the "
+                                                "current step with a checkpoint to resume from (exit status 4); "
+                                                "0: none.")
+                                       .default_value(time_defaults.max_wall_seconds).minimum(0));
 
     Spec line_search = Spec::object("Backtracking line search: α = α_max, accept when "
                                     "E(x + αd) ≤ E(x) + c·α·dᵀg, else α ← p·α until α < α_min.")

@@ -114,6 +114,7 @@ time_integration::StepReport Simulation::advance(double h, int depth)
     if (first.status == StepStatus::NOT_CONVERGED && report.status == StepStatus::OK) {
         report.status = StepStatus::NOT_CONVERGED;
         report.message = first.message;
+        report.failed_positions = first.failed_positions;
     }
     if (second.status == StepStatus::DIVERGED) m_state = before;
     return report;
@@ -121,8 +122,24 @@ time_integration::StepReport Simulation::advance(double h, int depth)
 
 time_integration::StepReport Simulation::step()
 {
+    using time_integration::StepStatus;
     const double t_end = m_state.t + m_scene.time.dt;
+    // A step that may be refused must be undoable: its state and the scheme's history.
+    const bool stop_if_not_converged = m_scene.time.on_not_converged == "stop";
+    std::optional<time_integration::State> before;
+    std::string history_before;
+    if (stop_if_not_converged) {
+        before = m_state;
+        history_before = m_integrator->save_history();
+    }
     time_integration::StepReport report = advance(m_scene.time.dt, 0);
+    if (stop_if_not_converged && report.status == StepStatus::NOT_CONVERGED) {
+        m_state = *before;
+        m_integrator->load_history(history_before);
+        report.status = StepStatus::DIVERGED;
+        report.message = fmt::format("did not converge even in {} substeps ({}; time.on_not_converged is "
+                                     "\"stop\")", report.substeps, report.message);
+    }
     // Substeps of dt/2ᵏ add up to dt only up to round-off; keep the step grid exact.
     if (report.status != time_integration::StepStatus::DIVERGED) m_state.t = t_end;
     if (report.status != time_integration::StepStatus::DIVERGED) {
@@ -263,8 +280,14 @@ RunSummary Simulation::run(const RunOptions& options)
         if (report.status == time_integration::StepStatus::DIVERGED) {
             summary.diverged = true;
             summary.diverged_at_step = m_steps_taken + 1;
-            summary.message = fmt::format("step {} (t = {:.6g} s) diverged: {}", m_steps_taken + 1,
+            summary.message = fmt::format("step {} (t = {:.6g} s) failed: {}", m_steps_taken + 1,
                                           m_state.t + m_scene.time.dt, report.message);
+            // Where the solve gave up tells more than the last good state; without such
+            // positions, the last good state is diagnosed.
+            summary.failure = diagnose_elements(*m_model, report.failed_positions.size() == m_state.q.size()
+                                                              ? report.failed_positions
+                                                              : m_state.q);
+            if (options.write_outputs) checkpoint();
             break;
         }
         iterations += report.solve.iterations;
@@ -287,6 +310,13 @@ RunSummary Simulation::run(const RunOptions& options)
             frame_done();
             const int every = m_scene.output.checkpoint_every;
             if (options.write_outputs && every > 0 && frame_index % every == 0) checkpoint();
+        }
+        const double budget = m_scene.time.max_wall_seconds;
+        if (budget > 0 && m_steps_taken < last_step &&
+            std::chrono::duration<double>(Clock::now() - start).count() > budget) {
+            if (options.write_outputs) checkpoint();
+            summary.out_of_time = true;
+            break;
         }
         if (options.should_stop && options.should_stop()) {
             write_stats();
@@ -330,6 +360,12 @@ RunSummary Simulation::run(const RunOptions& options)
         if (summary.diverged) {
             j["diverged_at_step"] = summary.diverged_at_step;
             j["message"] = summary.message;
+            if (summary.failure) j["failure"] = to_json(*summary.failure);
+            if (!summary.checkpoint.empty()) j["checkpoint"] = summary.checkpoint.filename().string();
+        }
+        if (summary.out_of_time) {
+            j["out_of_time"] = true;
+            j["checkpoint"] = summary.checkpoint.filename().string();
         }
         write_file_atomically(summary.output_directory / "summary.json", j.dump(2) + "\n");
     }

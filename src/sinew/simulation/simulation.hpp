@@ -18,6 +18,7 @@
 #include <sinew/output/point_cache.hpp>
 #include <sinew/output/stats_table.hpp>
 #include <sinew/simulation/display_mesh.hpp>
+#include <sinew/simulation/failure_diagnostic.hpp>
 #include <sinew/simulation/model.hpp>
 #include <sinew/time_integration/time_integrator.hpp>
 
@@ -55,9 +56,15 @@ struct RunSummary {
     int max_iterations = 0;
     int total_backtracks = 0;
     int not_converged_steps = 0;
+    /// The run stopped on a step that failed: it diverged, or (with time.on_not_converged =
+    /// "stop") did not converge even at the deepest split. The state is the last good one,
+    /// written as `checkpoint`.
     bool diverged = false;
     int diverged_at_step = -1;
-    std::string message;           ///< why it diverged
+    std::string message;           ///< why it stopped
+    /// The elements at the positions where the failed step's solve gave up (set with diverged).
+    std::optional<FailureDiagnostic> failure;
+    bool out_of_time = false;      ///< stopped by time.max_wall_seconds, after a checkpoint
     bool interrupted = false;      ///< stopped by RunOptions::should_stop, after a checkpoint
     std::filesystem::path checkpoint;  ///< the last checkpoint written ("" when none)
     std::filesystem::path output_directory;

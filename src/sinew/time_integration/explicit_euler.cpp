@@ -32,6 +32,7 @@ StepReport ExplicitEuler::step(const MechanicalSystem& system, State& state, dou
         report.message = fmt::format("{} diverged: the state became non-finite or moved more than "
                                      "10³ body sizes (h = {} is beyond the scheme's stability limit)",
                                      name(), h);
+        report.failed_positions = std::move(next.q);
         return report;
     }
     state = std::move(next);

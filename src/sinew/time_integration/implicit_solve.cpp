@@ -36,6 +36,7 @@ void ImplicitSolver::solve(const MechanicalSystem& system, const VecX& q0, const
         if (!std::isfinite(objective.value(v))) {
             // Nothing feasible to start from: a shorter step (the caller splits) moves less.
             report.status = StepStatus::DIVERGED;
+            report.failed_positions = objective.positions(v);
             report.message = "no feasible start: the energy is infinite at the predicted positions and at the "
                              "start of the step (an obstacle moves into the body faster than the step resolves)";
             return;
@@ -45,6 +46,7 @@ void ImplicitSolver::solve(const MechanicalSystem& system, const VecX& q0, const
     if (report.solve.status == optimization::MinimizeStatus::NOT_FINITE) {
         report.status = StepStatus::DIVERGED;
         report.message = report.solve.message;
+        report.failed_positions = objective.positions(v);
         return;
     }
     result.v = objective.full_velocity(v);
@@ -52,10 +54,14 @@ void ImplicitSolver::solve(const MechanicalSystem& system, const VecX& q0, const
     if (!result.x.allFinite() || !result.v.allFinite()) {
         report.status = StepStatus::DIVERGED;
         report.message = "the state became non-finite";
+        report.failed_positions = result.x;
         return;
     }
     report.status = report.solve.converged() ? StepStatus::OK : StepStatus::NOT_CONVERGED;
-    if (!report.solve.converged()) report.message = report.solve.message;
+    if (!report.solve.converged()) {
+        report.message = report.solve.message;
+        report.failed_positions = result.x;
+    }
 }
 
 }  // namespace sinew::time_integration

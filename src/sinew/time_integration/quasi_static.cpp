@@ -54,6 +54,7 @@ StepReport QuasiStatic::step(const MechanicalSystem& system, State& state, doubl
     if (report.solve.status == optimization::MinimizeStatus::NOT_FINITE) {
         report.status = StepStatus::DIVERGED;
         report.message = report.solve.message;
+        report.failed_positions = objective.positions(x);
         return report;
     }
     State next{objective.positions(x), VecX(), state.t + h};
@@ -63,6 +64,7 @@ StepReport QuasiStatic::step(const MechanicalSystem& system, State& state, doubl
     if (!report.solve.converged()) {
         report.status = StepStatus::NOT_CONVERGED;
         report.message = report.solve.message;
+        report.failed_positions = state.q;
     }
     return report;
 }

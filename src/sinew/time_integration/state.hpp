@@ -33,6 +33,9 @@ struct StepReport {
     /// negative when the scheme gives none (first-order schemes, starting steps).
     double error_estimate = -1;
     int substeps = 1;                    ///< steps of h/2ᵏ this step was split into
+    /// Full positions where a DIVERGED or NOT_CONVERGED attempt gave up (its last iterate,
+    /// possibly non-finite), for the failure diagnostic; empty when the scheme has none.
+    VecX failed_positions;
 
     bool ok() const { return status == StepStatus::OK; }
 };

@@ -57,6 +57,7 @@ bool accept_if_sane(const MechanicalSystem& system, const State& next, StepRepor
     if (state_is_sane(system, next)) return true;
     report.status = StepStatus::DIVERGED;
     report.message = "the state became non-finite or ran away";
+    report.failed_positions = next.q;
     return false;
 }
 
