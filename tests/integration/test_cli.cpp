@@ -167,6 +167,10 @@ const std::vector<BadInput>& bad_inputs()
                  {"youngs_negative.json: /materials/0/youngs_modulus", "> 0"}),
         validate("TimeStepZero", "dt_zero.json", {"dt_zero.json: /time/dt", "> 0"}),
         validate("TimeStepNegative", "dt_negative.json", {"dt_negative.json: /time/dt", "> 0"}),
+        validate("FailurePolicyUnknown", "on_not_converged_unknown.json",
+                 {"on_not_converged_unknown.json: /time/on_not_converged", "'ignore' is not one of: stop, continue"}),
+        validate("WallTimeBudgetNegative", "max_wall_seconds_negative.json",
+                 {"max_wall_seconds_negative.json: /time/max_wall_seconds", "must be ≥ 0"}),
         validate(
             "UnknownMaterialModel", "unknown_model.json",
             {"unknown_model.json: /materials/0/model", "'neo_hooke' is not one of", "neo_hookean"}),
