@@ -381,6 +381,17 @@ Scene convert(const json& j, const std::filesystem::path& source)
         settings.video = render.value("video", settings.video.string());
         scene.output.render = settings;
     }
+    const json& fit = j["fit"];
+    scene.fit.parameters = fit["parameters"].get<std::string>();
+    scene.fit.elements_of = fit["elements_of"].get<std::vector<int>>();
+    for (std::size_t k = 0; k < scene.fit.elements_of.size(); ++k)
+        if (scene.fit.elements_of[k] >= static_cast<int>(scene.materials.size()))
+            throw SceneError(fmt::format("/fit/elements_of/{}", k),
+                             fmt::format("material {} does not exist (the scene has {})", scene.fit.elements_of[k],
+                                         scene.materials.size()));
+    scene.fit.smoothness = fit["smoothness"].get<double>();
+    scene.fit.prior = fit["prior"].get<double>();
+    scene.fit.max_parameters = fit["max_parameters"].get<int>();
     scene.threads = j["threads"].get<int>();
     return scene;
 }

@@ -5,6 +5,7 @@
 /// that selects nothing, a region that does not exist) can name it.
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,11 +68,13 @@ struct ScalarField {
         CONSTANT,    ///< `value` everywhere
         EXPRESSION,  ///< `text` is a muParser expression of the rest centroid x, y, z
         CELL_DATA,   ///< `text` names a one-component cell array of the mesh file
+        VALUES,      ///< `values` holds one value per tet of the mesh (set by programs, not JSON)
     };
     Kind kind = Kind::CONSTANT;
     double value = 0;
     std::string text;
     std::string json_path;  ///< where it was written, for messages
+    std::shared_ptr<const VecX> values;  ///< VALUES: #T values in the mesh's tet order (shared by copies)
 };
 
 struct MaterialAssignment {
@@ -85,7 +88,7 @@ struct MaterialAssignment {
     /// Per-element values by quantity name: a CSV table or a VTK file's cell arrays (absolute,
     /// or relative to the scene file).
     std::optional<std::filesystem::path> parameter_file;
-    ScalarField density{ScalarField::Kind::CONSTANT, 1000, {}, {}};
+    ScalarField density{ScalarField::Kind::CONSTANT, 1000, {}, {}, {}};
     Selector elements;                          ///< later assignments override earlier ones
     std::string json_path;
 };
@@ -199,6 +202,18 @@ struct OutputSettings {
     std::optional<Render> render;  ///< set when the scene's output has a "render" block
 };
 
+/// How `sinew fit` parametrizes the Young's moduli it fits (docs/fitting.md); the fit
+/// command's options override these.
+struct FitSettings {
+    std::string parameters = "per_region";  ///< per_region, homogeneous or per_element
+    /// per_element: the material entries whose tets get one parameter each (all when empty);
+    /// the other entries get one parameter each.
+    std::vector<int> elements_of;
+    double smoothness = 1.0;     ///< β of the smoothness term (per_element)
+    double prior = 1e-3;         ///< α of the prior toward the initial moduli (per_element)
+    int max_parameters = 4000;   ///< per_element: refuse more (the dense Gauss–Newton matrices)
+};
+
 struct Scene {
     std::filesystem::path source;  ///< the scene file ("" when built from a string)
     std::string name;
@@ -216,6 +231,7 @@ struct Scene {
     bool project_on_demand = true;
     ContactSettings contact;
     OutputSettings output;
+    FitSettings fit;
     int threads = 0;  ///< 0: all cores
 };
 

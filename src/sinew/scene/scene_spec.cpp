@@ -370,6 +370,27 @@ Spec build_scene_spec()
                                                           "warning without it); \"\": no video.")
                                                  .default_value(render_defaults.video.string())));
 
+    const FitSettings fit_defaults;
+    Spec fit = Spec::object("How `sinew fit` parametrizes the Young's moduli it fits to probe measurements "
+                            "(docs/fitting.md); its command-line options override these. Other commands ignore it.")
+        .field("parameters", Spec::string("One modulus per material entry, one for the whole body, or one per tet "
+                                          "(with a smoothness term).")
+                                 .choices({"per_region", "homogeneous", "per_element"})
+                                 .default_value(fit_defaults.parameters))
+        .field("elements_of", Spec::array("`per_element`: the material entries (indices into `materials`) whose tets "
+                                           "get one modulus each; the others keep one each. Empty: all.",
+                                           Spec::integer("A material index.").minimum(0))
+                                  .default_value(json::array()))
+        .field("smoothness", Spec::number("`per_element`: weight β of the smoothness term β/2 ⟨|L∇log E|²⟩ "
+                                          "(L the bounding-box diagonal, ⟨⟩ the volume mean).")
+                                 .default_value(fit_defaults.smoothness).minimum(0))
+        .field("prior", Spec::number("`per_element`: weight α of the term α/2 ⟨(log E − log E₀)²⟩ pulling toward "
+                                     "the scene's moduli E₀.")
+                            .default_value(fit_defaults.prior).minimum(0))
+        .field("max_parameters", Spec::integer("`per_element`: the most parameters fitted (dense p×p Gauss–Newton "
+                                               "matrices: 8p² bytes each, ~p³/3 flops per iteration).")
+                                     .default_value(fit_defaults.max_parameters).minimum(1));
+
     return Spec::object("A Sinew scene.")
         .field("name", Spec::string("A short name for the scene.").default_value("scene"))
         .field("description", Spec::string("Free text for people reading the scene."))
@@ -390,6 +411,7 @@ Spec build_scene_spec()
                               .default_value(json::object()))
         .field("solver", solver_spec.default_value(json::object()))
         .field("output", output.default_value(json::object()))
+        .field("fit", fit.default_value(json::object()))
         .field("threads", Spec::integer("Threads for element loops (0: all cores). Results do not "
                                         "depend on it.").default_value(0).minimum(0));
 }

@@ -133,6 +133,11 @@ Source from_field(const scene::ScalarField& field, const mesh::TetMesh& mesh)
                                                        : fmt::format("it has: {}", fmt::join(names, ", "))));
         }
         source.values = &it->second;
+    } else if (field.kind == scene::ScalarField::Kind::VALUES) {
+        if (!field.values || field.values->size() != mesh.num_tets())
+            throw SceneError(field.json_path, fmt::format("{} per-tet values for a mesh of {} tets",
+                                                          field.values ? field.values->size() : 0, mesh.num_tets()));
+        source.values = field.values.get();
     }
     return source;
 }
