@@ -1,5 +1,6 @@
 #include "fit_commands.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <fmt/format.h>
@@ -50,20 +51,35 @@ int fit_command(const FitArguments& a)
 {
     const scene::Scene scene = scene::load_scene(a.scene);
     fitting::MeasurementSet set = fitting::read_measurements(a.measurements);
-    const fitting::Grouping grouping =
-        a.parameters == "homogeneous" ? fitting::Grouping::HOMOGENEOUS : fitting::Grouping::PER_REGION;
+    // The command line overrides the scene's fit settings.
+    std::string parameters = a.parameters.empty() ? scene.fit.parameters : a.parameters;
+    std::replace(parameters.begin(), parameters.end(), '-', '_');
+    fitting::Parametrization parametrization;
+    parametrization.grouping = parameters == "homogeneous"   ? fitting::Grouping::HOMOGENEOUS
+                               : parameters == "per_element" ? fitting::Grouping::PER_ELEMENT
+                                                             : fitting::Grouping::PER_REGION;
+    parametrization.elements_of = a.elements_of.value_or(scene.fit.elements_of);
+    parametrization.max_parameters = a.max_parameters.value_or(scene.fit.max_parameters);
     fitting::FitOptions options;
     options.max_iterations = a.max_iterations;
     options.leave_one_out = !a.no_validation;
+    options.smoothness = a.smoothness.value_or(scene.fit.smoothness);
+    options.prior = a.prior.value_or(scene.fit.prior);
     return naming_scene(a.scene, [&] {
-        fitting::ProbeProblem problem(scene, std::move(set), grouping);
+        fitting::ProbeProblem problem(scene, std::move(set), parametrization);
         const fitting::FitResult result = fitting::fit(problem, options);
         fitting::write_fit(a.output, problem, result);
-        for (std::size_t k = 0; k < problem.groups().size(); ++k)
+        const std::size_t shown = 12;  // per-element fits: the rest is in parameters.csv
+        for (std::size_t k = 0; k < std::min(shown, problem.groups().size()); ++k)
             std::printf("%-12s E = %.6g ± %.3g Pa (%d tets, from %.6g)\n", problem.groups()[k].name.c_str(),
                         result.youngs_modulus[static_cast<Eigen::Index>(k)],
                         result.youngs_modulus_std[static_cast<Eigen::Index>(k)], problem.groups()[k].num_elements,
                         problem.groups()[k].initial_youngs_modulus);
+        if (problem.groups().size() > shown)
+            std::printf("... %zu parameters in all, E from %.6g to %.6g Pa (parameters.csv); smoothness β = %g, prior "
+                        "α = %g, %.1f effective parameters\n",
+                        problem.groups().size(), result.youngs_modulus.minCoeff(), result.youngs_modulus.maxCoeff(),
+                        result.smoothness, result.prior, result.effective_parameters);
         std::printf("cost %.6g after %zu iterations%s; %d simulations in %.2f s -> %s\n", result.cost,
                     result.history.size() - 1, result.converged ? "" : " (not converged)", result.simulations,
                     result.wall_seconds, (a.output / "summary.json").string().c_str());
@@ -95,8 +111,19 @@ void add_fit_commands(CLI::App& app, FitCommands& c)
     c.fit->add_option("scene", fa.scene, "Scene file (JSON): its materials are the initial guess")->required();
     c.fit->add_option("measurements", fa.measurements, "measurements.json")->required();
     c.fit->add_option("-o,--output", fa.output, "Folder for the fit's results")->required();
-    c.fit->add_option("--parameters", fa.parameters, "One Young's modulus per material entry, or one for the body")
-        ->check(CLI::IsMember({"per-region", "homogeneous"}))->capture_default_str();
+    c.fit->add_option("--parameters", fa.parameters,
+                      "One Young's modulus per material entry, one for the body, or one per tet with a smoothness "
+                      "term (default: the scene's fit.parameters, per-region)")
+        ->check(CLI::IsMember({"per-region", "homogeneous", "per-element"}));
+    c.fit->add_option("--elements-of", fa.elements_of,
+                      "per-element: the material entries whose tets get one modulus each (default: all)")
+        ->delimiter(',');
+    c.fit->add_option("--smoothness", fa.smoothness, "per-element: smoothness weight beta (default: the scene's fit.smoothness)")
+        ->check(CLI::NonNegativeNumber);
+    c.fit->add_option("--prior", fa.prior, "per-element: weight alpha of the prior toward the scene's moduli")
+        ->check(CLI::NonNegativeNumber);
+    c.fit->add_option("--max-parameters", fa.max_parameters, "per-element: refuse more parameters than this")
+        ->check(CLI::PositiveNumber);
     c.fit->add_option("--max-iterations", fa.max_iterations, "Levenberg-Marquardt iterations")
         ->check(CLI::Range(1, 1000))->capture_default_str();
     c.fit->add_flag("--no-validation", fa.no_validation, "Skip the leave-one-measurement-out fits");

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -27,7 +28,11 @@ struct FitArguments {
     std::filesystem::path scene;
     std::filesystem::path measurements;
     std::filesystem::path output;
-    std::string parameters = "per-region";
+    std::string parameters;  ///< "": the scene's fit.parameters (per-region by default)
+    std::optional<std::vector<int>> elements_of;
+    std::optional<double> smoothness;
+    std::optional<double> prior;
+    std::optional<int> max_parameters;
     int max_iterations = 30;
     bool no_validation = false;
 };

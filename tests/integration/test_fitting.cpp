@@ -10,7 +10,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <numeric>
 #include <cstdio>
 #include <fstream>
 
@@ -27,10 +30,11 @@ constexpr double E_INCLUSION = 1e5;  // 5× stiffer
 
 /// A 10 cm block held at its base with a stiff ball (radius 3 cm) in its upper half; the fit
 /// scene has the same two materials with one initial guess.
-std::string block_scene(double E_matrix, double E_inclusion)
+std::string block_scene(double E_matrix, double E_inclusion, int cells = 6)
 {
+    const std::string c = std::to_string(cells);
     return R"({
-      "mesh": {"box": {"min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "cells": [6, 6, 6]}},
+      "mesh": {"box": {"min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "cells": [)" + c + ", " + c + ", " + c + R"(]}},
       "materials": [
         {"model": "neo_hookean", "youngs_modulus": )" + std::to_string(E_matrix) + R"(, "poisson_ratio": 0.4},
         {"model": "neo_hookean", "youngs_modulus": )" + std::to_string(E_inclusion) + R"(, "poisson_ratio": 0.4,
@@ -41,15 +45,16 @@ std::string block_scene(double E_matrix, double E_inclusion)
     })";
 }
 
-fitting::MeasurementSet capture(const std::string& name, int measurements, int markers, double noise)
+fitting::MeasurementSet capture(const std::string& name, int measurements, int markers, double noise, int cells = 6,
+                                std::uint64_t seed = 7)
 {
     fitting::CaptureOptions options;
     options.measurements = measurements;
     options.markers = markers;
     options.noise = noise;
-    options.seed = 7;
+    options.seed = seed;
     const std::filesystem::path dir = temp_dir(name);
-    fitting::capture_synth(scene_from_text(block_scene(E_MATRIX, E_INCLUSION)), options, dir);
+    fitting::capture_synth(scene_from_text(block_scene(E_MATRIX, E_INCLUSION, cells)), options, dir);
     // Read back: the fit sees exactly what the files hold.
     return fitting::read_measurements(dir / "measurements.json");
 }
@@ -128,6 +133,148 @@ TEST(Fitting, PerRegionFitRecoversBothModuliAtOnePercentNoise)
     EXPECT_GT(stiff_in_ball, 20);
 }
 
+// Per-element: one θ per tet, the smoothness and prior rows appended; the Jacobian of the
+// whole objective (the adjoint form here: more parameters than residuals per measurement)
+// against central differences, at a θ that is not constant so the smoothness rows are not 0.
+TEST(Fitting, PerElementObjectiveJacobianMatchesCentralDifferences)
+{
+    fitting::Parametrization parametrization;
+    parametrization.grouping = fitting::Grouping::PER_ELEMENT;
+    fitting::ProbeProblem problem(scene_from_text(block_scene(3e4, 3e4, 3)), capture("fit_jacobian_elements", 2, 10, 0.01, 3),
+                                  parametrization);
+    ASSERT_EQ(problem.num_parameters(), 162);  // 3³ cubes of 6 tets
+    fitting::FitOptions options;
+    options.smoothness = 2.0;
+    options.prior = 0.1;
+    const std::unique_ptr<fitting::Regularizer> regularizer = fitting::make_regularizer(problem, options);
+    ASSERT_TRUE(regularizer);
+    VecX theta = problem.initial_theta();
+    for (Eigen::Index k = 0; k < theta.size(); ++k) theta[k] += 0.2 * std::sin(1.7 * static_cast<double>(k));
+    const fitting::FitObjective at = fitting::evaluate_objective(problem, regularizer.get(), theta, true);
+    const MatX J = at.jacobian();
+    ASSERT_EQ(J.rows(), at.data.residuals.size() + regularizer->num_residuals());
+    // The adjoint form: one solve per residual row, fewer than the 162 parameters.
+    EXPECT_EQ(at.data.back_solves, at.data.residuals.size());
+    const MatX fd = fd_jacobian(
+        [&](const VecX& t) { return fitting::evaluate_objective(problem, regularizer.get(), t, false).residuals; }, theta,
+        1e-4);
+    const double error = relative_error(J, fd);
+    const double data_error = relative_error(J.topRows(at.data.residuals.size()), fd.topRows(at.data.residuals.size()));
+    std::printf("measured: per-element objective Jacobian vs central differences, relative error %.3g (data rows %.3g)\n",
+                error, data_error);
+    // Measured: 7.9e-7 overall, 9.2e-7 on the data rows (the step's O(h²) error and the
+    // equilibrium tolerance); the regularizer's rows are linear, exact to round-off.
+    EXPECT_LT(error, 1e-5);
+    EXPECT_LT(data_error, 1e-5) << "exact:\n" << describe(J.topLeftCorner(6, 6)) << "\ncentral differences:\n"
+                                << describe(fd.topLeftCorner(6, 6));
+    // The adjoint and forward forms agree: the same problem with one measurement and many
+    // markers per parameter is a different path; check both give the data rows of this one by
+    // comparing a single column against the per-region (forward) Jacobian of the whole body.
+    fitting::ProbeProblem homogeneous(scene_from_text(block_scene(3e4, 3e4, 3)), capture("fit_jacobian_elements", 2, 10, 0.01, 3),
+                                      fitting::Grouping::HOMOGENEOUS);
+    const fitting::ProbeEvaluation whole = homogeneous.evaluate(homogeneous.initial_theta(), true);
+    const fitting::ProbeEvaluation split = problem.evaluate(problem.initial_theta(), true);
+    // d/dθ of a uniform change is the sum of the per-element columns.
+    const VecX summed = split.jacobian.rowwise().sum();
+    EXPECT_LT(relative_error(summed, whole.jacobian.col(0)), 1e-9);
+}
+
+// Per-element fit of the stiff inclusion at 1 % marker noise on a coarse block: the map puts
+// the stiff tets where the ball is, inside stiffer than outside.
+TEST(Fitting, PerElementFitPlacesTheInclusion)
+{
+    constexpr int CELLS = 5;  // 750 tets
+    fitting::Parametrization parametrization;
+    parametrization.grouping = fitting::Grouping::PER_ELEMENT;
+    fitting::ProbeProblem problem(scene_from_text(block_scene(3e4, 3e4, CELLS)),
+                                  capture("fit_elements", 5, 40, 0.01, CELLS, 1), parametrization);
+    fitting::FitOptions options;  // the default β, α
+    options.leave_one_out = false;
+    const fitting::FitResult result = fitting::fit(problem, options);
+    const mesh::TetMesh& mesh = problem.mesh();
+    const Vec3 centre(0.05, 0.06, 0.05);
+    const int n = mesh.num_tets();
+    std::vector<Vec3> centroid(static_cast<std::size_t>(n));
+    for (int e = 0; e < n; ++e) {
+        centroid[static_cast<std::size_t>(e)] = Vec3::Zero();
+        for (int a = 0; a < 4; ++a) centroid[static_cast<std::size_t>(e)] += mesh.X.row(mesh.T(e, a)).transpose() / 4;
+    }
+    // The stiffest 10 % of the tets, their centroid weighted by log(E/median).
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    const VecX& E = result.youngs_modulus;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return E[problem.group_of_element()[a]] > E[problem.group_of_element()[b]]; });
+    const double median = E[problem.group_of_element()[order[static_cast<std::size_t>(n / 2)]]];
+    Vec3 weighted = Vec3::Zero();
+    double weights = 0;
+    for (int i = 0; i < n / 10; ++i) {
+        const int e = order[static_cast<std::size_t>(i)];
+        const double w = std::log(E[problem.group_of_element()[e]] / median);
+        weighted += w * centroid[static_cast<std::size_t>(e)];
+        weights += w;
+    }
+    const double offset = (weighted / weights - centre).norm();
+    double inside = 0, outside = 0;
+    int n_inside = 0;
+    for (int e = 0; e < n; ++e) {
+        const double logE = std::log(E[problem.group_of_element()[e]]);
+        if ((centroid[static_cast<std::size_t>(e)] - centre).norm() <= 0.03) {
+            inside += logE;
+            ++n_inside;
+        } else {
+            outside += logE;
+        }
+    }
+    inside /= n_inside;
+    outside /= n - n_inside;
+    std::printf("measured: per-element fit, %d parameters (%.1f effective), %zu iterations, %d simulations, %d "
+                "back-solves, %.2f s; stiff centroid %.4f m from the ball's centre; mean log E inside %.3f, outside "
+                "%.3f (E ratio %.2f; true 5); E from %.4g to %.4g\n",
+                problem.num_parameters(), result.effective_parameters, result.history.size() - 1, result.simulations,
+                result.back_solves, result.wall_seconds, offset, inside, outside, std::exp(inside - outside),
+                E.minCoeff(), E.maxCoeff());
+    EXPECT_LT(offset, 0.02);
+    EXPECT_GT(inside - outside, 0.3);
+    // Gauss–Newton σ per element, finite and positive.
+    EXPECT_TRUE((result.youngs_modulus_std.array() > 0).all());
+    EXPECT_TRUE(result.youngs_modulus_std.allFinite());
+}
+
+// Too many parameters for the dense Gauss–Newton matrices: refused with an estimate, naming the
+// setting; a negative β is refused.
+TEST(Fitting, PerElementRefusesTooManyParametersAndNegativeWeights)
+{
+    fitting::Parametrization parametrization;
+    parametrization.grouping = fitting::Grouping::PER_ELEMENT;
+    parametrization.max_parameters = 100;
+    try {
+        fitting::ProbeProblem problem(scene_from_text(block_scene(3e4, 3e4, 3)), capture("fit_too_many", 1, 5, 0.0, 3),
+                                      parametrization);
+        FAIL() << "162 parameters accepted with max_parameters = 100";
+    } catch (const SceneError& e) {
+        EXPECT_EQ(e.json_path(), "/fit/max_parameters");
+        EXPECT_NE(std::string(e.what()).find("162 parameters"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("MiB"), std::string::npos) << e.what();
+    }
+    // Only the ball per element: 1 + its tets.
+    parametrization.max_parameters = 1000;
+    parametrization.elements_of = {1};
+    fitting::ProbeProblem ball(scene_from_text(block_scene(3e4, 3e4, 3)), capture("fit_too_many", 1, 5, 0.0, 3),
+                               parametrization);
+    int ball_tets = 0;
+    for (const fitting::ParameterGroup& g : ball.groups()) ball_tets += g.element >= 0;
+    EXPECT_EQ(ball.num_parameters(), 1 + ball_tets);
+    EXPECT_GT(ball_tets, 0);
+    fitting::FitOptions options;
+    options.smoothness = -1;
+    EXPECT_THROW(fitting::fit(ball, options), Error);
+    // A scene naming a material that does not exist.
+    parametrization.elements_of = {5};
+    EXPECT_THROW(fitting::ProbeProblem(scene_from_text(block_scene(3e4, 3e4, 3)), capture("fit_too_many", 1, 5, 0.0, 3),
+                                       parametrization),
+                 SceneError);
+}
+
 // The scenes of examples/08_tissue_fit, through the program, shortened (3 probes, 20 markers).
 TEST(Fitting, CliCaptureThenFitOfTheExampleWritesEveryOutput)
 {
@@ -154,6 +301,47 @@ TEST(Fitting, CliCaptureThenFitOfTheExampleWritesEveryOutput)
     EXPECT_GT(E, E_MATRIX);
     EXPECT_LT(E, E_INCLUSION);
     EXPECT_GT(summary["simulations"].get<int>(), 3);
+}
+
+// Per-element through the program on a coarse block, the mode from the scene's fit section,
+// β from the command line, with the leave-one-out validation: every output, E per tet.
+TEST(Fitting, CliPerElementFitWritesEveryOutput)
+{
+    SINEW_REQUIRE_CLI();
+    const std::filesystem::path dir = temp_dir("fit_cli_elements");
+    std::ofstream(dir / "truth.json") << block_scene(E_MATRIX, E_INCLUSION, 3);
+    std::string guess = block_scene(3e4, 3e4, 3);
+    guess.insert(guess.rfind('}'), R"(, "fit": {"parameters": "per_element", "prior": 0.01})");
+    std::ofstream(dir / "guess.json") << guess;
+    const ProcessResult capture_run = run_sinew({"capture-synth", (dir / "truth.json").string(), "-o",
+                                                 (dir / "capture").string(), "--noise", "0.01", "--measurements", "3",
+                                                 "--markers", "15"});
+    ASSERT_EQ(capture_run.exit_code, 0) << capture_run.err;
+    const ProcessResult fit_run =
+        run_sinew({"fit", (dir / "guess.json").string(), (dir / "capture" / "measurements.json").string(), "-o",
+                   (dir / "fit").string(), "--smoothness", "0.5"},
+                  std::chrono::seconds(60));
+    ASSERT_EQ(fit_run.exit_code, 0) << fit_run.err;
+    for (const char* file : {"summary.json", "parameters.csv", "cost_history.csv", "residuals.csv", "validation.csv",
+                             "fitted_parameters.vtu", "fitted_probe_00.vtu"})
+        EXPECT_TRUE(std::filesystem::exists(dir / "fit" / file)) << file;
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "fit" / "summary.json"));
+    EXPECT_EQ(summary["parameter_count"].get<int>(), 162);
+    EXPECT_EQ(summary["parameters"].size(), 162u);
+    EXPECT_DOUBLE_EQ(summary["smoothness"].get<double>(), 0.5);
+    EXPECT_DOUBLE_EQ(summary["prior"].get<double>(), 0.01);
+    EXPECT_GT(summary["regularization_cost"].get<double>(), 0.0);
+    EXPECT_LT(summary["effective_parameters"].get<double>(), 162.0);
+    EXPECT_EQ(summary["leave_one_out"].size(), 3u);
+    std::ifstream vtu(dir / "fit" / "fitted_parameters.vtu");
+    const std::string text((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("youngs_modulus_std"), std::string::npos);
+    // A negative β on the command line is refused.
+    const ProcessResult bad = run_sinew({"fit", (dir / "guess.json").string(),
+                                         (dir / "capture" / "measurements.json").string(), "-o",
+                                         (dir / "fit_bad").string(), "--smoothness", "-1"});
+    EXPECT_NE(bad.exit_code, 0);
+    EXPECT_NE(bad.err.find("--smoothness"), std::string::npos) << bad.err;
 }
 
 // A bad measurement file through the program: exit status 1, the file and the JSON path named.

@@ -1,5 +1,6 @@
 #include <sinew/fitting/fit.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -21,20 +22,36 @@ double half_squared_norm(const VecX& r)
     return 0.5 * r.squaredNorm();
 }
 
+/// JᵀJ and Jᵀr of the whole objective: the data part dense, the regularizer's sparse.
+void normal_equations(const FitObjective& objective, MatX& A, VecX& b)
+{
+    const ProbeEvaluation& data = objective.data;
+    const Eigen::Index m = data.residuals.size();
+    A = data.jacobian.transpose() * data.jacobian;
+    b = data.jacobian.transpose() * data.residuals;
+    if (objective.regularizer_jacobian != nullptr) {
+        const Eigen::SparseMatrix<double>& R = *objective.regularizer_jacobian;
+        A += MatX(R.transpose() * R);
+        b += R.transpose() * objective.residuals.tail(objective.residuals.size() - m);
+    }
+}
+
 /// Levenberg–Marquardt (Marquardt's diagonal scaling) from theta0 over the measurements `which`.
-FitResult levenberg_marquardt(ProbeProblem& problem, const FitOptions& options, const std::vector<int>& which,
-                              const VecX& theta0)
+FitResult levenberg_marquardt(ProbeProblem& problem, const Regularizer* regularizer, const FitOptions& options,
+                              const std::vector<int>& which, const VecX& theta0)
 {
     FitResult result;
     VecX theta = theta0;
-    ProbeEvaluation current = problem.evaluate(theta, true, which);
+    FitObjective current = evaluate_objective(problem, regularizer, theta, true, which);
+    result.back_solves += current.data.back_solves;
     double cost = half_squared_norm(current.residuals);
     double lambda = 1e-3;
     result.history.push_back({0, cost, 0, true, theta.array().exp(), problem.simulations()});
     const int p = problem.num_parameters();
+    MatX A;
+    VecX b;
+    normal_equations(current, A, b);
     for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
-        const MatX A = current.jacobian.transpose() * current.jacobian;
-        const VecX b = current.jacobian.transpose() * current.residuals;
         MatX damped = A;
         for (int k = 0; k < p; ++k) damped(k, k) += lambda * std::max(A(k, k), 1e-12);
         VecX step = -damped.ldlt().solve(b);
@@ -43,10 +60,11 @@ FitResult levenberg_marquardt(ProbeProblem& problem, const FitOptions& options, 
         const double largest = step.cwiseAbs().maxCoeff();
         if (largest > 2) step *= 2 / largest;
         const VecX trial_theta = theta + step;
-        ProbeEvaluation trial;
+        FitObjective trial;
         bool solved = true;
         try {
-            trial = problem.evaluate(trial_theta, true, which);
+            trial = evaluate_objective(problem, regularizer, trial_theta, true, which);
+            result.back_solves += trial.data.back_solves;
         } catch (const Error&) {
             solved = false;  // a modulus too far off to find equilibrium: a shorter step
         }
@@ -56,6 +74,7 @@ FitResult levenberg_marquardt(ProbeProblem& problem, const FitOptions& options, 
             const double decrease = cost - trial_cost;
             theta = trial_theta;
             current = std::move(trial);
+            normal_equations(current, A, b);
             cost = trial_cost;
             lambda = std::max(lambda / 3, 1e-9);
             result.history.push_back({iteration, cost, lambda, true, theta.array().exp(), problem.simulations()});
@@ -75,12 +94,22 @@ FitResult levenberg_marquardt(ProbeProblem& problem, const FitOptions& options, 
     result.theta = theta;
     result.youngs_modulus = theta.array().exp();
     result.cost = cost;
-    const Eigen::Index m = current.residuals.size();
-    result.residual_variance = m > p ? current.residuals.squaredNorm() / static_cast<double>(m - p) : 0.0;
-    const MatX A = current.jacobian.transpose() * current.jacobian;
-    result.theta_covariance = result.residual_variance * A.ldlt().solve(MatX::Identity(p, p));
+    const ProbeEvaluation& data = current.data;
+    result.data_cost = half_squared_norm(data.residuals);
+    result.regularization_cost = cost - result.data_cost;
+    // Gauss–Newton: Cov(θ) = s² (JᵀJ + R)⁻¹, R the regularizer's JᵀJ. With R the data fix
+    // p_eff = tr((JᵀJ + R)⁻¹ JᵀJ) parameters, the degrees of freedom the residual variance
+    // loses.
+    const Eigen::LDLT<MatX> factor(A);
+    const MatX A_inverse = factor.solve(MatX::Identity(p, p));
+    const MatX data_A = data.jacobian.transpose() * data.jacobian;
+    result.effective_parameters = regularizer ? (A_inverse.cwiseProduct(data_A)).sum() : static_cast<double>(p);
+    const double m = static_cast<double>(data.residuals.size());
+    result.residual_variance =
+        m > result.effective_parameters ? data.residuals.squaredNorm() / (m - result.effective_parameters) : 0.0;
+    result.theta_covariance = result.residual_variance * A_inverse;
     result.youngs_modulus_std = result.youngs_modulus.array() * result.theta_covariance.diagonal().array().max(0.0).sqrt();
-    result.final_evaluation = std::move(current);
+    result.final_evaluation = std::move(current.data);
     return result;
 }
 
@@ -91,11 +120,46 @@ std::string number(double value)
 
 }  // namespace
 
+MatX FitObjective::jacobian() const
+{
+    if (data.jacobian.size() == 0) return {};
+    const Eigen::Index m = data.jacobian.rows();
+    MatX J = MatX::Zero(residuals.size(), data.jacobian.cols());
+    J.topRows(m) = data.jacobian;
+    if (regularizer_jacobian != nullptr) J.bottomRows(residuals.size() - m) = MatX(*regularizer_jacobian);
+    return J;
+}
+
+FitObjective evaluate_objective(ProbeProblem& problem, const Regularizer* regularizer, const VecX& theta,
+                                bool with_jacobian, const std::vector<int>& which)
+{
+    FitObjective objective;
+    objective.data = problem.evaluate(theta, with_jacobian, which);
+    if (regularizer == nullptr || regularizer->num_residuals() == 0) {
+        objective.residuals = objective.data.residuals;
+        return objective;
+    }
+    const VecX r = regularizer->residuals(theta);
+    objective.residuals.resize(objective.data.residuals.size() + r.size());
+    objective.residuals << objective.data.residuals, r;
+    objective.regularizer_jacobian = &regularizer->jacobian();
+    return objective;
+}
+
+std::unique_ptr<Regularizer> make_regularizer(const ProbeProblem& problem, const FitOptions& options)
+{
+    const std::vector<int> own = problem.own_parameter_of_element();
+    if (std::none_of(own.begin(), own.end(), [](int k) { return k >= 0; })) return nullptr;
+    return std::make_unique<Regularizer>(problem.mesh(), own, problem.num_parameters(), problem.initial_theta(),
+                                         options.smoothness, options.prior);
+}
+
 FitResult fit(ProbeProblem& problem, const FitOptions& options, const std::vector<int>& which)
 {
     const auto start = std::chrono::steady_clock::now();
     const int first_simulation = problem.simulations();
-    FitResult result = levenberg_marquardt(problem, options, which, problem.initial_theta());
+    const std::unique_ptr<Regularizer> regularizer = make_regularizer(problem, options);
+    FitResult result = levenberg_marquardt(problem, regularizer.get(), options, which, problem.initial_theta());
     const int num_measurements = static_cast<int>(problem.measurements().measurements.size());
     if (options.leave_one_out && num_measurements > 1) {
         for (int left_out = 0; left_out < num_measurements; ++left_out) {
@@ -106,7 +170,8 @@ FitResult fit(ProbeProblem& problem, const FitOptions& options, const std::vecto
             if (others.empty()) continue;
             FitOptions inner = options;
             inner.leave_one_out = false;
-            const FitResult partial = levenberg_marquardt(problem, inner, others, result.theta);
+            const FitResult partial = levenberg_marquardt(problem, regularizer.get(), inner, others, result.theta);
+            result.back_solves += partial.back_solves;
             const ProbeEvaluation prediction = problem.evaluate(partial.theta, false, {left_out});
             const Measurement& m = problem.measurements().measurements[static_cast<std::size_t>(left_out)];
             Validation v;
@@ -119,6 +184,10 @@ FitResult fit(ProbeProblem& problem, const FitOptions& options, const std::vecto
             v.force_error = (m.force && m.displacement) ? prediction.results[0].force - *m.force : 0.0;
             result.validation.push_back(v);
         }
+    }
+    if (regularizer) {
+        result.smoothness = options.smoothness;
+        result.prior = options.prior;
     }
     result.simulations = problem.simulations() - first_simulation;
     result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -229,6 +298,12 @@ void write_fit(const fs::path& directory, const ProbeProblem& problem, const Fit
         {"measurements", set.source.string()},
         {"parameters", groups_json},
         {"cost", result.cost},
+        {"data_cost", result.data_cost},
+        {"regularization_cost", result.regularization_cost},
+        {"smoothness", result.smoothness},
+        {"prior", result.prior},
+        {"parameter_count", static_cast<int>(groups.size())},
+        {"effective_parameters", result.effective_parameters},
         {"cost_history", cost_history},
         {"converged", result.converged},
         {"iterations", static_cast<int>(result.history.size()) - 1},
@@ -240,6 +315,7 @@ void write_fit(const fs::path& directory, const ProbeProblem& problem, const Fit
          result.validation.empty() ? 0.0 : std::sqrt(validation_sum / static_cast<double>(result.validation.size()))},
         {"leave_one_out", validation_json},
         {"simulations", result.simulations},
+        {"back_solves", result.back_solves},
         {"wall_seconds", result.wall_seconds},
     };
     write_file_atomically(directory / "summary.json", summary.dump(2) + "\n");

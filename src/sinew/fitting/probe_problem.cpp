@@ -63,6 +63,11 @@ struct ProbeProblem::Impl {
 };
 
 ProbeProblem::ProbeProblem(const scene::Scene& scene, MeasurementSet set, Grouping grouping)
+    : ProbeProblem(scene, std::move(set), Parametrization{grouping, {}, Parametrization{}.max_parameters})
+{
+}
+
+ProbeProblem::ProbeProblem(const scene::Scene& scene, MeasurementSet set, const Parametrization& parametrization)
     : m_scene(scene), m_set(std::move(set)), m_impl(std::make_unique<Impl>())
 {
     if (!scene.contact.obstacles.empty())
@@ -96,6 +101,8 @@ ProbeProblem::ProbeProblem(const scene::Scene& scene, MeasurementSet set, Groupi
         const auto& E = scene.materials[static_cast<std::size_t>(i)].youngs_modulus;
         return E && E->kind == scene::ScalarField::Kind::CONSTANT ? E->value : std::nan("");
     };
+    const Grouping grouping = parametrization.grouping;
+    const VecXi& material_of_element = model.material_of_element();
     if (grouping == Grouping::HOMOGENEOUS) {
         ParameterGroup g;
         g.name = "body";
@@ -110,9 +117,50 @@ ProbeProblem::ProbeProblem(const scene::Scene& scene, MeasurementSet set, Groupi
         g.initial_youngs_modulus = std::exp(log_sum / g.num_elements);
         m_groups.push_back(g);
     } else {
+        std::vector<bool> per_element(static_cast<std::size_t>(num_materials), false);
+        if (grouping == Grouping::PER_ELEMENT) {
+            if (parametrization.elements_of.empty()) per_element.assign(per_element.size(), true);
+            for (std::size_t k = 0; k < parametrization.elements_of.size(); ++k) {
+                const int i = parametrization.elements_of[k];
+                if (i < 0 || i >= num_materials)
+                    throw SceneError(fmt::format("/fit/elements_of/{}", k),
+                                     fmt::format("material {} does not exist (the scene has {})", i, num_materials),
+                                     scene.source.string());
+                per_element[static_cast<std::size_t>(i)] = true;
+            }
+            long parameters = 0;
+            for (int i = 0; i < num_materials; ++i)
+                if (count[static_cast<std::size_t>(i)] > 0)
+                    parameters += per_element[static_cast<std::size_t>(i)] ? count[static_cast<std::size_t>(i)] : 1;
+            if (parameters > parametrization.max_parameters) {
+                const double p = static_cast<double>(parameters);
+                throw SceneError("/fit/max_parameters",
+                                 fmt::format("fitting per element gives {} parameters, more than max_parameters = {}: "
+                                             "the Gauss–Newton matrix, its damped copy and the covariance are dense "
+                                             "{}×{} ({:.0f} MiB) and each iteration factorizes one (about {:.2g} "
+                                             "flops). Coarsen the mesh, fit per element only some materials "
+                                             "(fit.elements_of), or raise fit.max_parameters (--max-parameters)",
+                                             parameters, parametrization.max_parameters, parameters, parameters,
+                                             3 * 8 * p * p / (1024.0 * 1024.0), p * p * p / 3),
+                                 scene.source.string());
+            }
+        }
         for (int i = 0; i < num_materials; ++i) {
             if (count[static_cast<std::size_t>(i)] == 0) continue;
             m_group_of_material[static_cast<std::size_t>(i)] = static_cast<int>(m_groups.size());
+            if (per_element[static_cast<std::size_t>(i)]) {
+                for (int e = 0; e < material_of_element.size(); ++e) {
+                    if (material_of_element[e] != i) continue;
+                    ParameterGroup g;
+                    g.name = fmt::format("element_{}", e);
+                    g.materials = {i};
+                    g.num_elements = 1;
+                    g.element = e;
+                    g.initial_youngs_modulus = constant_E(i);
+                    m_groups.push_back(g);
+                }
+                continue;
+            }
             ParameterGroup g;
             g.name = fmt::format("material_{}", i);
             g.materials = {i};
@@ -121,9 +169,11 @@ ProbeProblem::ProbeProblem(const scene::Scene& scene, MeasurementSet set, Groupi
             m_groups.push_back(g);
         }
     }
-    m_group_of_element.resize(model.material_of_element().size());
+    m_group_of_element.resize(material_of_element.size());
     for (int e = 0; e < m_group_of_element.size(); ++e)
-        m_group_of_element[e] = m_group_of_material[static_cast<std::size_t>(model.material_of_element()[e])];
+        m_group_of_element[e] = m_group_of_material[static_cast<std::size_t>(material_of_element[e])];
+    for (std::size_t k = 0; k < m_groups.size(); ++k)
+        if (m_groups[k].element >= 0) m_group_of_element[m_groups[k].element] = static_cast<int>(k);
 }
 
 ProbeProblem::~ProbeProblem() = default;
@@ -131,6 +181,14 @@ ProbeProblem::~ProbeProblem() = default;
 const mesh::TetMesh& ProbeProblem::mesh() const
 {
     return m_impl->model->mesh();
+}
+
+std::vector<int> ProbeProblem::own_parameter_of_element() const
+{
+    std::vector<int> own(static_cast<std::size_t>(m_group_of_element.size()), -1);
+    for (std::size_t k = 0; k < m_groups.size(); ++k)
+        if (m_groups[k].element >= 0) own[static_cast<std::size_t>(m_groups[k].element)] = static_cast<int>(k);
+    return own;
 }
 
 VecX ProbeProblem::initial_theta() const
@@ -143,6 +201,11 @@ VecX ProbeProblem::initial_theta() const
 scene::Scene ProbeProblem::scene_with(const VecX& theta) const
 {
     scene::Scene s = m_impl->base;
+    // Every fitted entry reads its tets' moduli from one per-tet array (tets of entries that
+    // are not fitted are never read from it).
+    auto E = std::make_shared<VecX>(m_group_of_element.size());
+    for (Eigen::Index e = 0; e < m_group_of_element.size(); ++e)
+        (*E)[e] = m_group_of_element[e] >= 0 ? std::exp(theta[m_group_of_element[e]]) : std::nan("");
     for (std::size_t i = 0; i < s.materials.size(); ++i) {
         const int k = m_group_of_material[i];
         if (k < 0) continue;
@@ -163,13 +226,14 @@ scene::Scene ProbeProblem::scene_with(const VecX& theta) const
         if (!material.parameters.empty() || material.parameter_file)
             throw SceneError(material.json_path, "fitting sets Young's modulus: remove the model parameters and "
                                                  "parameter_file of this material", source);
-        material.youngs_modulus->value = std::exp(theta[k]);
+        material.youngs_modulus->kind = scene::ScalarField::Kind::VALUES;
+        material.youngs_modulus->values = E;
     }
     return s;
 }
 
-ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, bool with_jacobian, MatX* dx_dtheta,
-                                VecX* dforce_dtheta)
+ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, bool with_jacobian, MatX* jacobian,
+                                int* back_solves)
 {
     const Measurement& m = m_set.measurements[static_cast<std::size_t>(index)];
     const std::vector<int>& footprint = m_impl->footprints[static_cast<std::size_t>(index)];
@@ -223,18 +287,23 @@ ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, 
         result.force = *m.force;
     if (!with_jacobian) return result;
 
-    // ∂g/∂θ_k: the elastic gradient of group k's elements (ψ linear in E_k, θ_k = log E_k).
+    // ∂g/∂θ_k: the elastic gradient of group k's elements (ψ linear in E_k, θ_k = log E_k);
+    // sparse: 12 entries per tet.
     const int p = num_parameters();
     const int n3 = static_cast<int>(result.x.size());
-    MatX D = MatX::Zero(n3, p);
+    std::vector<Eigen::Triplet<double>> d_entries;
+    d_entries.reserve(12 * static_cast<std::size_t>(mesh.T.rows()));
     const std::vector<Mat3> P = model.elastic().stresses(result.x);
     const fem::RestShape& rest = model.elastic().rest_shape();
     for (int e = 0; e < mesh.T.rows(); ++e) {
         const int k = m_group_of_element[e];
         if (k < 0) continue;
         const Vec12 ge = fem::element_gradient(P[static_cast<std::size_t>(e)], rest.Dm_inv[static_cast<std::size_t>(e)], rest.volume[e]);
-        for (int a = 0; a < 4; ++a) D.block<3, 1>(3 * mesh.T(e, a), k) += ge.segment<3>(3 * a);
+        for (int a = 0; a < 4; ++a)
+            for (int c = 0; c < 3; ++c) d_entries.emplace_back(3 * mesh.T(e, a) + c, k, ge[3 * a + c]);
     }
+    Eigen::SparseMatrix<double> D(n3, p);
+    D.setFromTriplets(d_entries.begin(), d_entries.end());
 
     // The exact Hessian over every DOF the scene leaves free, split into F (free in this
     // measurement) and P (the prescribed footprint).
@@ -249,12 +318,14 @@ ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, 
     if (prescribed)
         for (int v : footprint)
             for (int c = 0; c < 3; ++c) in_footprint[static_cast<std::size_t>(3 * v + c)] = true;
+    std::vector<int> f_of_full(static_cast<std::size_t>(n3), -1);  // F index of each full DOF
     std::vector<int> f_index(static_cast<std::size_t>(dofs.num_free()), -1);
     std::vector<int> f_full;  // full DOF of each F index
     for (int i = 0; i < dofs.num_free(); ++i) {
         const int full = dofs.full_index(i);
         if (in_footprint[static_cast<std::size_t>(full)]) continue;
         f_index[static_cast<std::size_t>(i)] = static_cast<int>(f_full.size());
+        f_of_full[static_cast<std::size_t>(full)] = static_cast<int>(f_full.size());
         f_full.push_back(full);
     }
     const int nF = static_cast<int>(f_full.size());
@@ -278,22 +349,52 @@ ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, 
     H_FF.setFromTriplets(ff.begin(), ff.end());
     Eigen::SparseMatrix<double> H_PF(n3, nF);
     H_PF.setFromTriplets(pf.begin(), pf.end());
-    MatX rhs(nF, p);
-    for (int i = 0; i < nF; ++i) rhs.row(i) = -D.row(f_full[static_cast<std::size_t>(i)]);
+
+    // Each residual row i is linear in x around the equilibrium: r_i = G_iᵀ x_F + c_iᵀ g_P (the
+    // reaction), so ∂r/∂θ = −Gᵀ H_FF⁻¹ D_F + Cᵀ D_P with G = [marker weights; H_FP c] / σ.
+    const bool has_force = m.force && prescribed;
+    const int rows = 3 * static_cast<int>(m.markers.size()) + (has_force ? 1 : 0);
+    MatX G = MatX::Zero(nF, rows);
+    for (std::size_t j = 0; j < m.markers.size(); ++j) {
+        const Marker& k = m.markers[j];
+        for (int a = 0; a < 4; ++a)
+            for (int c = 0; c < 3; ++c) {
+                const int f = f_of_full[static_cast<std::size_t>(3 * mesh.T(k.tet, a) + c)];
+                if (f >= 0) G(f, 3 * static_cast<int>(j) + c) += k.barycentric[static_cast<std::size_t>(a)] / k.sigma;
+            }
+    }
+    VecX c_P = VecX::Zero(n3);  // the probe direction on its footprint's DOFs, over σ_f
+    if (has_force) {
+        for (int v : footprint) c_P.segment<3>(3 * v) = m.direction / m.force_sigma;
+        G.col(rows - 1) = H_PF.transpose() * c_P;
+    }
+    Eigen::SparseMatrix<double> D_F(nF, p);
+    {
+        std::vector<Eigen::Triplet<double>> entries;
+        for (int col = 0; col < D.outerSize(); ++col)
+            for (Eigen::SparseMatrix<double>::InnerIterator it(D, col); it; ++it) {
+                const int f = f_of_full[static_cast<std::size_t>(it.row())];
+                if (f >= 0) entries.emplace_back(f, col, it.value());
+            }
+        D_F.setFromTriplets(entries.begin(), entries.end());
+    }
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(H_FF);
     if (factor.info() != Eigen::Success)
         throw Error(fmt::format("{}: measurement '{}': the Hessian at equilibrium is singular (is the body held?)",
                                 m_set.source.string(), m.name));
-    const MatX S = factor.solve(rhs);
-    MatX& dx = *dx_dtheta;
-    dx = MatX::Zero(n3, p);
-    for (int i = 0; i < nF; ++i) dx.row(f_full[static_cast<std::size_t>(i)]) = S.row(i);
-    VecX& df = *dforce_dtheta;
-    df = VecX::Zero(p);
-    if (prescribed) {
-        const MatX coupling = H_PF * S + D;  // rows of footprint DOFs are what matters
-        for (int v : footprint) df += (m.direction.transpose() * coupling.block(3 * v, 0, 3, p)).transpose();
+    MatX& J = *jacobian;
+    if (p <= rows) {
+        // Forward sensitivities: ∂x_F/∂θ = −H_FF⁻¹ D_F, one solve per parameter.
+        const MatX S = factor.solve(MatX(D_F));
+        J = -(G.transpose() * S);
+        *back_solves += p;
+    } else {
+        // Adjoint: Λ = H_FF⁻¹ G, one solve per residual.
+        const MatX Lambda = factor.solve(G);
+        J = -(Lambda.transpose() * D_F);
+        *back_solves += rows;
     }
+    if (has_force) J.row(rows - 1) += (D.transpose() * c_P).transpose();
     return result;
 }
 
@@ -316,24 +417,19 @@ ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, co
     int row = 0;
     for (int i : out.measurements) {
         const Measurement& m = m_set.measurements[static_cast<std::size_t>(i)];
-        MatX dx;
-        VecX df;
-        ProbeResult result = solve(i, s, with_jacobian, &dx, &df);
-        const mesh::TetMesh& mesh = m_impl->model->mesh();
+        MatX J;
+        ProbeResult result = solve(i, s, with_jacobian, &J, &out.back_solves);
+        const int begin = row;
         for (std::size_t j = 0; j < m.markers.size(); ++j) {
             const Marker& k = m.markers[j];
             out.residuals.segment<3>(row) = (result.marker_positions[j] - k.measured) / k.sigma;
-            if (with_jacobian)
-                for (int a = 0; a < 4; ++a)
-                    out.jacobian.block(row, 0, 3, p) +=
-                        k.barycentric[static_cast<std::size_t>(a)] / k.sigma * dx.block(3 * mesh.T(k.tet, a), 0, 3, p);
             row += 3;
         }
         if (m.force && m.displacement) {
             out.residuals[row] = (result.force - *m.force) / m.force_sigma;
-            if (with_jacobian) out.jacobian.row(row) = df.transpose() / m.force_sigma;
             ++row;
         }
+        if (with_jacobian) out.jacobian.middleRows(begin, row - begin) = J;
         out.results.push_back(std::move(result));
     }
     return out;

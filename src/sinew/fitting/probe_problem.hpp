@@ -13,7 +13,10 @@
 /// the probe). For the supported models ψ is linear in E at fixed ν, so ∂g/∂θ_k = E_k ∂g/∂E_k
 /// is exactly the elastic gradient of group k's elements, and H_FF ∂x_F/∂θ = −∂g_F/∂θ (H the
 /// exact Hessian at equilibrium). The probe's reaction f = d·Σ_P g_P has
-/// ∂f/∂θ = d·Σ_P (H_PF ∂x_F/∂θ + ∂g_P/∂θ).
+/// ∂f/∂θ = d·Σ_P (H_PF ∂x_F/∂θ + ∂g_P/∂θ). Each residual is linear in x, r = Gᵀx_F + …, so
+/// ∂r/∂θ = −Gᵀ H_FF⁻¹ ∂g_F/∂θ (+ the force's direct term): forward sensitivities solve with one
+/// right-hand side per parameter, the adjoint form with one per residual; whichever is fewer is
+/// used, with the same factorization of H_FF.
 
 #include <memory>
 #include <string>
@@ -29,14 +32,26 @@ namespace sinew::fitting {
 enum class Grouping {
     PER_REGION,   ///< one Young's modulus per material entry of the scene (its region or selector)
     HOMOGENEOUS,  ///< one Young's modulus for the whole body
+    PER_ELEMENT,  ///< one per tet of some material entries (Parametrization), one per other entry
 };
 
-/// A fitted parameter: the Young's modulus shared by some of the scene's material entries.
+/// How the fitted parameters are laid out over the body.
+struct Parametrization {
+    Grouping grouping = Grouping::PER_REGION;
+    /// PER_ELEMENT: the material entries whose tets get one parameter each (all when empty).
+    std::vector<int> elements_of;
+    /// PER_ELEMENT: the most parameters allowed (the fit's Gauss–Newton matrices are dense p×p).
+    int max_parameters = 4000;
+};
+
+/// A fitted parameter: the Young's modulus shared by some of the scene's material entries, or
+/// of one tet.
 struct ParameterGroup {
-    std::string name;            ///< "material_0", … or "body"
+    std::string name;            ///< "material_0", …, "body", or "element_17"
     std::vector<int> materials;  ///< indices into scene.materials
     double initial_youngs_modulus = 0;
     int num_elements = 0;        ///< tets whose material ends up in this group
+    int element = -1;            ///< the tet, for a parameter of one tet (PER_ELEMENT)
 };
 
 /// One simulated measurement.
@@ -55,6 +70,7 @@ struct ProbeEvaluation {
     MatX jacobian;  ///< residuals × parameters; empty unless asked for
     std::vector<ProbeResult> results;
     std::vector<int> measurements;  ///< which measurements, in the order of the residuals
+    int back_solves = 0;            ///< triangular solves with the factorizations, for the Jacobian
 };
 
 /// Quasi-static probe simulations of one scene.
@@ -68,6 +84,10 @@ public:
     /// a scene with contact; InputError for measurements that do not fit the mesh (an empty
     /// probe footprint, a marker outside it).
     ProbeProblem(const scene::Scene& scene, MeasurementSet set, Grouping grouping);
+    /// The same with a parametrization; for PER_ELEMENT also throws SceneError naming
+    /// /fit/elements_of for an entry that does not exist and /fit/max_parameters when the
+    /// parameters would be more than max_parameters (with the memory the fit would need).
+    ProbeProblem(const scene::Scene& scene, MeasurementSet set, const Parametrization& parametrization);
     ~ProbeProblem();
     ProbeProblem(const ProbeProblem&) = delete;
     ProbeProblem& operator=(const ProbeProblem&) = delete;
@@ -78,6 +98,9 @@ public:
     const mesh::TetMesh& mesh() const;
     /// Group index of each tet (#T).
     const VecXi& group_of_element() const { return m_group_of_element; }
+    /// Per tet, the parameter it has on its own (a PER_ELEMENT group), or −1 (#T); the
+    /// regularizer's pairs are between these.
+    std::vector<int> own_parameter_of_element() const;
     /// log of each group's initial Young's modulus (the scene's values).
     VecX initial_theta() const;
 
@@ -95,8 +118,8 @@ public:
 
 private:
     struct Impl;
-    ProbeResult solve(int index, const scene::Scene& materials_scene, bool with_jacobian, MatX* dx_dtheta,
-                      VecX* dforce_dtheta);
+    ProbeResult solve(int index, const scene::Scene& materials_scene, bool with_jacobian, MatX* jacobian,
+                      int* back_solves);
     scene::Scene scene_with(const VecX& theta) const;
 
     scene::Scene m_scene;
