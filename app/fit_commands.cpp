@@ -60,6 +60,7 @@ int fit_command(const FitArguments& a)
                                                              : fitting::Grouping::PER_REGION;
     parametrization.elements_of = a.elements_of.value_or(scene.fit.elements_of);
     parametrization.max_parameters = a.max_parameters.value_or(scene.fit.max_parameters);
+    parametrization.poisson_ratio = a.poisson_ratio || scene.fit.poisson_ratio;
     fitting::FitOptions options;
     options.max_iterations = a.max_iterations;
     options.leave_one_out = !a.no_validation;
@@ -70,16 +71,23 @@ int fit_command(const FitArguments& a)
         const fitting::FitResult result = fitting::fit(problem, options);
         fitting::write_fit(a.output, problem, result);
         const std::size_t shown = 12;  // per-element fits: the rest is in parameters.csv
-        for (std::size_t k = 0; k < std::min(shown, problem.groups().size()); ++k)
-            std::printf("%-12s E = %.6g ± %.3g Pa (%d tets, from %.6g)\n", problem.groups()[k].name.c_str(),
-                        result.youngs_modulus[static_cast<Eigen::Index>(k)],
+        const int nu = problem.poisson_parameter();
+        for (std::size_t k = 0; k < problem.groups().size(); ++k) {
+            if (k >= shown && static_cast<int>(k) != nu) continue;
+            std::printf(static_cast<int>(k) == nu ? "%-12s nu = %.6g ± %.3g (%d tets, from %.6g)\n"
+                                                  : "%-12s E = %.6g ± %.3g Pa (%d tets, from %.6g)\n",
+                        problem.groups()[k].name.c_str(), result.youngs_modulus[static_cast<Eigen::Index>(k)],
                         result.youngs_modulus_std[static_cast<Eigen::Index>(k)], problem.groups()[k].num_elements,
                         problem.groups()[k].initial_youngs_modulus);
-        if (problem.groups().size() > shown)
+        }
+        if (problem.groups().size() > shown) {
+            const Eigen::Index moduli = problem.num_parameters() - (nu >= 0 ? 1 : 0);  // ν is the last
             std::printf("... %zu parameters in all, E from %.6g to %.6g Pa (parameters.csv); smoothness β = %g, prior "
                         "α = %g, %.1f effective parameters\n",
-                        problem.groups().size(), result.youngs_modulus.minCoeff(), result.youngs_modulus.maxCoeff(),
-                        result.smoothness, result.prior, result.effective_parameters);
+                        problem.groups().size(), result.youngs_modulus.head(moduli).minCoeff(),
+                        result.youngs_modulus.head(moduli).maxCoeff(), result.smoothness, result.prior,
+                        result.effective_parameters);
+        }
         std::printf("cost %.6g after %zu iterations%s; %d simulations in %.2f s -> %s\n", result.cost,
                     result.history.size() - 1, result.converged ? "" : " (not converged)", result.simulations,
                     result.wall_seconds, (a.output / "summary.json").string().c_str());
@@ -127,6 +135,8 @@ void add_fit_commands(CLI::App& app, FitCommands& c)
     c.fit->add_option("--max-iterations", fa.max_iterations, "Levenberg-Marquardt iterations")
         ->check(CLI::Range(1, 1000))->capture_default_str();
     c.fit->add_flag("--no-validation", fa.no_validation, "Skip the leave-one-measurement-out fits");
+    c.fit->add_flag("--poisson-ratio", fa.poisson_ratio,
+                    "Also fit one Poisson's ratio shared by the fitted materials (default: the scene's fit.poisson_ratio)");
 }
 
 std::optional<int> run_fit_commands(const FitCommands& c)

@@ -35,6 +35,7 @@ struct FitArguments {
     std::optional<int> max_parameters;
     int max_iterations = 30;
     bool no_validation = false;
+    bool poisson_ratio = false;
 };
 
 /// The two subcommands and their arguments (filled by CLI11 when parsing).

@@ -30,14 +30,15 @@ constexpr double E_INCLUSION = 1e5;  // 5× stiffer
 
 /// A 10 cm block held at its base with a stiff ball (radius 3 cm) in its upper half; the fit
 /// scene has the same two materials with one initial guess.
-std::string block_scene(double E_matrix, double E_inclusion, int cells = 6)
+std::string block_scene(double E_matrix, double E_inclusion, int cells = 6, double nu = 0.4)
 {
     const std::string c = std::to_string(cells);
+    const std::string poisson = std::to_string(nu);
     return R"({
       "mesh": {"box": {"min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "cells": [)" + c + ", " + c + ", " + c + R"(]}},
       "materials": [
-        {"model": "neo_hookean", "youngs_modulus": )" + std::to_string(E_matrix) + R"(, "poisson_ratio": 0.4},
-        {"model": "neo_hookean", "youngs_modulus": )" + std::to_string(E_inclusion) + R"(, "poisson_ratio": 0.4,
+        {"model": "neo_hookean", "youngs_modulus": )" + std::to_string(E_matrix) + R"(, "poisson_ratio": )" + poisson + R"(},
+        {"model": "neo_hookean", "youngs_modulus": )" + std::to_string(E_inclusion) + R"(, "poisson_ratio": )" + poisson + R"(,
          "select": {"sphere": {"center": [0.05, 0.06, 0.05], "radius": 0.03}}}
       ],
       "fixed": [{"select": {"side": "y_min"}}],
@@ -46,7 +47,7 @@ std::string block_scene(double E_matrix, double E_inclusion, int cells = 6)
 }
 
 fitting::MeasurementSet capture(const std::string& name, int measurements, int markers, double noise, int cells = 6,
-                                std::uint64_t seed = 7)
+                                std::uint64_t seed = 7, double nu = 0.4)
 {
     fitting::CaptureOptions options;
     options.measurements = measurements;
@@ -54,7 +55,7 @@ fitting::MeasurementSet capture(const std::string& name, int measurements, int m
     options.noise = noise;
     options.seed = seed;
     const std::filesystem::path dir = temp_dir(name);
-    fitting::capture_synth(scene_from_text(block_scene(E_MATRIX, E_INCLUSION, cells)), options, dir);
+    fitting::capture_synth(scene_from_text(block_scene(E_MATRIX, E_INCLUSION, cells, nu)), options, dir);
     // Read back: the fit sees exactly what the files hold.
     return fitting::read_measurements(dir / "measurements.json");
 }
@@ -233,11 +234,63 @@ TEST(Fitting, PerElementFitPlacesTheInclusion)
                 problem.num_parameters(), result.effective_parameters, result.history.size() - 1, result.simulations,
                 result.back_solves, result.wall_seconds, offset, inside, outside, std::exp(inside - outside),
                 E.minCoeff(), E.maxCoeff());
+    // Measured (seed 1, 5 probes, 40 markers, β = 1): the stiff centroid 2.9 mm from the centre,
+    // log E inside − outside 1.09 (E ratio 3.0 against the true 5), 12 iterations, 5 s. The
+    // tolerances: one cell (2 cm), and a contrast of 0.3 (E ratio 1.35).
     EXPECT_LT(offset, 0.02);
     EXPECT_GT(inside - outside, 0.3);
     // Gauss–Newton σ per element, finite and positive.
     EXPECT_TRUE((result.youngs_modulus_std.array() > 0).all());
     EXPECT_TRUE(result.youngs_modulus_std.allFinite());
+}
+
+// Poisson's ratio beside the moduli: its column of the Jacobian (∂g/∂ν from the gradients at
+// unit μ and λ) against central differences, with per-region moduli.
+TEST(Fitting, PoissonRatioSensitivityMatchesCentralDifferences)
+{
+    fitting::Parametrization parametrization;
+    parametrization.poisson_ratio = true;
+    fitting::ProbeProblem problem(scene_from_text(block_scene(3e4, 3e4, 3, 0.35)),
+                                  capture("fit_jacobian_nu", 2, 12, 0.01, 3, 7, 0.3), parametrization);
+    ASSERT_EQ(problem.num_parameters(), 3);
+    ASSERT_EQ(problem.poisson_parameter(), 2);
+    const VecX theta = problem.initial_theta();
+    EXPECT_DOUBLE_EQ(theta[2], 0.35);
+    const fitting::ProbeEvaluation at = problem.evaluate(theta, true);
+    const MatX fd = fd_jacobian([&](const VecX& t) { return problem.evaluate(t, false).residuals; }, theta, 1e-5);
+    const double error = relative_error(at.jacobian.col(2), fd.col(2));
+    std::printf("measured: Poisson's ratio column vs central differences, relative error %.3g (whole %.3g)\n", error,
+                relative_error(at.jacobian, fd));
+    // Measured: 5.3e-7 (h = 1e-5 in ν), 4.4e-7 for the whole Jacobian.
+    EXPECT_LT(error, 1e-5) << "exact:\n" << describe(at.jacobian.col(2).head(6)) << "\ncentral differences:\n"
+                           << describe(fd.col(2).head(6));
+    EXPECT_LT(relative_error(at.jacobian, fd), 1e-5);
+}
+
+// A homogeneous block probed at ν = 0.3: E and ν fitted together from E = 3e4, ν = 0.4, without
+// noise, come back to the truth.
+TEST(Fitting, HomogeneousFitRecoversYoungsModulusAndPoissonRatio)
+{
+    fitting::Parametrization parametrization;
+    parametrization.grouping = fitting::Grouping::HOMOGENEOUS;
+    parametrization.poisson_ratio = true;
+    fitting::CaptureOptions options;
+    options.measurements = 4;
+    options.markers = 30;
+    options.noise = 0;
+    const std::filesystem::path dir = temp_dir("fit_nu");
+    fitting::capture_synth(scene_from_text(block_scene(E_MATRIX, E_MATRIX, 4, 0.3)), options, dir);
+    fitting::ProbeProblem problem(scene_from_text(block_scene(3e4, 3e4, 4, 0.4)),
+                                  fitting::read_measurements(dir / "measurements.json"), parametrization);
+    fitting::FitOptions fit_options;
+    fit_options.leave_one_out = false;
+    const fitting::FitResult result = fitting::fit(problem, fit_options);
+    ASSERT_TRUE(result.converged);
+    std::printf("measured: E %.6g (true %.6g), nu %.6f ± %.2g (true 0.3), %zu iterations\n", result.youngs_modulus[0],
+                E_MATRIX, result.youngs_modulus[1], result.youngs_modulus_std[1], result.history.size() - 1);
+    // Measured: E and ν to 1e-6 and better (noise-free data, round-off and the solver tolerance).
+    EXPECT_NEAR(result.youngs_modulus[0] / E_MATRIX, 1.0, 1e-4);
+    EXPECT_NEAR(result.youngs_modulus[1], 0.3, 1e-4);
 }
 
 // Too many parameters for the dense Gauss–Newton matrices: refused with an estimate, naming the

@@ -46,7 +46,7 @@ FitResult levenberg_marquardt(ProbeProblem& problem, const Regularizer* regulari
     result.back_solves += current.data.back_solves;
     double cost = half_squared_norm(current.residuals);
     double lambda = 1e-3;
-    result.history.push_back({0, cost, 0, true, theta.array().exp(), problem.simulations()});
+    result.history.push_back({0, cost, 0, true, problem.parameter_values(theta), problem.simulations()});
     const int p = problem.num_parameters();
     MatX A;
     VecX b;
@@ -77,14 +77,14 @@ FitResult levenberg_marquardt(ProbeProblem& problem, const Regularizer* regulari
             normal_equations(current, A, b);
             cost = trial_cost;
             lambda = std::max(lambda / 3, 1e-9);
-            result.history.push_back({iteration, cost, lambda, true, theta.array().exp(), problem.simulations()});
+            result.history.push_back({iteration, cost, lambda, true, problem.parameter_values(theta), problem.simulations()});
             if (step.cwiseAbs().maxCoeff() < options.step_tolerance || decrease <= options.cost_tolerance * cost) {
                 result.converged = true;
                 break;
             }
         } else {
             lambda *= 4;
-            result.history.push_back({iteration, cost, lambda, false, theta.array().exp(), problem.simulations()});
+            result.history.push_back({iteration, cost, lambda, false, problem.parameter_values(theta), problem.simulations()});
             if (step.cwiseAbs().maxCoeff() < options.step_tolerance) {
                 result.converged = true;  // no lower cost within round-off of the minimum
                 break;
@@ -92,7 +92,7 @@ FitResult levenberg_marquardt(ProbeProblem& problem, const Regularizer* regulari
         }
     }
     result.theta = theta;
-    result.youngs_modulus = theta.array().exp();
+    result.youngs_modulus = problem.parameter_values(theta);
     result.cost = cost;
     const ProbeEvaluation& data = current.data;
     result.data_cost = half_squared_norm(data.residuals);
@@ -108,7 +108,7 @@ FitResult levenberg_marquardt(ProbeProblem& problem, const Regularizer* regulari
     result.residual_variance =
         m > result.effective_parameters ? data.residuals.squaredNorm() / (m - result.effective_parameters) : 0.0;
     result.theta_covariance = result.residual_variance * A_inverse;
-    result.youngs_modulus_std = result.youngs_modulus.array() * result.theta_covariance.diagonal().array().max(0.0).sqrt();
+    result.youngs_modulus_std = problem.parameter_std(theta, result.theta_covariance.diagonal().array().max(0.0).sqrt());
     result.final_evaluation = std::move(current.data);
     return result;
 }
@@ -212,6 +212,7 @@ void write_fit(const fs::path& directory, const ProbeProblem& problem, const Fit
         groups_json.push_back({{"name", groups[k].name},
                                {"materials", groups[k].materials},
                                {"elements", groups[k].num_elements},
+                               {"quantity", groups[k].poisson_ratio ? "poisson_ratio" : "youngs_modulus"},
                                {"initial_youngs_modulus", groups[k].initial_youngs_modulus},
                                {"youngs_modulus", result.youngs_modulus[static_cast<Eigen::Index>(k)]},
                                {"youngs_modulus_std", result.youngs_modulus_std[static_cast<Eigen::Index>(k)]}});
@@ -219,7 +220,7 @@ void write_fit(const fs::path& directory, const ProbeProblem& problem, const Fit
     write_file_atomically(directory / "parameters.csv", parameters);
 
     std::string history = "iteration,cost,lambda,accepted,simulations";
-    for (const ParameterGroup& g : groups) history += ",E_" + g.name;
+    for (const ParameterGroup& g : groups) history += g.poisson_ratio ? ",nu" : ",E_" + g.name;
     history += "\n";
     json cost_history = json::array();
     for (const FitIteration& it : result.history) {
@@ -253,7 +254,7 @@ void write_fit(const fs::path& directory, const ProbeProblem& problem, const Fit
     write_file_atomically(directory / "residuals.csv", residuals);
 
     std::string validation = "left_out,rms_marker_error,force_error";
-    for (const ParameterGroup& g : groups) validation += ",E_" + g.name;
+    for (const ParameterGroup& g : groups) validation += g.poisson_ratio ? ",nu" : ",E_" + g.name;
     validation += "\n";
     json validation_json = json::array();
     double validation_sum = 0;

@@ -64,8 +64,8 @@ struct Validation {
 
 struct FitResult {
     VecX theta;                    ///< log E per group
-    VecX youngs_modulus;           ///< exp(θ)
-    VecX youngs_modulus_std;       ///< Gauss–Newton standard deviation of E (delta method)
+    VecX youngs_modulus;           ///< exp(θ); ν itself for a Poisson's ratio parameter (parameter_values)
+    VecX youngs_modulus_std;       ///< Gauss–Newton standard deviation of each (delta method)
     MatX theta_covariance;         ///< s² (JᵀJ + R)⁻¹, s² = ‖r‖²/(m − p_eff), J and r of the data
     double residual_variance = 0;  ///< s²
     double cost = 0;               ///< data_cost + regularization_cost

@@ -1,7 +1,9 @@
 #include <sinew/fitting/probe_problem.hpp>
 
 #include <cmath>
+#include <array>
 #include <set>
+#include <span>
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
@@ -169,6 +171,23 @@ ProbeProblem::ProbeProblem(const scene::Scene& scene, MeasurementSet set, const 
             m_groups.push_back(g);
         }
     }
+    if (parametrization.poisson_ratio) {
+        ParameterGroup g;
+        g.name = "poisson_ratio";
+        g.poisson_ratio = true;
+        double sum = 0;
+        for (int i = 0; i < num_materials; ++i) {
+            if (count[static_cast<std::size_t>(i)] == 0) continue;
+            const auto& nu = scene.materials[static_cast<std::size_t>(i)].poisson_ratio;
+            g.materials.push_back(i);
+            g.num_elements += count[static_cast<std::size_t>(i)];
+            sum += count[static_cast<std::size_t>(i)] *
+                   (nu && nu->kind == scene::ScalarField::Kind::CONSTANT ? nu->value : std::nan(""));
+        }
+        g.initial_youngs_modulus = sum / g.num_elements;
+        m_poisson_parameter = static_cast<int>(m_groups.size());
+        m_groups.push_back(g);
+    }
     m_group_of_element.resize(material_of_element.size());
     for (int e = 0; e < m_group_of_element.size(); ++e)
         m_group_of_element[e] = m_group_of_material[static_cast<std::size_t>(material_of_element[e])];
@@ -195,7 +214,22 @@ VecX ProbeProblem::initial_theta() const
 {
     VecX theta(num_parameters());
     for (int k = 0; k < num_parameters(); ++k) theta[k] = std::log(m_groups[static_cast<std::size_t>(k)].initial_youngs_modulus);
+    if (m_poisson_parameter >= 0) theta[m_poisson_parameter] = m_groups[static_cast<std::size_t>(m_poisson_parameter)].initial_youngs_modulus;
     return theta;
+}
+
+VecX ProbeProblem::parameter_values(const VecX& theta) const
+{
+    VecX values = theta.array().exp();
+    if (m_poisson_parameter >= 0) values[m_poisson_parameter] = theta[m_poisson_parameter];
+    return values;
+}
+
+VecX ProbeProblem::parameter_std(const VecX& theta, const VecX& theta_std) const
+{
+    VecX values = parameter_values(theta).cwiseProduct(theta_std);
+    if (m_poisson_parameter >= 0) values[m_poisson_parameter] = theta_std[m_poisson_parameter];
+    return values;
 }
 
 scene::Scene ProbeProblem::scene_with(const VecX& theta) const
@@ -228,6 +262,15 @@ scene::Scene ProbeProblem::scene_with(const VecX& theta) const
                                                  "parameter_file of this material", source);
         material.youngs_modulus->kind = scene::ScalarField::Kind::VALUES;
         material.youngs_modulus->values = E;
+        if (m_poisson_parameter >= 0) {
+            const double nu = theta[m_poisson_parameter];
+            // Outside (−1, ½) there is no material: the fit takes it as a failed step.
+            if (!(nu > -1 && nu < 0.5)) fail("Poisson's ratio {} is outside (−1, 0.5)", nu);
+            if (material.poisson_ratio->kind != scene::ScalarField::Kind::CONSTANT)
+                throw SceneError(material.poisson_ratio->json_path, "fitting Poisson's ratio needs a number as its initial value",
+                                 source);
+            material.poisson_ratio->value = nu;
+        }
     }
     return s;
 }
@@ -301,6 +344,34 @@ ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, 
         const Vec12 ge = fem::element_gradient(P[static_cast<std::size_t>(e)], rest.Dm_inv[static_cast<std::size_t>(e)], rest.volume[e]);
         for (int a = 0; a < 4; ++a)
             for (int c = 0; c < 3; ++c) d_entries.emplace_back(3 * mesh.T(e, a) + c, k, ge[3 * a + c]);
+    }
+    if (m_poisson_parameter >= 0) {
+        // ∂g/∂ν at fixed E: the elastic gradients at unit μ and unit λ (ψ linear in the row
+        // parameters_from_lame(μ, λ), itself linear), times ∂μ/∂ν and ∂λ/∂ν of each tet.
+        const double nu = m_theta[m_poisson_parameter];
+        const std::vector<Mat3> F = model.elastic().deformation_gradients(result.x);
+        const VecXi& block = model.elastic().block_of_element();
+        for (int e = 0; e < mesh.T.rows(); ++e) {
+            if (m_group_of_element[e] < 0) continue;
+            const materials::Material& material = model.elastic().material(block[e]);
+            const std::vector<double> unit_mu = material.parameters_from_lame(1, 0);
+            const std::vector<double> unit_lambda = material.parameters_from_lame(0, 1);
+            std::array<Mat3, 2> stress;
+            for (int which = 0; which < 2; ++which) {
+                materials::MaterialBatch batch;
+                batch.F = std::span<const Mat3>(&F[static_cast<std::size_t>(e)], 1);
+                batch.parameters = which == 0 ? unit_mu.data() : unit_lambda.data();
+                batch.P = std::span<Mat3>(&stress[static_cast<std::size_t>(which)], 1);
+                material.evaluate(batch);
+            }
+            const double E = std::exp(m_theta[m_group_of_element[e]]);
+            const double dmu = -E / (2 * (1 + nu) * (1 + nu));
+            const double dlambda = E * (1 + 2 * nu * nu) / ((1 + nu) * (1 + nu) * (1 - 2 * nu) * (1 - 2 * nu));
+            const Vec12 ge = fem::element_gradient(dmu * stress[0] + dlambda * stress[1],
+                                                   rest.Dm_inv[static_cast<std::size_t>(e)], rest.volume[e]);
+            for (int a = 0; a < 4; ++a)
+                for (int c = 0; c < 3; ++c) d_entries.emplace_back(3 * mesh.T(e, a) + c, m_poisson_parameter, ge[3 * a + c]);
+        }
     }
     Eigen::SparseMatrix<double> D(n3, p);
     D.setFromTriplets(d_entries.begin(), d_entries.end());
@@ -402,6 +473,7 @@ ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, co
 {
     if (theta.size() != num_parameters()) fail("evaluate: {} parameters given, the problem has {}", theta.size(), num_parameters());
     const scene::Scene s = scene_with(theta);
+    m_theta = theta;
     ProbeEvaluation out;
     out.measurements = which;
     if (out.measurements.empty())

@@ -12,7 +12,8 @@
 /// Equilibrium: g(x, θ) = ∇V(x; θ) = 0 on the free DOFs F (the probe's footprint P moves with
 /// the probe). For the supported models ψ is linear in E at fixed ν, so ∂g/∂θ_k = E_k ∂g/∂E_k
 /// is exactly the elastic gradient of group k's elements, and H_FF ∂x_F/∂θ = −∂g_F/∂θ (H the
-/// exact Hessian at equilibrium). The probe's reaction f = d·Σ_P g_P has
+/// exact Hessian at equilibrium). ψ is linear in (μ, λ) too, so ∂g/∂ν at fixed E is
+/// g_μ ∂μ/∂ν + g_λ ∂λ/∂ν with g_μ, g_λ the gradients at unit μ, λ. The probe's reaction f = d·Σ_P g_P has
 /// ∂f/∂θ = d·Σ_P (H_PF ∂x_F/∂θ + ∂g_P/∂θ). Each residual is linear in x, r = Gᵀx_F + …, so
 /// ∂r/∂θ = −Gᵀ H_FF⁻¹ ∂g_F/∂θ (+ the force's direct term): forward sensitivities solve with one
 /// right-hand side per parameter, the adjoint form with one per residual; whichever is fewer is
@@ -42,6 +43,9 @@ struct Parametrization {
     std::vector<int> elements_of;
     /// PER_ELEMENT: the most parameters allowed (the fit's Gauss–Newton matrices are dense p×p).
     int max_parameters = 4000;
+    /// Also fit one Poisson's ratio ν shared by every fitted material: the last parameter, ν
+    /// itself (not its log), starting from the tet-weighted mean of the scene's values.
+    bool poisson_ratio = false;
 };
 
 /// A fitted parameter: the Young's modulus shared by some of the scene's material entries, or
@@ -52,6 +56,9 @@ struct ParameterGroup {
     double initial_youngs_modulus = 0;
     int num_elements = 0;        ///< tets whose material ends up in this group
     int element = -1;            ///< the tet, for a parameter of one tet (PER_ELEMENT)
+    /// The shared Poisson's ratio (Parametrization::poisson_ratio): its θ is ν, and
+    /// initial_youngs_modulus holds the initial ν.
+    bool poisson_ratio = false;
 };
 
 /// One simulated measurement.
@@ -101,8 +108,15 @@ public:
     /// Per tet, the parameter it has on its own (a PER_ELEMENT group), or −1 (#T); the
     /// regularizer's pairs are between these.
     std::vector<int> own_parameter_of_element() const;
-    /// log of each group's initial Young's modulus (the scene's values).
+    /// log of each group's initial Young's modulus (the scene's values); the initial ν for the
+    /// Poisson's ratio parameter.
     VecX initial_theta() const;
+    /// The physical value of each parameter at θ: E = exp θ (Pa), or ν = θ.
+    VecX parameter_values(const VecX& theta) const;
+    /// Their standard deviations from those of θ (delta method): E σ(θ), or σ(θ) for ν.
+    VecX parameter_std(const VecX& theta, const VecX& theta_std) const;
+    /// Index of the Poisson's ratio parameter, or −1.
+    int poisson_parameter() const { return m_poisson_parameter; }
 
     /// Simulates the measurements `which` (all when empty) with E = exp(theta) and returns
     /// their residuals, and the Jacobian when `with_jacobian`. Throws Error naming the
@@ -129,6 +143,8 @@ private:
     VecXi m_group_of_element;
     std::unique_ptr<Impl> m_impl;
     std::vector<VecX> m_warm;  ///< last equilibrium of each measurement (warm starts)
+    int m_poisson_parameter = -1;
+    VecX m_theta;  ///< θ of the evaluation under way (the ν sensitivities need E and ν)
     int m_simulations = 0;
 };
 

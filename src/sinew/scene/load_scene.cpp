@@ -392,6 +392,7 @@ Scene convert(const json& j, const std::filesystem::path& source)
     scene.fit.smoothness = fit["smoothness"].get<double>();
     scene.fit.prior = fit["prior"].get<double>();
     scene.fit.max_parameters = fit["max_parameters"].get<int>();
+    scene.fit.poisson_ratio = fit["poisson_ratio"].get<bool>();
     scene.threads = j["threads"].get<int>();
     return scene;
 }

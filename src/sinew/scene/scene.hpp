@@ -212,6 +212,7 @@ struct FitSettings {
     double smoothness = 1.0;     ///< β of the smoothness term (per_element)
     double prior = 1e-3;         ///< α of the prior toward the initial moduli (per_element)
     int max_parameters = 4000;   ///< per_element: refuse more (the dense Gauss–Newton matrices)
+    bool poisson_ratio = false;  ///< also fit one Poisson's ratio shared by the fitted materials
 };
 
 struct Scene {

@@ -389,7 +389,10 @@ Spec build_scene_spec()
                             .default_value(fit_defaults.prior).minimum(0))
         .field("max_parameters", Spec::integer("`per_element`: the most parameters fitted (dense p×p Gauss–Newton "
                                                "matrices: 8p² bytes each, ~p³/3 flops per iteration).")
-                                     .default_value(fit_defaults.max_parameters).minimum(1));
+                                     .default_value(fit_defaults.max_parameters).minimum(1))
+        .field("poisson_ratio", Spec::boolean("Also fit one Poisson's ratio ν shared by the fitted materials "
+                                              "(from their tet-weighted mean), with any `parameters`.")
+                                    .default_value(fit_defaults.poisson_ratio));
 
     return Spec::object("A Sinew scene.")
         .field("name", Spec::string("A short name for the scene.").default_value("scene"))
