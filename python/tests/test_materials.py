@@ -100,7 +100,7 @@ def test_small_strain_moduli_and_lame_conversions():
     assert material.parameter_names == ["mu", "lambda"]
     assert set(MODELS) == {"linear", "corotated", "stvk", "neo_hookean", "neo_hookean_isochoric",
                            "stable_neo_hookean", "mooney_rivlin", "ogden", "fung",
-                           "holzapfel_gasser_ogden"}
+                           "holzapfel_gasser_ogden", "captured"}
 
 
 def test_inversion_and_eigensystem():

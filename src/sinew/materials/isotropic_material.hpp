@@ -26,6 +26,10 @@
 /// the closed-form eigensystem of singular_value_eigensystem.hpp also provides
 ///     static SingularValueSpectrum singular_value_spectrum(const Vec3& sigma, const double* p);
 /// which Material::hessian_eigensystem() exposes for checks.
+///
+/// Parameters a scene may leave out: a model may provide
+///     static std::optional<double> parameter_default(std::size_t index);
+/// (Material::parameter_default()); without one, every parameter is required.
 
 #include <array>
 #include <concepts>
@@ -73,6 +77,12 @@ concept HasSingularValueSpectrum = requires(const Vec3& sigma, const double* p) 
     { Model::singular_value_spectrum(sigma, p) } -> std::same_as<SingularValueSpectrum>;
 };
 
+/// A model some of whose parameters have defaults (Material::parameter_default()).
+template <class Model>
+concept HasParameterDefaults = requires(std::size_t index) {
+    { Model::parameter_default(index) } -> std::same_as<std::optional<double>>;
+};
+
 /// Empty if all `names.size()` entries of `parameters` are finite, else a message naming the
 /// first non-finite one.
 std::string non_finite_parameter_problem(std::span<const std::string_view> names,
@@ -111,6 +121,15 @@ public:
     }
     bool tolerates_inversion() const override { return Model::tolerates_inversion; }
     bool normalized_at_rest() const override { return Model::normalized_at_rest; }
+    std::optional<double> parameter_default(std::size_t index) const override
+    {
+        if constexpr (HasParameterDefaults<Model>) {
+            return Model::parameter_default(index);
+        } else {
+            (void)index;
+            return std::nullopt;
+        }
+    }
     bool has_analytic_projection() const override { return HasAnalyticProjection<Model>; }
     std::optional<HessianEigensystem> hessian_eigensystem(const Mat3& F,
                                                           const double* parameters) const override

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/materials/captured.hpp>
 #include <sinew/materials/corotated.hpp>
 #include <sinew/materials/fung.hpp>
 #include <sinew/materials/holzapfel_gasser_ogden.hpp>
@@ -33,7 +34,7 @@ struct RegistryEntry {
 };
 
 // The order of available_materials(); append new models at the end.
-constexpr std::array<RegistryEntry, 10> REGISTRY{{
+constexpr std::array<RegistryEntry, 11> REGISTRY{{
     {LinearElasticity::name, &make<LinearElasticity>},
     {Corotated::name, &make<Corotated>},
     {StVenantKirchhoff::name, &make<StVenantKirchhoff>},
@@ -44,6 +45,7 @@ constexpr std::array<RegistryEntry, 10> REGISTRY{{
     {Ogden::name, &make<Ogden>},
     {Fung::name, &make<Fung>},
     {HolzapfelGasserOgden::name, &make<HolzapfelGasserOgden>},
+    {Captured::name, &make<Captured>},
 }};
 
 void check_row_size(const Material& material, std::span<const double> parameters)

@@ -68,6 +68,15 @@ public:
     virtual bool tolerates_inversion() const = 0;
     /// True if ψ(I) = 0 and P(I) = 0 for every admissible parameter row.
     virtual bool normalized_at_rest() const { return true; }
+    /// The value a parameter takes where a scene gives neither a Lamé pair nor that parameter,
+    /// or std::nullopt if it must be given (every parameter of most models; the unused example
+    /// slots of "captured" default to absent).
+    /// @param index  position of the parameter in a parameter row
+    virtual std::optional<double> parameter_default(std::size_t index) const
+    {
+        (void)index;
+        return std::nullopt;
+    }
 
     /// Batched evaluation, the hot path. Thread-safe.
     virtual void evaluate(const MaterialBatch& batch) const = 0;
@@ -97,10 +106,11 @@ public:
 
 /// Names accepted by make_material(), in a stable order: "linear", "corotated", "stvk",
 /// "neo_hookean", "neo_hookean_isochoric", "stable_neo_hookean", and the tissue models
-/// "mooney_rivlin", "ogden", "fung", "holzapfel_gasser_ogden" (each model's formula and
-/// parameters are documented in its header: linear_elasticity.hpp, corotated.hpp,
-/// st_venant_kirchhoff.hpp, neo_hookean.hpp, neo_hookean_isochoric.hpp, stable_neo_hookean.hpp,
-/// mooney_rivlin.hpp, ogden.hpp, fung.hpp, holzapfel_gasser_ogden.hpp).
+/// "mooney_rivlin", "ogden", "fung", "holzapfel_gasser_ogden", and the captured, strain-dependent
+/// blend "captured" (each model's formula and parameters are documented in its header:
+/// linear_elasticity.hpp, corotated.hpp, st_venant_kirchhoff.hpp, neo_hookean.hpp,
+/// neo_hookean_isochoric.hpp, stable_neo_hookean.hpp, mooney_rivlin.hpp, ogden.hpp, fung.hpp,
+/// holzapfel_gasser_ogden.hpp, captured.hpp).
 std::vector<std::string> available_materials();
 
 /// The model registered under `name`. Throws Error listing the available names if unknown.

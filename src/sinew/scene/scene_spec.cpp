@@ -80,6 +80,20 @@ const std::vector<ParameterDoc>& parameter_docs()
                      "one family)."},
         {"fibre2_y", "`holzapfel_gasser_ogden`: y of the second family's direction."},
         {"fibre2_z", "`holzapfel_gasser_ogden`: z of the second family's direction."},
+        {"c10_1", "`captured`: c10 of example 1, a Mooney–Rivlin row (Pa; c01_k = 0: Neo-Hookean).", 0.0},
+        {"c01_1", "`captured`: c01 of example 1 (Pa).", 0.0},
+        {"kappa_1", "`captured`: κ of example 1 (Pa)."},
+        {"strain_1", "`captured`: sample strain ‖E‖ of example 1 (examples' strains increase strictly).", 0.0},
+        {"c10_2", "`captured`: c10 of example 2 (Pa; c10_k = c01_k = 0, the default for examples 2–3: "
+                  "absent).", 0.0},
+        {"c01_2", "`captured`: c01 of example 2 (Pa).", 0.0},
+        {"kappa_2", "`captured`: κ of example 2 (Pa)."},
+        {"strain_2", "`captured`: sample strain of example 2.", 0.0},
+        {"c10_3", "`captured`: c10 of example 3 (Pa).", 0.0},
+        {"c01_3", "`captured`: c01 of example 3 (Pa).", 0.0},
+        {"kappa_3", "`captured`: κ of example 3 (Pa)."},
+        {"strain_3", "`captured`: sample strain of example 3.", 0.0},
+        {"strain_width", "`captured`: width r of the Gaussian weights in ‖E‖ (> 0).", 0.0},
     };
     return docs;
 }
@@ -91,7 +105,8 @@ Spec material_parameters_spec()
         "The model's own parameters by name (`sinew list`; each model's header gives its formula), "
         "each a number, an expression of the element centroid or {\"cell_data\": name}. They "
         "override the row the Lamé pair gives; without a Lamé pair every parameter of the model "
-        "must be given here or in `parameter_file`.");
+        "must be given here or in `parameter_file` (except those with a default: examples 2–3 of "
+        "`captured`).");
     std::vector<std::string> names;
     for (const std::string& model : materials::available_materials())
         for (std::string_view name : materials::make_material(model)->parameter_names())

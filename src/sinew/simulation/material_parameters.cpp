@@ -224,8 +224,9 @@ BlockParameters block_parameters(const scene::MaterialAssignment& assignment, co
                                                sources.count(first) ? second : first));
     if (!young && !lame) {
         std::vector<std::string> missing;
-        for (std::string_view name : names)
-            if (!parameter_sources.count(std::string(name))) missing.emplace_back(name);
+        for (std::size_t i = 0; i < names.size(); ++i)
+            if (!parameter_sources.count(std::string(names[i])) && !material.parameter_default(i))
+                missing.emplace_back(names[i]);
         if (!missing.empty())
             throw SceneError(path, fmt::format("needs a Lamé pair (youngs_modulus with poisson_ratio, or mu with lambda) "
                                                "or every parameter of {} in `parameters`; missing: {}",
@@ -241,7 +242,10 @@ BlockParameters block_parameters(const scene::MaterialAssignment& assignment, co
     const auto n = static_cast<Eigen::Index>(elements.size());
     out.rows.resize(n, static_cast<Eigen::Index>(names.size()));
     out.density.resize(n);
-    std::vector<double> row(names.size(), 0.0);
+    // Without a Lamé pair the row starts from the model's defaults (for the parameters that have one).
+    std::vector<double> defaults(names.size(), 0.0);
+    for (std::size_t i = 0; i < names.size(); ++i) defaults[i] = material.parameter_default(i).value_or(0.0);
+    std::vector<double> row = defaults;
     for (Eigen::Index i = 0; i < n; ++i) {
         const int e = elements[static_cast<std::size_t>(i)];
         if (young || lame) {

@@ -26,7 +26,8 @@ TEST(MaterialRegistry, ListsTheModelsInTheirStableOrder)
                                             "neo_hookean_isochoric",
                                             "stable_neo_hookean",
                                             "mooney_rivlin", "ogden",
-                                            "fung",        "holzapfel_gasser_ogden"};
+                                            "fung",        "holzapfel_gasser_ogden",
+                                            "captured"};
     EXPECT_EQ(available_materials(), expected);
 }
 
@@ -51,7 +52,7 @@ TEST(MaterialRegistry, OnlyTheModelsWithALogBarrierRejectInversion)
     }
     EXPECT_EQ(rejecting, (std::set<std::string>{"neo_hookean", "neo_hookean_isochoric",
                                                 "mooney_rivlin", "ogden", "fung",
-                                                "holzapfel_gasser_ogden"}));
+                                                "holzapfel_gasser_ogden", "captured"}));
 }
 
 TEST(MaterialRegistry, SinglePointCallsCheckTheRowLength)
