@@ -25,6 +25,10 @@
 #include <sinew/scene/load_scene.hpp>
 #include <sinew/scene/scene_spec.hpp>
 #include <sinew/simulation/simulation.hpp>
+#ifdef SINEW_HAVE_PETSC
+#include <sinew/distributed/distributed_system.hpp>
+#include <sinew/distributed/session.hpp>
+#endif
 
 namespace sinew::app {
 namespace {
@@ -85,6 +89,14 @@ void write_mesh_file(const std::filesystem::path& path, const mesh::TetMesh& mes
     }
 }
 
+/// Ranks this process was launched among (the launcher's environment; MPI is not touched).
+int launched_ranks()
+{
+    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+        if (const char* value = std::getenv(name); value != nullptr && std::atoi(value) >= 1) return std::atoi(value);
+    return 1;
+}
+
 }  // namespace
 
 int run_command(const RunArguments& arguments)
@@ -93,8 +105,44 @@ int run_command(const RunArguments& arguments)
     scene::Scene scene = scene::load_scene(arguments.scene);
     if (arguments.threads) scene.threads = *arguments.threads;
     if (arguments.checkpoint_every) scene.output.checkpoint_every = *arguments.checkpoint_every;
+    // Several ranks, or a scene that asks for PETSc's solver: the distributed path
+    // (docs/distributed.md). A plain run never initializes MPI.
+    const int ranks = launched_ranks();
+    const bool distributed = ranks > 1 || scene.integrator_options.optimizer.linear_solver == "petsc";
+#ifdef SINEW_HAVE_PETSC
+    std::unique_ptr<distributed::Session> session;
+    if (distributed) {
+        if (arguments.resume) fail("--resume is not supported on the distributed path yet");
+        if (arguments.render || scene.output.render)
+            fail("rendering during a run is not supported on the distributed path: render the run's folder "
+                 "afterwards with `sinew render`");
+        session = std::make_unique<distributed::Session>(scene.petsc_options, arguments.petsc_options);
+        if (session->rank() != 0) set_log_level(LogLevel::WARNING);
+        try {
+            distributed::prepare_scene(scene, session->size());
+        } catch (const SceneError& e) {
+            throw e.with_source(arguments.scene.string());
+        }
+    }
+#else
+    if (distributed)
+        fail("this sinew was built without PETSc, so it cannot run {}: configure with -DSINEW_WITH_PETSC=ON "
+             "(Debian: petsc-dev openmpi-bin; docs/distributed.md)",
+             ranks > 1 ? fmt::format("across {} MPI ranks", ranks) : std::string("solver.linear_solver = \"petsc\""));
+    if (!arguments.petsc_options.empty()) fail("--petsc-options needs a build with PETSc (-DSINEW_WITH_PETSC=ON)");
+#endif
     simulation::Simulation simulation =
         naming_scene_file(arguments.scene, [&] { return simulation::Simulation(scene); });
+#ifdef SINEW_HAVE_PETSC
+    std::unique_ptr<distributed::DistributedSystem> body;
+    if (session) {
+        body = std::make_unique<distributed::DistributedSystem>(*session, simulation.model());
+        simulation.use_system(&body->system());
+    }
+    const bool writes = !session || session->rank() == 0;
+#else
+    const bool writes = true;
+#endif
     std::optional<std::filesystem::path> output = arguments.output;
     if (arguments.resume) {
         if (!output) output = *arguments.resume;
@@ -108,16 +156,22 @@ int run_command(const RunArguments& arguments)
          scene.time.dt, scene.time.integrator);
 
     // A live progress line only on a terminal; logs and pipes stay plain.
-    const bool live = !arguments.quiet && ::isatty(STDERR_FILENO);
+    const bool live = !arguments.quiet && writes && ::isatty(STDERR_FILENO);
     simulation::RunOptions options;
     options.output_directory = output;
     options.max_steps = arguments.max_steps;
+    // Other ranks step along and write nothing; rank 0 has the whole state.
+    options.write_outputs = writes;
     // SIGINT (Ctrl-C) and SIGTERM stop the run at the next step boundary, after a checkpoint.
     g_stop_signal = 0;
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
+    if (!distributed) {
+        std::signal(SIGINT, request_stop);
+        std::signal(SIGTERM, request_stop);
+    }
     int steps_here = 0;
-    options.should_stop = [&] {
+    // Ranks could see a signal at different steps and stop out of step, so a distributed run
+    // has no checkpoint-on-signal (a signal ends it).
+    if (!distributed) options.should_stop = [&] {
         if (arguments.interrupt_after_steps && ++steps_here == *arguments.interrupt_after_steps) std::raise(SIGINT);
         return g_stop_signal != 0;
     };
@@ -146,6 +200,12 @@ int run_command(const RunArguments& arguments)
     }
     const simulation::RunSummary summary = simulation.run(options);
     if (live) std::fprintf(stderr, "\n");
+#ifdef SINEW_HAVE_PETSC
+    if (body) {
+        const std::string report = body->rank_report();
+        info("distributed over {} rank{}:\n{}", session->size(), session->size() == 1 ? "" : "s", report);
+    }
+#endif
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     if (summary.interrupted) {

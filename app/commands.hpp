@@ -28,6 +28,8 @@ struct RunArguments {
     std::optional<int> interrupt_after_steps;
     /// Render PNG frames as the run goes (the scene's output.render settings, or defaults).
     bool render = false;
+    /// PETSc options for the distributed path (after the scene's solver.petsc_options).
+    std::string petsc_options;
 };
 
 struct RenderArguments {

@@ -36,6 +36,9 @@ int main(int argc, char** argv)
     run_cmd->add_option("--interrupt-after-steps", run.interrupt_after_steps)
         ->check(CLI::Range(1, int_max))
         ->group("");
+    run_cmd->add_option("--petsc-options", run.petsc_options,
+                        "PETSc options of the distributed path, e.g. \"-ksp_type gmres -pc_type hypre\" "
+                        "(docs/distributed.md)");
     run_cmd->add_flag("--render", run.render,
                       "Render PNG frames as the run goes (into <output>/frames; see output.render)");
 

@@ -23,6 +23,8 @@ packages=(
   libtet1.5-dev
   # clang with libFuzzer and the sanitizer runtimes for the fuzz targets (fuzz/README.md)
   clang libclang-rt-14-dev
+  # PETSc with OpenMPI for distributed solves (mpirun -n N sinew run); optional: -DSINEW_WITH_PETSC=OFF
+  petsc-dev openmpi-bin
 )
 
 missing=()

@@ -6,6 +6,9 @@ endforeach()
 if("simulation" IN_LIST SINEW_MODULES)
   list(APPEND test_globs "${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp")
 endif()
+if(TARGET sinew_distributed)
+  list(APPEND test_globs "${CMAKE_CURRENT_SOURCE_DIR}/unit/distributed/*.cpp")
+endif()
 file(GLOB_RECURSE SINEW_TEST_SOURCES CONFIGURE_DEPENDS ${test_globs})
 
 add_executable(sinew_tests ${SINEW_TEST_SOURCES})
@@ -23,6 +26,14 @@ target_compile_definitions(sinew_tests PRIVATE
 if(TARGET sinew_cli)
   add_dependencies(sinew_tests sinew_cli)
 endif()
+# The distributed module's tests (only when it is built) launch two ranks with the MPI that
+# PETSc was found with.
+if(TARGET sinew_distributed)
+  target_link_libraries(sinew_tests PRIVATE sinew_distributed)
+  set_property(SOURCE unit/distributed/test_distributed_system.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+               SINEW_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+
 
 include(GoogleTest)
 gtest_discover_tests(sinew_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)

@@ -25,3 +25,12 @@ if(SINEW_TETGEN_FOUND)
   target_link_libraries(sinew PRIVATE TetGen::TetGen)
   target_compile_definitions(sinew PRIVATE SINEW_HAVE_TETGEN=1)
 endif()
+# The distributed module (optional, cmake/SinewDependencies.cmake) is a library of its own, so
+# only its sources see PETSc's and MPI's headers and flags.
+if(SINEW_PETSC_FOUND)
+  file(GLOB SINEW_DISTRIBUTED_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp")
+  add_library(sinew_distributed STATIC ${SINEW_DISTRIBUTED_SOURCES})
+  add_library(sinew::distributed ALIAS sinew_distributed)
+  target_link_libraries(sinew_distributed PUBLIC sinew PRIVATE PETSc::PETSc sinew_warnings)
+  set_target_properties(sinew_distributed PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()

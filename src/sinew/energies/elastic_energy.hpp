@@ -54,6 +54,8 @@ public:
     const fem::RestShape& rest_shape() const { return m_rest; }
     int num_blocks() const { return static_cast<int>(m_blocks.size()); }
     const materials::Material& material(int block) const { return *m_blocks[block].material; }
+    /// The material blocks as given (elements and parameter rows).
+    const std::vector<MaterialBlock>& blocks() const { return m_blocks; }
 
 private:
     struct Chunk {

@@ -3,6 +3,8 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
+#include <map>
+
 #include <fmt/ranges.h>
 
 #include <sinew/common/error.hpp>
@@ -51,9 +53,27 @@ private:
     Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper> m_solver;
 };
 
+/// Solvers that optional components provide (register_linear_solver).
+std::map<std::string, LinearSolverFactory>& registered_solvers()
+{
+    static std::map<std::string, LinearSolverFactory> solvers;
+    return solvers;
+}
+
 }  // namespace
 
 std::vector<std::string> available_linear_solvers() { return {"cholmod", "eigen_ldlt", "pcg", "auto"}; }
+
+std::vector<std::string> registrable_linear_solvers() { return {"petsc"}; }
+
+void register_linear_solver(const std::string& name, LinearSolverFactory factory)
+{
+    if (name != "petsc") fail("register_linear_solver: '{}' is not a registrable solver name (petsc)", name);
+    if (factory)
+        registered_solvers()[name] = std::move(factory);
+    else
+        registered_solvers().erase(name);
+}
 
 bool is_direct_solver(std::string_view name) { return name == "cholmod" || name == "eigen_ldlt"; }
 
@@ -61,6 +81,12 @@ std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name)
 {
     if (name == "cholmod") return std::make_unique<CholmodSolver>();
     if (name == "eigen_ldlt") return std::make_unique<SimplicialLdltSolver>();
+    if (auto found = registered_solvers().find(std::string(name)); found != registered_solvers().end())
+        return found->second();
+    if (name == "petsc")
+        fail("linear solver 'petsc' runs only on the distributed path (sinew run under mpirun, or with "
+             "solver.linear_solver = \"petsc\"; docs/distributed.md), in a build with PETSc "
+             "(-DSINEW_WITH_PETSC=ON)");
     if (name == "pcg" || name == "auto")
         fail("'{}' is not a direct solver: the minimizer runs it (make_linear_solver makes direct ones)", name);
     fail("unknown linear solver '{}'; available: {}", name, fmt::join(available_linear_solvers(), ", "));

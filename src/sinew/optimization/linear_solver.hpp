@@ -3,6 +3,7 @@
 /// Sparse symmetric positive-definite solvers with the three phases split, so the symbolic
 /// analysis is done once per sparsity pattern and only the numeric factorization repeats.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -26,15 +27,27 @@ public:
     virtual VecX solve(const VecX& b) const = 0;
 };
 
-/// Names accepted as OptimizerSettings::linear_solver, preferred first: the direct
+/// The built-in names accepted as OptimizerSettings::linear_solver, preferred first: the direct
 /// "cholmod" and "eigen_ldlt", the iterative "pcg" and the size-based "auto".
 std::vector<std::string> available_linear_solvers();
+
+/// Names also accepted as OptimizerSettings::linear_solver whose solver an optional component
+/// provides (register_linear_solver): "petsc", PETSc's KSP across MPI ranks (docs/distributed.md).
+std::vector<std::string> registrable_linear_solvers();
+
+/// Makes a solver of a registered name.
+using LinearSolverFactory = std::function<std::unique_ptr<LinearSolver>()>;
+
+/// Lets a component outside this module provide the solver of a name of
+/// registrable_linear_solvers(); an empty factory removes it again. Throws Error for another name.
+void register_linear_solver(const std::string& name, LinearSolverFactory factory);
 
 /// True for the names make_linear_solver() accepts.
 bool is_direct_solver(std::string_view name);
 
-/// "cholmod" (supernodal Cholesky, SuiteSparse) or "eigen_ldlt" (Eigen's simplicial LDLᵀ).
-/// Throws Error naming the available direct solvers if unknown.
+/// "cholmod" (supernodal Cholesky, SuiteSparse), "eigen_ldlt" (Eigen's simplicial LDLᵀ), or a
+/// registered one ("petsc"). Throws Error naming the available direct solvers if unknown, and
+/// saying how to get it when a registrable one is not registered.
 std::unique_ptr<LinearSolver> make_linear_solver(std::string_view name);
 
 }  // namespace sinew::optimization

@@ -68,7 +68,8 @@ void validate(const OptimizerSettings& s)
     require(s.reuse_max_cg_iterations >= 1, "reuse_max_cg_iterations", s.reuse_max_cg_iterations, "must be ≥ 1");
     require(s.forcing_max > 0 && s.forcing_max < 1, "forcing_max", s.forcing_max, "must be in (0, 1)");
     require(s.cg_max_iterations >= 1, "cg_max_iterations", s.cg_max_iterations, "must be ≥ 1");
-    const auto names = available_linear_solvers();
+    auto names = available_linear_solvers();
+    for (std::string& name : registrable_linear_solvers()) names.push_back(std::move(name));
     if (std::find(names.begin(), names.end(), s.linear_solver) == names.end())
         fail("unknown linear solver '{}'; available: {}", s.linear_solver, fmt::join(names, ", "));
 }

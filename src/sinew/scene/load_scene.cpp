@@ -357,6 +357,7 @@ Scene convert(const json& j, const std::filesystem::path& source)
     scene.integrator_options.load_increments = solver["load_increments"].get<int>();
     scene.projection = to_projection(solver["psd_projection"].get<std::string>());
     scene.project_on_demand = solver["project_on_demand"].get<bool>();
+    scene.petsc_options = solver["petsc_options"].get<std::string>();
 
     const json& output = j["output"];
     scene.output.directory = output["directory"].get<std::string>();

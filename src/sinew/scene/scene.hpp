@@ -214,6 +214,8 @@ struct Scene {
     time_integration::IntegratorOptions integrator_options;
     materials::PsdProjection projection = materials::PsdProjection::CLAMP;
     bool project_on_demand = true;
+    /// solver.petsc_options: PETSc options for the distributed path's KSP ("" for none).
+    std::string petsc_options;
     ContactSettings contact;
     OutputSettings output;
     int threads = 0;  ///< 0: all cores

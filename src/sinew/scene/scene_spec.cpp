@@ -113,6 +113,15 @@ Spec vertex_selector(const std::string& doc)
                          "Vertex indices (0-based).");
 }
 
+/// The built-in linear solvers and those an optional component provides (the list is the same
+/// in every build, so the reference page is too).
+std::vector<std::string> linear_solver_names()
+{
+    std::vector<std::string> names = optimization::available_linear_solvers();
+    for (std::string& name : optimization::registrable_linear_solvers()) names.push_back(std::move(name));
+    return names;
+}
+
 Spec build_scene_spec()
 {
     const TimeSettings time_defaults;
@@ -310,8 +319,10 @@ Spec build_scene_spec()
         .field("max_iterations", Spec::integer("Iteration cap per step.").default_value(solver.max_iterations).minimum(1))
         .field("linear_solver", Spec::string("Sparse solver for Newton directions: supernodal Cholesky "
                                              "(`cholmod`), Eigen's simplicial LDLᵀ (`eigen_ldlt`), conjugate "
-                                             "gradients with block Jacobi (`pcg`), or `auto` (by size).")
-                                    .choices(optimization::available_linear_solvers())
+                                             "gradients with block Jacobi (`pcg`), `auto` (by size), or PETSc's "
+                                             "KSP on the distributed path (`petsc`, builds with PETSc; "
+                                             "docs/distributed.md).")
+                                    .choices(linear_solver_names())
                                     .default_value(solver.linear_solver))
         .field("reuse_factorization", Spec::boolean("Direct solvers: solve with CG preconditioned by the last "
                                                     "factorization, factorizing anew only when CG needs more than "
@@ -332,6 +343,10 @@ Spec build_scene_spec()
                                     .choices({"previous", "zero"}).default_value(integrator_defaults.initial_guess))
         .field("load_increments", Spec::integer("Quasi-static: ramp the loads of the first solve in this many steps.")
                                       .default_value(integrator_defaults.load_increments).minimum(1))
+        .field("petsc_options", Spec::string("`petsc`: PETSc options for the Newton direction's KSP, as on "
+                                             "a command line (e.g. `-ksp_type cg -pc_type hypre`); the command "
+                                             "line's --petsc-options come after and win (docs/distributed.md).")
+                                    .default_value(""))
         .field("line_search", line_search.default_value(json::object()));
 
     Spec output = Spec::object("What is written, and where.")

@@ -79,7 +79,9 @@ time_integration::StepReport Simulation::advance(double h, int depth)
     using time_integration::StepStatus;
     const time_integration::State before = m_state;
     m_model->begin_step(m_state, h);
-    time_integration::StepReport report = m_integrator->step(m_model->system(), m_state, h);
+    const time_integration::MechanicalSystem& system =
+        m_system_override != nullptr ? *m_system_override : m_model->system();
+    time_integration::StepReport report = m_integrator->step(system, m_state, h);
     const auto& settings = m_scene.time;
     const bool too_many_iterations =
         settings.split_above_iterations > 0 && report.solve.iterations > settings.split_above_iterations;

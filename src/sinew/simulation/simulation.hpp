@@ -104,6 +104,11 @@ public:
     /// the interrupted run's files (its point caches are reloaded and cut to the checkpoint).
     /// Throws InputError when the checkpoint is unreadable or belongs to another scene.
     void resume(const std::filesystem::path& checkpoint, const std::filesystem::path& output_directory);
+    /// Steps advance `system` instead of the model's own view (the distributed path's rank-local
+    /// potential, docs/distributed.md); it must describe the same body and outlive the
+    /// simulation's use of it. Null restores the model's view.
+    void use_system(const time_integration::MechanicalSystem* system) { m_system_override = system; }
+
     /// The embedded display mesh (output.display), or nullptr.
     const DisplayMesh* display() const { return m_display.get(); }
 
@@ -116,6 +121,7 @@ private:
     std::unique_ptr<ThreadLimit> m_threads;
     std::unique_ptr<Model> m_model;
     std::unique_ptr<time_integration::TimeIntegrator> m_integrator;
+    const time_integration::MechanicalSystem* m_system_override = nullptr;
     time_integration::State m_state;
     int m_num_steps = 0;
     int m_steps_per_frame = 1;

@@ -31,6 +31,8 @@ const std::map<std::string, std::set<std::string>> ALLOWED = {
     {"render", {"common", "mesh"}},
     {"fitting", {"common", "mesh", "fem", "materials", "energies", "contact", "optimization",
                  "time_integration", "scene", "output", "simulation"}},
+    {"distributed", {"common", "mesh", "fem", "materials", "energies", "contact", "optimization",
+                     "time_integration", "scene", "output", "simulation"}},
 };
 
 TEST(Architecture, ModulesIncludeOnlyTheModulesBeneathThem)

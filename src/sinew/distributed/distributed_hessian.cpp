@@ -1,0 +1,189 @@
+#include <sinew/distributed/distributed_hessian.hpp>
+
+#include <chrono>
+#include <vector>
+
+#include <sinew/common/error.hpp>
+#include <sinew/common/log.hpp>
+
+namespace sinew::distributed {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start)
+{
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void check(PetscErrorCode code, const char* what)
+{
+    if (code != 0) fail("PETSc: {} failed (error {})", what, static_cast<int>(code));
+}
+
+}  // namespace
+
+DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
+                                       const DofOwnership& ownership)
+    : m_session(session), m_ownership(ownership)
+{
+    const int rank = session.rank();
+    m_begin = ownership.ranges[static_cast<std::size_t>(rank)];
+    m_end = ownership.ranges[static_cast<std::size_t>(rank + 1)];
+    const PetscInt n_local = m_end - m_begin;
+    const PetscInt n = ownership.ranges.back();
+    const std::vector<int>& G = ownership.global_index;
+
+    // Preallocation: the serial pattern's entries of the owned rows, both triangles, split into
+    // the diagonal block (owned columns) and the rest.
+    const optimization::SparseMatrix structure = pattern.make_matrix();
+    std::vector<PetscInt> d_nnz(static_cast<std::size_t>(n_local), 0), o_nnz(static_cast<std::size_t>(n_local), 0);
+    auto count = [&](PetscInt row, PetscInt column) {
+        if (row < m_begin || row >= m_end) return;
+        const bool diagonal_block = column >= m_begin && column < m_end;
+        ++(diagonal_block ? d_nnz : o_nnz)[static_cast<std::size_t>(row - m_begin)];
+    };
+    for (Eigen::Index j = 0; j < structure.outerSize(); ++j)
+        for (int p = structure.outerIndexPtr()[j]; p < structure.outerIndexPtr()[j + 1]; ++p) {
+            const PetscInt gi = G[static_cast<std::size_t>(structure.innerIndexPtr()[p])];
+            const PetscInt gj = G[static_cast<std::size_t>(j)];
+            count(gi, gj);
+            if (gi != gj) count(gj, gi);
+        }
+    check(MatCreateAIJ(PETSC_COMM_WORLD, n_local, n_local, n, n, 0, d_nnz.data(), 0, o_nnz.data(), &m_elements),
+          "MatCreateAIJ");
+    check(MatSetOption(m_elements, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+    // Lay out the whole pattern once (zeros in every owned column's entries), so the element
+    // part and H share one nonzero structure whatever a rank's elements touch.
+    for (PetscInt g = m_begin; g < m_end; ++g) {
+        const Eigen::Index j = ownership.free_of_global[static_cast<std::size_t>(g)];
+        for (int p = structure.outerIndexPtr()[j]; p < structure.outerIndexPtr()[j + 1]; ++p) {
+            const PetscInt gi = G[static_cast<std::size_t>(structure.innerIndexPtr()[p])];
+            const PetscScalar zero = 0;
+            check(MatSetValues(m_elements, 1, &gi, 1, &g, &zero, ADD_VALUES), "MatSetValues");
+            if (gi != g) check(MatSetValues(m_elements, 1, &g, 1, &gi, &zero, ADD_VALUES), "MatSetValues");
+        }
+    }
+    check(MatAssemblyBegin(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    check(MatAssemblyEnd(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    check(MatDuplicate(m_elements, MAT_DO_NOT_COPY_VALUES, &m_H), "MatDuplicate");
+    check(MatSetOption(m_H, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+
+    check(MatCreateVecs(m_H, &m_x, &m_b), "MatCreateVecs");
+    check(VecScatterCreateToAll(m_x, &m_to_all, &m_x_all), "VecScatterCreateToAll");
+
+    check(KSPCreate(PETSC_COMM_WORLD, &m_ksp), "KSPCreate");
+    check(KSPSetType(m_ksp, KSPCG), "KSPSetType");
+    PC pc = nullptr;
+    check(KSPGetPC(m_ksp, &pc), "KSPGetPC");
+    check(PCSetType(pc, PCGAMG), "PCSetType");
+    check(KSPSetNormType(m_ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+    check(KSPSetTolerances(m_ksp, DEFAULT_KSP_RTOL, 1e-300, PETSC_DEFAULT, DEFAULT_KSP_MAX_ITERATIONS),
+          "KSPSetTolerances");
+    // -ksp_type, -pc_type, -ksp_rtol, ... from the scene, the command line and PETSC_OPTIONS.
+    check(KSPSetFromOptions(m_ksp), "KSPSetFromOptions (an unknown PETSc option value?)");
+}
+
+DistributedHessian::~DistributedHessian()
+{
+    KSPDestroy(&m_ksp);
+    VecScatterDestroy(&m_to_all);
+    VecDestroy(&m_x_all);
+    VecDestroy(&m_x);
+    VecDestroy(&m_b);
+    MatDestroy(&m_H);
+    MatDestroy(&m_elements);
+}
+
+void DistributedHessian::set_element_part(const optimization::SparseMatrix& local)
+{
+    const auto start = Clock::now();
+    const std::vector<int>& G = m_ownership.global_index;
+    check(MatZeroEntries(m_elements), "MatZeroEntries");
+    std::vector<PetscInt> rows;
+    std::vector<PetscScalar> values;
+    for (Eigen::Index j = 0; j < local.outerSize(); ++j) {
+        const int begin = local.outerIndexPtr()[j];
+        const int end = local.outerIndexPtr()[j + 1];
+        if (begin == end) continue;
+        const PetscInt gj = G[static_cast<std::size_t>(j)];
+        rows.clear();
+        values.clear();
+        for (int p = begin; p < end; ++p) {
+            rows.push_back(G[static_cast<std::size_t>(local.innerIndexPtr()[p])]);
+            values.push_back(local.valuePtr()[p]);
+        }
+        // Column j's upper entries (i ≤ j), then the same entries as row j (the lower
+        // triangle) without the diagonal, which is stored last when present.
+        check(MatSetValues(m_elements, static_cast<PetscInt>(rows.size()), rows.data(), 1, &gj, values.data(),
+                           ADD_VALUES), "MatSetValues");
+        PetscInt n_lower = static_cast<PetscInt>(rows.size());
+        if (local.innerIndexPtr()[end - 1] == j) --n_lower;
+        if (n_lower > 0)
+            check(MatSetValues(m_elements, 1, &gj, n_lower, rows.data(), values.data(), ADD_VALUES), "MatSetValues");
+    }
+    check(MatAssemblyBegin(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    check(MatAssemblyEnd(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    m_statistics.element_assembly_seconds += seconds_since(start);
+}
+
+bool DistributedHessian::prepare(const optimization::SparseMatrix& A)
+{
+    const auto start = Clock::now();
+    const std::vector<int>& G = m_ownership.global_index;
+    if (MatCopy(m_elements, m_H, SAME_NONZERO_PATTERN) != 0) return false;
+    for (PetscInt g = m_begin; g < m_end; ++g) {
+        const Eigen::Index j = m_ownership.free_of_global[static_cast<std::size_t>(g)];
+        for (int p = A.outerIndexPtr()[j]; p < A.outerIndexPtr()[j + 1]; ++p) {
+            const PetscScalar value = A.valuePtr()[p];
+            if (value == 0) continue;
+            const PetscInt gi = G[static_cast<std::size_t>(A.innerIndexPtr()[p])];
+            if (MatSetValues(m_H, 1, &gi, 1, &g, &value, ADD_VALUES) != 0) return false;
+            if (gi != g && MatSetValues(m_H, 1, &g, 1, &gi, &value, ADD_VALUES) != 0) return false;
+        }
+    }
+    if (MatAssemblyBegin(m_H, MAT_FINAL_ASSEMBLY) != 0 || MatAssemblyEnd(m_H, MAT_FINAL_ASSEMBLY) != 0) return false;
+    MatSetOption(m_H, MAT_SYMMETRIC, PETSC_TRUE);
+    MatSetOption(m_H, MAT_SPD, PETSC_TRUE);
+    if (KSPSetOperators(m_ksp, m_H, m_H) != 0) return false;
+    m_statistics.setup_seconds += seconds_since(start);
+    return true;
+}
+
+VecX DistributedHessian::solve(const VecX& b)
+{
+    const auto start = Clock::now();
+    const std::vector<int>& free_of_global = m_ownership.free_of_global;
+    PetscScalar* owned = nullptr;
+    check(VecGetArray(m_b, &owned), "VecGetArray");
+    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = b[free_of_global[static_cast<std::size_t>(g)]];
+    check(VecRestoreArray(m_b, &owned), "VecRestoreArray");
+
+    check(KSPSolve(m_ksp, m_b, m_x), "KSPSolve");
+    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+    PetscInt iterations = 0;
+    check(KSPGetConvergedReason(m_ksp, &reason), "KSPGetConvergedReason");
+    check(KSPGetIterationNumber(m_ksp, &iterations), "KSPGetIterationNumber");
+    ++m_statistics.solves;
+    m_statistics.ksp_iterations += iterations;
+
+    check(VecScatterBegin(m_to_all, m_x, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+    check(VecScatterEnd(m_to_all, m_x, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    VecX d = VecX::Zero(b.size());
+    if (reason > 0 || reason == KSP_DIVERGED_ITS) {
+        const PetscScalar* all = nullptr;
+        check(VecGetArrayRead(m_x_all, &all), "VecGetArrayRead");
+        const std::vector<int>& G = m_ownership.global_index;
+        for (Eigen::Index i = 0; i < d.size(); ++i) d[i] = all[G[static_cast<std::size_t>(i)]];
+        check(VecRestoreArrayRead(m_x_all, &all), "VecRestoreArrayRead");
+    }
+    if (reason < 0 && !m_warned && m_session.rank() == 0) {
+        warn("PETSc KSP did not converge ({} after {} iterations){}", KSPConvergedReasons[reason], iterations,
+             reason == KSP_DIVERGED_ITS ? ": its last iterate is used" : ": this Newton step falls back to −g");
+        m_warned = true;
+    }
+    m_statistics.solve_seconds += seconds_since(start);
+    return d;
+}
+
+}  // namespace sinew::distributed

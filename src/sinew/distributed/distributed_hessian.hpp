@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// The Newton system H d = −g as a PETSc MPIAIJ matrix over the ranks, and its solution by KSP
+/// (conjugate gradients with GAMG by default; every choice can be changed by PETSc options).
+///
+/// H is the sum of two parts. The element part (the elastic Hessian) comes from each rank's
+/// own elements: set_element_part() adds them with ADD_VALUES, PETSc moving the entries of
+/// rows owned elsewhere at assembly. The replicated part (the mass matrix, spring handles: the
+/// `values` every rank assembled alike into the serial pattern) is added by the owner of each
+/// column only, so it counts once. The matrix is preallocated once from the serial Hessian
+/// pattern (both triangles), so no assembly allocates.
+
+#include <span>
+
+#include <petscksp.h>
+
+#include <sinew/distributed/partition.hpp>
+#include <sinew/distributed/session.hpp>
+#include <sinew/fem/hessian_pattern.hpp>
+#include <sinew/optimization/linear_solver.hpp>
+
+namespace sinew::distributed {
+
+/// KSP defaults of the distributed path (PETSc options override them).
+inline constexpr double DEFAULT_KSP_RTOL = 1e-10;  ///< ‖b − H d‖₂ ≤ rtol·‖b‖₂ (unpreconditioned norm)
+inline constexpr int DEFAULT_KSP_MAX_ITERATIONS = 10000;
+
+/// Counters for the scaling study.
+struct SolveStatistics {
+    int solves = 0;
+    long ksp_iterations = 0;
+    double setup_seconds = 0;  ///< matrix copies, replicated part, assembly
+    double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup)
+    double element_assembly_seconds = 0;  ///< set_element_part (insertion and communication)
+};
+
+class DistributedHessian {
+public:
+    /// @param session  the run's PETSc session (outlives this)
+    /// @param pattern  the serial free-DOF Hessian pattern (every rank has it)
+    /// @param ownership  the free DOFs' owners and distributed numbering
+    DistributedHessian(const Session& session, const fem::HessianPattern& pattern, const DofOwnership& ownership);
+    ~DistributedHessian();
+    DistributedHessian(const DistributedHessian&) = delete;
+    DistributedHessian& operator=(const DistributedHessian&) = delete;
+
+    /// Element part ← Σ over ranks of each rank's `local` (upper triangle, CSC over all free
+    /// DOFs in serial numbering, entries of its own elements only). Collective.
+    void set_element_part(const optimization::SparseMatrix& local);
+    /// H ← element part + the owned columns of the replicated matrix A (upper triangle, serial
+    /// numbering, the same on every rank), ready to solve. Collective. False when PETSc fails.
+    bool prepare(const optimization::SparseMatrix& A);
+    /// d with H d = b (serial numbering; b the same on every rank); the same d on every rank.
+    /// A KSP that stops at its iteration cap returns its last iterate (a descent direction of
+    /// an SPD system); one that breaks down returns zero, which the minimizer replaces by −g.
+    /// Collective.
+    VecX solve(const VecX& b);
+
+    const SolveStatistics& statistics() const { return m_statistics; }
+
+private:
+    const Session& m_session;
+    const DofOwnership& m_ownership;
+    PetscInt m_begin = 0;  // owned rows [m_begin, m_end) in the distributed numbering
+    PetscInt m_end = 0;
+    Mat m_elements = nullptr;  // element part
+    Mat m_H = nullptr;         // element part + replicated part
+    KSP m_ksp = nullptr;
+    Vec m_b = nullptr;
+    Vec m_x = nullptr;
+    Vec m_x_all = nullptr;  // every entry, on every rank
+    VecScatter m_to_all = nullptr;
+    bool m_warned = false;
+    SolveStatistics m_statistics;
+};
+
+/// The optimizer's LinearSolver face of a DistributedHessian ("petsc"): analysis is done once
+/// at construction, factorize() is prepare(), solve() is solve().
+class PetscLinearSolver final : public optimization::LinearSolver {
+public:
+    explicit PetscLinearSolver(DistributedHessian& hessian) : m_hessian(hessian) {}
+    std::string_view name() const override { return "petsc"; }
+    void analyze_pattern(const optimization::SparseMatrix& /*A*/) override {}
+    bool factorize(const optimization::SparseMatrix& A) override { return m_hessian.prepare(A); }
+    VecX solve(const VecX& b) const override { return m_hessian.solve(b); }
+
+private:
+    DistributedHessian& m_hessian;
+};
+
+}  // namespace sinew::distributed

@@ -1,0 +1,114 @@
+#include <sinew/distributed/distributed_system.hpp>
+
+#include <fmt/format.h>
+
+#include <sinew/common/error.hpp>
+#include <sinew/distributed/distributed_elastic.hpp>
+#include <sinew/distributed/distributed_hessian.hpp>
+
+namespace sinew::distributed {
+namespace {
+
+/// A term of the model's potential used as it is: every rank evaluates it on the whole body.
+class ReplicatedTerm final : public energies::PotentialTerm {
+public:
+    explicit ReplicatedTerm(const energies::PotentialTerm& term) : m_term(term) {}
+    std::string_view name() const override { return m_term.name(); }
+    double value(const VecX& x) const override { return m_term.value(x); }
+    void add_gradient(const VecX& x, double weight, VecX& gradient) const override
+    {
+        m_term.add_gradient(x, weight, gradient);
+    }
+    void add_gradient_hessian(const VecX& x, double weight, VecX& gradient, const fem::HessianPattern& pattern,
+                              std::span<double> values, materials::PsdProjection projection) const override
+    {
+        m_term.add_gradient_hessian(x, weight, gradient, pattern, values, projection);
+    }
+    double max_step_size(const VecX& x, const VecX& dx) const override { return m_term.max_step_size(x, dx); }
+
+private:
+    const energies::PotentialTerm& m_term;
+};
+
+}  // namespace
+
+void prepare_scene(scene::Scene& scene, int num_ranks)
+{
+    const std::string where = fmt::format("the distributed path ({} rank{}, docs/distributed.md) ", num_ranks,
+                                          num_ranks == 1 ? "" : "s");
+    const std::string& integrator = scene.time.integrator;
+    if (integrator != "backward_euler" && integrator != "quasi_static")
+        throw SceneError("/time/integrator", where + "runs backward_euler and quasi_static, not " + integrator);
+    if (!scene.contact.obstacles.empty())
+        throw SceneError("/contact/obstacles", where + "does not handle contact yet: remove the obstacles or run serially");
+    if (!scene.springs.empty())
+        throw SceneError("/springs", where + "does not handle springs yet: remove them or run serially");
+    if (scene.damping.mass > 0 || scene.damping.stiffness > 0)
+        throw SceneError("/damping", where + "does not handle Rayleigh damping yet: set it to zero or run serially");
+    optimization::OptimizerSettings& o = scene.integrator_options.optimizer;
+    if (o.method != optimization::DescentMethod::NEWTON)
+        throw SceneError("/solver/method", where + "runs Newton's method only");
+    if (o.reuse_factorization)
+        throw SceneError("/solver/reuse_factorization", where + "solves with PETSc's KSP, which has no "
+                                                                "factorization to reuse: set it to false");
+    // Whatever the scene names for serial runs, the ranks solve together through PETSc.
+    o.linear_solver = "petsc";
+    // CG needs a positive (semi-)definite matrix: project every element Hessian, as the serial
+    // run with project_on_demand = false does.
+    scene.project_on_demand = false;
+    if (scene.projection == materials::PsdProjection::NONE)
+        throw SceneError("/solver/psd_projection", where + "solves with conjugate gradients, which need PSD "
+                                                           "Hessians: use clamp or abs");
+    if (scene.threads == 0) scene.threads = 1;
+}
+
+DistributedSystem::DistributedSystem(const Session& session, const simulation::Model& model)
+    : m_session(session), m_system(model.system())
+{
+    const mesh::TetMesh& mesh = model.mesh();
+    m_partition = partition_elements(mesh.X, mesh.T, session.size());
+    m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, model.dofs());
+    m_hessian = std::make_unique<DistributedHessian>(session, *model.system().pattern, m_ownership);
+    for (const auto& term : model.potential().terms()) {
+        if (term.get() == &model.elastic())
+            m_elastic = &m_potential.add(std::make_unique<DistributedElastic>(
+                session, model.elastic(), mesh.X, mesh.T, m_partition, m_ownership, model.dofs(), *m_hessian));
+        else
+            m_potential.add(std::make_unique<ReplicatedTerm>(*term));
+    }
+    m_system.potential = &m_potential;
+    optimization::register_linear_solver(
+        "petsc", [hessian = m_hessian.get()] { return std::make_unique<PetscLinearSolver>(*hessian); });
+}
+
+DistributedSystem::~DistributedSystem() { optimization::register_linear_solver("petsc", nullptr); }
+
+std::string DistributedSystem::rank_report() const
+{
+    const int rank = m_session.rank();
+    const SolveStatistics& s = m_hessian->statistics();
+    const double values[] = {static_cast<double>(m_partition.elements[static_cast<std::size_t>(rank)].size()),
+                             static_cast<double>(m_ownership.ranges[static_cast<std::size_t>(rank + 1)] -
+                                                 m_ownership.ranges[static_cast<std::size_t>(rank)]),
+                             static_cast<double>(m_ownership.ghosts[static_cast<std::size_t>(rank)].size()),
+                             m_elastic != nullptr ? m_elastic->element_seconds() : 0.0,
+                             s.element_assembly_seconds,
+                             s.setup_seconds,
+                             s.solve_seconds,
+                             static_cast<double>(s.solves),
+                             static_cast<double>(s.ksp_iterations)};
+    constexpr int fields = static_cast<int>(std::size(values));
+    const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
+    const std::vector<double> all = m_session.gather_all(values, counts);
+    std::string report;
+    for (int r = 0; r < m_session.size(); ++r) {
+        const double* v = all.data() + static_cast<std::ptrdiff_t>(r) * fields;
+        report += fmt::format("rank {}: {:.0f} elements, {:.0f} owned DOFs, {:.0f} ghost DOFs; element loops {:.3f} s, "
+                              "matrix assembly {:.3f} s, operator setup {:.3f} s, KSP {:.3f} s ({:.0f} solves, "
+                              "{:.1f} iterations each)\n",
+                              r, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[7] > 0 ? v[8] / v[7] : 0.0);
+    }
+    return report;
+}
+
+}  // namespace sinew::distributed

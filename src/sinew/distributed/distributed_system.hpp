@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// A Model's body spread over the ranks of a Session: the element partition, DOF ownership, the
+/// distributed Hessian and a MechanicalSystem whose potential has the rank's elastic elements
+/// (summed over the ranks) and the model's other terms replicated. A Simulation stepping this
+/// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
+/// stopping test unchanged: every quantity they see is the whole body's, the same on every
+/// rank, and the Newton direction comes from PETSc ("petsc" linear solver).
+///
+/// Example (on every rank, docs/distributed.md):
+///     distributed::Session session(scene.petsc_options, "");
+///     distributed::prepare_scene(scene, session.size());   // throws for what is not distributed
+///     simulation::Simulation sim(scene);
+///     distributed::DistributedSystem body(session, sim.model());
+///     sim.use_system(&body.system());
+///     sim.run({.write_outputs = session.rank() == 0});
+
+#include <memory>
+#include <string>
+
+#include <sinew/distributed/partition.hpp>
+#include <sinew/distributed/session.hpp>
+#include <sinew/scene/scene.hpp>
+#include <sinew/simulation/model.hpp>
+
+namespace sinew::distributed {
+
+class DistributedElastic;
+class DistributedHessian;
+
+/// Checks that `scene` uses only what the distributed path supports (backward_euler or
+/// quasi_static; elastic energy of any material, gravity, nodal forces, fixed and prescribed
+/// vertices) and sets it up for it: the "petsc" linear solver, every Hessian PSD-projected (so
+/// CG applies), one thread per rank unless scene.threads says otherwise. Throws SceneError
+/// naming the key of the first unsupported feature.
+/// @param num_ranks  ranks of the run (the message says so)
+void prepare_scene(scene::Scene& scene, int num_ranks);
+
+class DistributedSystem {
+public:
+    /// @param session, model  outlive this. Registers the "petsc" linear solver for the
+    /// lifetime of this object. Collective.
+    DistributedSystem(const Session& session, const simulation::Model& model);
+    ~DistributedSystem();
+    DistributedSystem(const DistributedSystem&) = delete;
+    DistributedSystem& operator=(const DistributedSystem&) = delete;
+
+    /// The view to step (Simulation::use_system).
+    const time_integration::MechanicalSystem& system() const { return m_system; }
+    const ElementPartition& partition() const { return m_partition; }
+    const DofOwnership& ownership() const { return m_ownership; }
+
+    /// One line per rank (elements, owned and ghost DOFs, seconds in element loops, matrix
+    /// assembly and KSP), gathered on every rank; for logs and the scaling study.
+    std::string rank_report() const;
+
+private:
+    const Session& m_session;
+    ElementPartition m_partition;
+    DofOwnership m_ownership;
+    std::unique_ptr<DistributedHessian> m_hessian;
+    energies::Potential m_potential;
+    const DistributedElastic* m_elastic = nullptr;
+    time_integration::MechanicalSystem m_system;
+};
+
+}  // namespace sinew::distributed

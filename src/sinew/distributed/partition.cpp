@@ -1,0 +1,127 @@
+#include <sinew/distributed/partition.hpp>
+
+#include <algorithm>
+#include <limits>
+
+#include <sinew/common/error.hpp>
+
+namespace sinew::distributed {
+
+namespace {
+
+/// Splits elements[begin, end) among ranks [first_rank, first_rank + ranks).
+void bisect(const std::vector<Vec3>& centroid, std::vector<int>& elements, long begin, long end, int first_rank,
+            int ranks, ElementPartition& partition)
+{
+    if (ranks == 1) {
+        std::vector<int>& mine = partition.elements[static_cast<std::size_t>(first_rank)];
+        mine.assign(elements.begin() + begin, elements.begin() + end);
+        std::sort(mine.begin(), mine.end());
+        for (int e : mine) partition.rank_of_element[static_cast<std::size_t>(e)] = first_rank;
+        return;
+    }
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -lo;
+    for (long i = begin; i < end; ++i) {
+        lo = lo.cwiseMin(centroid[static_cast<std::size_t>(elements[static_cast<std::size_t>(i)])]);
+        hi = hi.cwiseMax(centroid[static_cast<std::size_t>(elements[static_cast<std::size_t>(i)])]);
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const int left_ranks = ranks / 2;
+    // Element counts stay proportional to rank counts: shares differ by at most one overall.
+    const long total = end - begin;
+    const long middle = begin + total * left_ranks / ranks;
+    std::nth_element(elements.begin() + begin, elements.begin() + middle, elements.begin() + end, [&](int a, int b) {
+        const double ca = centroid[static_cast<std::size_t>(a)][axis];
+        const double cb = centroid[static_cast<std::size_t>(b)][axis];
+        return ca < cb || (ca == cb && a < b);
+    });
+    bisect(centroid, elements, begin, middle, first_rank, left_ranks, partition);
+    bisect(centroid, elements, middle, end, first_rank + left_ranks, ranks - left_ranks, partition);
+}
+
+}  // namespace
+
+ElementPartition partition_elements(const Points& X, const Tets& T, int num_ranks)
+{
+    if (num_ranks < 1) fail("partition_elements: num_ranks must be ≥ 1, got {}", num_ranks);
+    const int nt = static_cast<int>(T.rows());
+    std::vector<Vec3> centroid(static_cast<std::size_t>(nt));
+    for (int e = 0; e < nt; ++e) {
+        Vec3 c = Vec3::Zero();
+        for (int a = 0; a < 4; ++a) c += X.row(T(e, a)).transpose();
+        centroid[static_cast<std::size_t>(e)] = c / 4;
+    }
+    std::vector<int> elements(static_cast<std::size_t>(nt));
+    for (int e = 0; e < nt; ++e) elements[static_cast<std::size_t>(e)] = e;
+    ElementPartition partition;
+    partition.num_ranks = num_ranks;
+    partition.rank_of_element.assign(static_cast<std::size_t>(nt), 0);
+    partition.elements.resize(static_cast<std::size_t>(num_ranks));
+    bisect(centroid, elements, 0, nt, 0, num_ranks, partition);
+    return partition;
+}
+
+DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartition& partition,
+                           const fem::DofMap& dofs)
+{
+    if (dofs.num_full() != 3 * num_vertices)
+        fail("dof_ownership: the DOF map has {} DOFs, the mesh 3×{} vertices", dofs.num_full(), num_vertices);
+    const int P = partition.num_ranks;
+    DofOwnership own;
+    own.owner_of_vertex.assign(static_cast<std::size_t>(num_vertices), P);
+    own.vertices.resize(static_cast<std::size_t>(P));
+    std::vector<char> touched(static_cast<std::size_t>(num_vertices));
+    for (int r = 0; r < P; ++r) {
+        std::fill(touched.begin(), touched.end(), 0);
+        for (int e : partition.elements[static_cast<std::size_t>(r)])
+            for (int a = 0; a < 4; ++a) touched[static_cast<std::size_t>(T(e, a))] = 1;
+        std::vector<int>& verts = own.vertices[static_cast<std::size_t>(r)];
+        for (int v = 0; v < num_vertices; ++v) {
+            if (!touched[static_cast<std::size_t>(v)]) continue;
+            verts.push_back(v);
+            int& owner = own.owner_of_vertex[static_cast<std::size_t>(v)];
+            owner = std::min(owner, r);
+        }
+    }
+    for (int& owner : own.owner_of_vertex)
+        if (owner == P) owner = 0;
+
+    // Rank by rank, the owned vertices in increasing index: contiguous ranges.
+    const int nf = dofs.num_free();
+    own.global_index.assign(static_cast<std::size_t>(nf), -1);
+    own.free_of_global.assign(static_cast<std::size_t>(nf), -1);
+    own.ranges.assign(static_cast<std::size_t>(P + 1), 0);
+    int next = 0;
+    for (int r = 0; r < P; ++r) {
+        own.ranges[static_cast<std::size_t>(r)] = next;
+        for (int v = 0; v < num_vertices; ++v) {
+            if (own.owner_of_vertex[static_cast<std::size_t>(v)] != r) continue;
+            for (int c = 0; c < 3; ++c) {
+                const int k = dofs.free_index(3 * v + c);
+                if (k < 0) continue;
+                own.global_index[static_cast<std::size_t>(k)] = next;
+                own.free_of_global[static_cast<std::size_t>(next)] = k;
+                ++next;
+            }
+        }
+    }
+    own.ranges[static_cast<std::size_t>(P)] = next;
+
+    own.ghosts.resize(static_cast<std::size_t>(P));
+    for (int r = 0; r < P; ++r) {
+        std::vector<int>& ghosts = own.ghosts[static_cast<std::size_t>(r)];
+        for (int v : own.vertices[static_cast<std::size_t>(r)]) {
+            if (own.owner_of_vertex[static_cast<std::size_t>(v)] == r) continue;
+            for (int c = 0; c < 3; ++c) {
+                const int k = dofs.free_index(3 * v + c);
+                if (k >= 0) ghosts.push_back(own.global_index[static_cast<std::size_t>(k)]);
+            }
+        }
+        std::sort(ghosts.begin(), ghosts.end());
+    }
+    return own;
+}
+
+}  // namespace sinew::distributed

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// How a mesh is spread over MPI ranks: which elements each rank assembles, which vertex (and
+/// so which free DOFs) each rank owns, and the numbering of the free DOFs in which every rank's
+/// owned DOFs are one contiguous range (PETSc's row layout). Pure functions of the mesh, the
+/// fixed DOFs and the rank count: every rank computes the same maps, with no communication.
+
+#include <vector>
+
+#include <sinew/common/types.hpp>
+#include <sinew/fem/dof_map.hpp>
+
+namespace sinew::distributed {
+
+/// Elements of each rank.
+struct ElementPartition {
+    int num_ranks = 1;
+    std::vector<int> rank_of_element;        ///< #T ranks
+    std::vector<std::vector<int>> elements;  ///< per rank, its elements in increasing index
+};
+
+/// Recursive coordinate bisection of the element centroids: the set is cut across the longest
+/// side of its bounding box at the element count that splits the ranks in two (⌊P/2⌋ : ⌈P/2⌉),
+/// and each side again, so every rank gets a compact piece (shares differ by at most one
+/// element) with short interfaces, whatever the body's aspect ratio. Ties are broken by element
+/// index, so the partition is deterministic.
+/// @param X  #V×3 rest positions;  @param T  #T×4 tets;  @param num_ranks  ≥ 1
+ElementPartition partition_elements(const Points& X, const Tets& T, int num_ranks);
+
+/// Ownership of vertices and free DOFs, and the rank-contiguous free-DOF numbering.
+struct DofOwnership {
+    std::vector<int> owner_of_vertex;  ///< #V: the lowest rank among its elements (0 for a vertex in none)
+    /// num_free: position of free DOF k in the distributed numbering, where rank r owns
+    /// [ranges[r], ranges[r+1]) (its vertices in increasing index, each vertex's free DOFs in
+    /// order).
+    std::vector<int> global_index;
+    std::vector<int> free_of_global;  ///< inverse of global_index
+    std::vector<int> ranges;          ///< num_ranks + 1 offsets
+    /// Per rank, the vertices of its elements, in increasing index (the entries of a gradient
+    /// it contributes to).
+    std::vector<std::vector<int>> vertices;
+    /// Per rank, the free DOFs of its elements that another rank owns, in the distributed
+    /// numbering, increasing (its ghosts: the off-process rows its Hessian entries go to).
+    std::vector<std::vector<int>> ghosts;
+};
+
+/// @param T  #T×4 tets;  @param num_vertices  #V;  @param partition  from partition_elements
+/// @param dofs  the free/fixed DOFs
+DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartition& partition,
+                           const fem::DofMap& dofs);
+
+}  // namespace sinew::distributed

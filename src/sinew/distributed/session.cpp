@@ -1,0 +1,60 @@
+#include <sinew/distributed/session.hpp>
+
+#include <numeric>
+
+#include <petscsys.h>
+
+#include <sinew/common/error.hpp>
+
+namespace sinew::distributed {
+namespace {
+
+void check(PetscErrorCode code, const char* what)
+{
+    if (code != 0) fail("PETSc: {} failed (error {})", what, static_cast<int>(code));
+}
+
+}  // namespace
+
+Session::Session(const std::string& scene_options, const std::string& command_line_options)
+{
+    PetscBool initialized = PETSC_FALSE;
+    check(PetscInitialized(&initialized), "PetscInitialized");
+    if (initialized) fail("PETSc is already initialized: one distributed session per process");
+    check(PetscInitializeNoArguments(), "PetscInitialize");
+    // PETSc prints its own error traces; keep them, but turn no error into an abort.
+    check(PetscOptionsInsertString(nullptr, scene_options.c_str()), "reading solver.petsc_options");
+    check(PetscOptionsInsertString(nullptr, command_line_options.c_str()), "reading --petsc-options");
+    check(MPI_Comm_rank(PETSC_COMM_WORLD, &m_rank), "MPI_Comm_rank");
+    check(MPI_Comm_size(PETSC_COMM_WORLD, &m_size), "MPI_Comm_size");
+}
+
+Session::~Session() { PetscFinalize(); }
+
+std::vector<double> Session::gather_all(double value) const
+{
+    std::vector<double> all(static_cast<std::size_t>(m_size));
+    MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, PETSC_COMM_WORLD);
+    return all;
+}
+
+double Session::sum(double value) const
+{
+    double total = 0;
+    for (double v : gather_all(value)) total += v;
+    return total;
+}
+
+std::vector<double> Session::gather_all(std::span<const double> values, const std::vector<int>& counts) const
+{
+    std::vector<int> displacements(counts.size(), 0);
+    for (std::size_t r = 1; r < counts.size(); ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
+    std::vector<double> all(static_cast<std::size_t>(std::accumulate(counts.begin(), counts.end(), 0)));
+    MPI_Allgatherv(values.data(), static_cast<int>(values.size()), MPI_DOUBLE, all.data(), counts.data(),
+                   displacements.data(), MPI_DOUBLE, PETSC_COMM_WORLD);
+    return all;
+}
+
+void Session::barrier() const { MPI_Barrier(PETSC_COMM_WORLD); }
+
+}  // namespace sinew::distributed

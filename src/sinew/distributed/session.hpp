@@ -1,0 +1,50 @@
+#pragma once
+/// @file
+/// PETSc and MPI for the lifetime of one distributed run, and the few collectives the
+/// distributed objective needs. Sums are taken in rank order on every rank from gathered
+/// values, so every rank holds bit-identical results and takes the same decisions (a rank that
+/// accepted another line-search step than its peers would deadlock the run).
+///
+/// Example:
+///     distributed::Session session("-ksp_type cg", "-ksp_monitor");  // PetscInitialize
+///     double E = session.sum(local_energy);                          // same bits on all ranks
+///     // ~Session: PetscFinalize (and MPI_Finalize)
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include <sinew/common/types.hpp>
+
+namespace sinew::distributed {
+
+class Session {
+public:
+    /// Initializes PETSc (and MPI, when nothing did), then adds the options: first
+    /// `scene_options`, then `command_line_options`, so the latter win. PETSC_OPTIONS in the
+    /// environment is read too. Throws Error when PETSc fails to start or an option string is
+    /// malformed. At most one Session per process.
+    Session(const std::string& scene_options, const std::string& command_line_options);
+    ~Session();
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
+
+    int rank() const { return m_rank; }
+    int size() const { return m_size; }
+
+    /// Σ over ranks of `value`, summed in rank order (identical on every rank).
+    double sum(double value) const;
+    /// Each rank's `value`, in rank order.
+    std::vector<double> gather_all(double value) const;
+    /// Concatenation over ranks (in rank order) of each rank's `values`; counts[r] entries from
+    /// rank r (the same counts on every rank).
+    std::vector<double> gather_all(std::span<const double> values, const std::vector<int>& counts) const;
+    /// Blocks until every rank arrives.
+    void barrier() const;
+
+private:
+    int m_rank = 0;
+    int m_size = 1;
+};
+
+}  // namespace sinew::distributed

@@ -1,0 +1,153 @@
+// The partition and ownership maps: every element on exactly one rank, every free DOF owned by
+// exactly one rank in a rank-contiguous numbering, and the ghosts exactly the DOFs of a rank's
+// elements that others own.
+
+#include <algorithm>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include <sinew/common/error.hpp>
+#include <sinew/distributed/partition.hpp>
+#include <sinew/mesh/box_mesh.hpp>
+
+namespace sinew::distributed {
+namespace {
+
+struct Case {
+    mesh::TetMesh mesh;
+    fem::DofMap dofs;
+};
+
+/// A 6 × 3 × 2-cell box (216 tets) with the x = 0 face fixed and one more vertex fixed in y only,
+/// so some vertices have fewer than three free DOFs.
+Case box_case()
+{
+    Case c{mesh::box_mesh(Vec3(0, 0, 0), Vec3(3, 1, 0.5), Vec3i(6, 3, 2)), {}};
+    std::vector<bool> fixed(static_cast<std::size_t>(3 * c.mesh.num_vertices()), false);
+    for (int v = 0; v < c.mesh.num_vertices(); ++v)
+        if (c.mesh.X(v, 0) == 0)
+            for (int a = 0; a < 3; ++a) fixed[static_cast<std::size_t>(3 * v + a)] = true;
+    fixed[static_cast<std::size_t>(3 * (c.mesh.num_vertices() - 1) + 1)] = true;
+    c.dofs = fem::DofMap(fixed);
+    return c;
+}
+
+TEST(Partition, EveryElementOnExactlyOneRankInNearlyEqualShares)
+{
+    const Case c = box_case();
+    const int nt = c.mesh.num_tets();
+    for (int ranks : {1, 2, 3, 5}) {
+        const ElementPartition p = partition_elements(c.mesh.X, c.mesh.T, ranks);
+        ASSERT_EQ(p.num_ranks, ranks);
+        ASSERT_EQ(static_cast<int>(p.elements.size()), ranks);
+        std::vector<int> seen(static_cast<std::size_t>(nt), 0);
+        std::size_t smallest = SIZE_MAX, largest = 0;
+        for (int r = 0; r < ranks; ++r) {
+            const std::vector<int>& mine = p.elements[static_cast<std::size_t>(r)];
+            EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end()));
+            smallest = std::min(smallest, mine.size());
+            largest = std::max(largest, mine.size());
+            for (int e : mine) {
+                ++seen[static_cast<std::size_t>(e)];
+                EXPECT_EQ(p.rank_of_element[static_cast<std::size_t>(e)], r);
+            }
+        }
+        EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int n) { return n == 1; })) << ranks << " ranks";
+        EXPECT_LE(largest - smallest, 1u) << ranks << " ranks";
+    }
+}
+
+TEST(Partition, EveryFreeDofOwnedOnceInContiguousRanges)
+{
+    const Case c = box_case();
+    const int nf = c.dofs.num_free();
+    for (int ranks : {1, 2, 3, 5}) {
+        const ElementPartition p = partition_elements(c.mesh.X, c.mesh.T, ranks);
+        const DofOwnership own = dof_ownership(c.mesh.T, c.mesh.num_vertices(), p, c.dofs);
+        ASSERT_EQ(own.ranges.size(), static_cast<std::size_t>(ranks + 1));
+        EXPECT_EQ(own.ranges.front(), 0);
+        EXPECT_EQ(own.ranges.back(), nf);
+        EXPECT_TRUE(std::is_sorted(own.ranges.begin(), own.ranges.end()));
+        // global_index is a permutation of 0..nf−1 and free_of_global its inverse.
+        std::vector<int> sorted = own.global_index;
+        std::sort(sorted.begin(), sorted.end());
+        for (int k = 0; k < nf; ++k) {
+            ASSERT_EQ(sorted[static_cast<std::size_t>(k)], k);
+            EXPECT_EQ(own.free_of_global[static_cast<std::size_t>(own.global_index[static_cast<std::size_t>(k)])], k);
+        }
+        for (int k = 0; k < nf; ++k) {
+            // The range holding a DOF is its vertex owner's, and that owner has an element on it.
+            const int v = c.dofs.full_index(k) / 3;
+            const int owner = own.owner_of_vertex[static_cast<std::size_t>(v)];
+            const int g = own.global_index[static_cast<std::size_t>(k)];
+            EXPECT_GE(g, own.ranges[static_cast<std::size_t>(owner)]);
+            EXPECT_LT(g, own.ranges[static_cast<std::size_t>(owner + 1)]);
+            const std::vector<int>& verts = own.vertices[static_cast<std::size_t>(owner)];
+            EXPECT_TRUE(std::binary_search(verts.begin(), verts.end(), v));
+        }
+    }
+}
+
+TEST(Partition, GhostsAreTheDofsOfOwnElementsOwnedElsewhere)
+{
+    const Case c = box_case();
+    const int ranks = 3;
+    const ElementPartition p = partition_elements(c.mesh.X, c.mesh.T, ranks);
+    const DofOwnership own = dof_ownership(c.mesh.T, c.mesh.num_vertices(), p, c.dofs);
+    int total_ghosts = 0;
+    for (int r = 0; r < ranks; ++r) {
+        // Brute force from the definition.
+        std::set<int> expected;
+        std::set<int> vertices;
+        for (int e : p.elements[static_cast<std::size_t>(r)])
+            for (int a = 0; a < 4; ++a) {
+                const int v = c.mesh.T(e, a);
+                vertices.insert(v);
+                // The owner is the lowest rank with an element on the vertex.
+                int lowest = ranks;
+                for (int f = 0; f < c.mesh.num_tets(); ++f)
+                    for (int b = 0; b < 4; ++b)
+                        if (c.mesh.T(f, b) == v) lowest = std::min(lowest, p.rank_of_element[static_cast<std::size_t>(f)]);
+                ASSERT_EQ(own.owner_of_vertex[static_cast<std::size_t>(v)], lowest);
+                if (lowest == r) continue;
+                for (int d = 0; d < 3; ++d) {
+                    const int k = c.dofs.free_index(3 * v + d);
+                    if (k >= 0) expected.insert(own.global_index[static_cast<std::size_t>(k)]);
+                }
+            }
+        const std::vector<int>& ghosts = own.ghosts[static_cast<std::size_t>(r)];
+        EXPECT_EQ(std::vector<int>(expected.begin(), expected.end()), ghosts) << "rank " << r;
+        EXPECT_EQ(std::vector<int>(vertices.begin(), vertices.end()), own.vertices[static_cast<std::size_t>(r)]);
+        for (int g : ghosts) {
+            EXPECT_FALSE(g >= own.ranges[static_cast<std::size_t>(r)] && g < own.ranges[static_cast<std::size_t>(r + 1)]);
+        }
+        total_ghosts += static_cast<int>(ghosts.size());
+    }
+    EXPECT_EQ(own.ghosts[0].size(), 0u) << "rank 0 owns every vertex it touches";
+    EXPECT_GT(total_ghosts, 0);
+}
+
+TEST(Partition, TwoPiecesOfABeamMeetInAFewCrossSections)
+{
+    // A 40-cell beam cut in two is cut across its length: the pieces share a cross section or
+    // two of vertices, not a plane along the beam (41 × 3 vertices) or a scattered set.
+    const mesh::TetMesh beam = mesh::box_mesh(Vec3(0, 0, 0), Vec3(4, 0.1, 0.1), Vec3i(40, 2, 2));
+    const fem::DofMap dofs(std::vector<bool>(static_cast<std::size_t>(3 * beam.num_vertices()), false));
+    const ElementPartition p = partition_elements(beam.X, beam.T, 2);
+    const DofOwnership own = dof_ownership(beam.T, beam.num_vertices(), p, dofs);
+    const int cross_section_dofs = 3 * 3 * 3;
+    EXPECT_GT(own.ghosts[1].size(), 0u);
+    EXPECT_LE(own.ghosts[1].size(), static_cast<std::size_t>(4 * cross_section_dofs));
+}
+
+TEST(Partition, RejectsBadArguments)
+{
+    const Case c = box_case();
+    EXPECT_THROW(partition_elements(c.mesh.X, c.mesh.T, 0), Error);
+    const ElementPartition p = partition_elements(c.mesh.X, c.mesh.T, 2);
+    EXPECT_THROW(dof_ownership(c.mesh.T, c.mesh.num_vertices() + 1, p, c.dofs), Error);
+}
+
+}  // namespace
+}  // namespace sinew::distributed
