@@ -24,7 +24,7 @@ void check(PetscErrorCode code, const char* what)
 }  // namespace
 
 DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
-                                       const DofOwnership& ownership)
+                                       const DofOwnership& ownership, const VecX* rest_positions)
     : m_session(session), m_ownership(ownership)
 {
     const int rank = session.rank();
@@ -50,8 +50,22 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
             count(gi, gj);
             if (gi != gj) count(gj, gi);
         }
-    check(MatCreateAIJ(PETSC_COMM_WORLD, n_local, n_local, n, n, 0, d_nnz.data(), 0, o_nnz.data(), &m_elements),
-          "MatCreateAIJ");
+    // Vertices entirely free or entirely fixed: the free DOFs come in whole vertex triplets
+    // (the distributed numbering keeps a vertex's DOFs together), so the matrix gets block
+    // size 3 and GAMG the rigid-body modes as its near null space, which it needs to coarsen
+    // elasticity well.
+    const fem::DofMap& dofs = pattern.dofs();
+    bool whole_vertices = true;
+    for (int i = 0; i < dofs.num_full() && whole_vertices; i += 3) {
+        const int free_count = (dofs.free_index(i) >= 0) + (dofs.free_index(i + 1) >= 0) + (dofs.free_index(i + 2) >= 0);
+        whole_vertices = free_count == 0 || free_count == 3;
+    }
+    check(MatCreate(PETSC_COMM_WORLD, &m_elements), "MatCreate");
+    check(MatSetSizes(m_elements, n_local, n_local, n, n), "MatSetSizes");
+    check(MatSetType(m_elements, MATAIJ), "MatSetType");
+    if (whole_vertices) check(MatSetBlockSize(m_elements, 3), "MatSetBlockSize");
+    check(MatSeqAIJSetPreallocation(m_elements, 0, d_nnz.data()), "MatSeqAIJSetPreallocation");
+    check(MatMPIAIJSetPreallocation(m_elements, 0, d_nnz.data(), 0, o_nnz.data()), "MatMPIAIJSetPreallocation");
     check(MatSetOption(m_elements, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
     // Lay out the whole pattern once (zeros in every owned column's entries), so the element
     // part and H share one nonzero structure whatever a rank's elements touch.
@@ -70,6 +84,20 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
     check(MatSetOption(m_H, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
 
     check(MatCreateVecs(m_H, &m_x, &m_b), "MatCreateVecs");
+    if (whole_vertices && rest_positions != nullptr) {
+        Vec coordinates = nullptr;
+        check(VecDuplicate(m_x, &coordinates), "VecDuplicate");
+        PetscScalar* c = nullptr;
+        check(VecGetArray(coordinates, &c), "VecGetArray");
+        for (PetscInt g = m_begin; g < m_end; ++g)
+            c[g - m_begin] = (*rest_positions)[dofs.full_index(ownership.free_of_global[static_cast<std::size_t>(g)])];
+        check(VecRestoreArray(coordinates, &c), "VecRestoreArray");
+        MatNullSpace rigid = nullptr;
+        check(MatNullSpaceCreateRigidBody(coordinates, &rigid), "MatNullSpaceCreateRigidBody");
+        check(MatSetNearNullSpace(m_H, rigid), "MatSetNearNullSpace");
+        MatNullSpaceDestroy(&rigid);
+        VecDestroy(&coordinates);
+    }
     check(VecScatterCreateToAll(m_x, &m_to_all, &m_x_all), "VecScatterCreateToAll");
 
     check(KSPCreate(PETSC_COMM_WORLD, &m_ksp), "KSPCreate");

@@ -39,7 +39,9 @@ public:
     /// @param session  the run's PETSc session (outlives this)
     /// @param pattern  the serial free-DOF Hessian pattern (every rank has it)
     /// @param ownership  the free DOFs' owners and distributed numbering
-    DistributedHessian(const Session& session, const fem::HessianPattern& pattern, const DofOwnership& ownership);
+    /// @param rest_positions  3#V rest positions, for GAMG's rigid-body modes (null: none)
+    DistributedHessian(const Session& session, const fem::HessianPattern& pattern, const DofOwnership& ownership,
+                       const VecX* rest_positions = nullptr);
     ~DistributedHessian();
     DistributedHessian(const DistributedHessian&) = delete;
     DistributedHessian& operator=(const DistributedHessian&) = delete;

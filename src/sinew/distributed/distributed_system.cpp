@@ -68,7 +68,8 @@ DistributedSystem::DistributedSystem(const Session& session, const simulation::M
     const mesh::TetMesh& mesh = model.mesh();
     m_partition = partition_elements(mesh.X, mesh.T, session.size());
     m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, model.dofs());
-    m_hessian = std::make_unique<DistributedHessian>(session, *model.system().pattern, m_ownership);
+    m_hessian = std::make_unique<DistributedHessian>(session, *model.system().pattern, m_ownership,
+                                                     &model.rest_positions());
     for (const auto& term : model.potential().terms()) {
         if (term.get() == &model.elastic())
             m_elastic = &m_potential.add(std::make_unique<DistributedElastic>(

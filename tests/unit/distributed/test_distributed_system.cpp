@@ -93,10 +93,11 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
     ASSERT_EQ(serial.exit_code, 0) << serial.describe();
     EXPECT_THAT(serial.err, ::testing::Not(HasSubstr("distributed over"))) << "a plain run stays serial";
 
-    // Loopback only, as root in containers too, two ranks on however many cores there are.
+    // Loopback only, as root in containers too, two ranks on however many cores there are;
+    // waiting ranks yield their core (busy polling on a loaded machine made the run 10× slower).
     const testing::ProcessResult mpi = testing::run_process(
         {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca", "btl",
-         "self,vader", testing::sinew_cli().string(), "run", cantilever().string(), "-o", (tmp / "mpi").string()},
+         "self,vader", "--mca", "mpi_yield_when_idle", "1", testing::sinew_cli().string(), "run", cantilever().string(), "-o", (tmp / "mpi").string()},
         std::chrono::seconds(60));
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
     EXPECT_THAT(mpi.err + mpi.out, HasSubstr("distributed over 2 ranks")) << mpi.describe();
