@@ -148,7 +148,10 @@ void Simulation::record_stats(const time_integration::StepReport& report)
                                     StatsTable::format_value(report.solve.measure),
                                     StatsTable::format_value(report.solve.initial_measure),
                                     StatsTable::format_value(m_model->mass().kinetic_energy(m_state.v))};
-    for (double value : m_model->potential().term_values(m_state.q)) row.push_back(StatsTable::format_value(value));
+    // The stepped view's terms (the same terms; spread over ranks on the distributed path).
+    const energies::Potential& potential =
+        m_system_override != nullptr ? *m_system_override->potential : m_model->potential();
+    for (double value : potential.term_values(m_state.q)) row.push_back(StatsTable::format_value(value));
     for (double seconds : {report.solve.assembly_seconds, report.solve.solve_seconds,
                            report.solve.line_search_seconds, report.wall_seconds})
         row.push_back(StatsTable::format_value(seconds));

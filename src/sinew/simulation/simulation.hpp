@@ -105,8 +105,9 @@ public:
     /// Throws InputError when the checkpoint is unreadable or belongs to another scene.
     void resume(const std::filesystem::path& checkpoint, const std::filesystem::path& output_directory);
     /// Steps advance `system` instead of the model's own view (the distributed path's rank-local
-    /// potential, docs/distributed.md); it must describe the same body and outlive the
-    /// simulation's use of it. Null restores the model's view.
+    /// potential, docs/distributed.md), and the stats take its terms' energies; it must describe
+    /// the same body with the same terms and outlive the simulation's use of it. Null restores
+    /// the model's view.
     void use_system(const time_integration::MechanicalSystem* system) { m_system_override = system; }
 
     /// The embedded display mesh (output.display), or nullptr.
