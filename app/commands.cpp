@@ -110,6 +110,9 @@ int run_command(const RunArguments& arguments)
     const int ranks = launched_ranks();
     const bool distributed = ranks > 1 || scene.integrator_options.optimizer.linear_solver == "petsc";
 #ifdef SINEW_HAVE_PETSC
+    if (!distributed && !arguments.petsc_options.empty())
+        fail("--petsc-options applies to the distributed path only: run under mpirun with several ranks, or "
+             "set solver.linear_solver to \"petsc\" (docs/distributed.md)");
     std::unique_ptr<distributed::Session> session;
     if (distributed) {
         if (arguments.resume) fail("--resume is not supported on the distributed path yet");

@@ -132,6 +132,31 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
     }
 }
 
+TEST(DistributedSystem, PetscOptionsReachKspAndAreRefusedOnTheSerialPath)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_petsc_options");
+    // On the serial path the options would be ignored: refused instead.
+    const testing::ProcessResult serial = testing::run_sinew(
+        {"run", cantilever().string(), "-o", (tmp / "serial").string(), "--petsc-options", "-ksp_type cg"});
+    EXPECT_NE(serial.exit_code, 0) << serial.describe();
+    EXPECT_THAT(serial.err, HasSubstr("--petsc-options applies to the distributed path only"));
+
+    // On one rank (the scene asks for PETSc) a bad option value stops the run, naming PETSc's call.
+    std::ofstream(tmp / "petsc.json") << R"({"mesh": {"box": {"min": [0, 0, 0], "max": [1, 0.1, 0.1], "cells": [4, 1, 1]}},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": 1e6, "poisson_ratio": 0.45, "density": 1100}],
+        "fixed": [{"select": {"side": "x_min"}}], "time": {"dt": 0.02, "duration": 0.02},
+        "solver": {"linear_solver": "petsc", "petsc_options": "-ksp_type cg"}})";
+    const testing::ProcessResult good =
+        testing::run_sinew({"run", (tmp / "petsc.json").string(), "-o", (tmp / "good").string()});
+    EXPECT_EQ(good.exit_code, 0) << good.describe();
+    EXPECT_THAT(good.err, HasSubstr("distributed over 1 rank")) << good.describe();
+    const testing::ProcessResult bad = testing::run_sinew(
+        {"run", (tmp / "petsc.json").string(), "-o", (tmp / "bad").string(), "--petsc-options", "-ksp_type bogus"});
+    EXPECT_NE(bad.exit_code, 0) << bad.describe();
+    EXPECT_THAT(bad.err, HasSubstr("KSPSetFromOptions")) << bad.describe();
+}
+
 TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
 {
     const scene::Scene base = scene::load_scene(cantilever());
