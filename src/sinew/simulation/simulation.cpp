@@ -79,7 +79,9 @@ time_integration::StepReport Simulation::advance(double h, int depth)
     using time_integration::StepStatus;
     const time_integration::State before = m_state;
     m_model->begin_step(m_state, h);
-    time_integration::StepReport report = m_integrator->step(m_model->system(), m_state, h);
+    const time_integration::MechanicalSystem& system =
+        m_system_override != nullptr ? *m_system_override : m_model->system();
+    time_integration::StepReport report = m_integrator->step(system, m_state, h);
     const auto& settings = m_scene.time;
     const bool too_many_iterations =
         settings.split_above_iterations > 0 && report.solve.iterations > settings.split_above_iterations;
@@ -163,7 +165,10 @@ void Simulation::record_stats(const time_integration::StepReport& report)
                                     StatsTable::format_value(report.solve.measure),
                                     StatsTable::format_value(report.solve.initial_measure),
                                     StatsTable::format_value(m_model->mass().kinetic_energy(m_state.v))};
-    for (double value : m_model->potential().term_values(m_state.q)) row.push_back(StatsTable::format_value(value));
+    // The stepped view's terms (the same terms; spread over ranks on the distributed path).
+    const energies::Potential& potential =
+        m_system_override != nullptr ? *m_system_override->potential : m_model->potential();
+    for (double value : potential.term_values(m_state.q)) row.push_back(StatsTable::format_value(value));
     for (double seconds : {report.solve.assembly_seconds, report.solve.solve_seconds,
                            report.solve.line_search_seconds, report.wall_seconds})
         row.push_back(StatsTable::format_value(seconds));
