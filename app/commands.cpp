@@ -227,6 +227,7 @@ int run_command(const RunArguments& arguments)
                          simulation.state().t, summary.checkpoint.c_str());
     };
     if (summary.diverged) {
+        if (!writes) return EXIT_DIVERGED;  // rank 0 says it, once
         std::fprintf(stderr, "error: %s\n", summary.message.c_str());
         if (summary.failure) std::fprintf(stderr, "%s", simulation::describe(*summary.failure).c_str());
         std::fprintf(stderr, "frames up to the last good state are in %s\n", summary.output_directory.c_str());

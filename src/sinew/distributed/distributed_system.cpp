@@ -45,6 +45,10 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
         throw SceneError("/springs", where + "does not handle springs yet: remove them or run serially");
     if (scene.damping.mass > 0 || scene.damping.stiffness > 0)
         throw SceneError("/damping", where + "does not handle Rayleigh damping yet: set it to zero or run serially");
+    // Each rank reads its own clock: a budget would stop some ranks and leave the others
+    // waiting for them.
+    if (scene.time.max_wall_seconds > 0)
+        throw SceneError("/time/max_wall_seconds", where + "has no wall-time budget yet: set it to 0 or run serially");
     optimization::OptimizerSettings& o = scene.integrator_options.optimizer;
     if (o.method != optimization::DescentMethod::NEWTON)
         throw SceneError("/solver/method", where + "runs Newton's method only");

@@ -177,6 +177,7 @@ TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.contact.obstacles.emplace_back(); }), "/contact/obstacles");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.springs.emplace_back(); }), "/springs");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.damping.mass = 1; }), "/damping");
+    EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.max_wall_seconds = 60; }), "/time/max_wall_seconds");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.integrator_options.optimizer.reuse_factorization = true; }),
               "/solver/reuse_factorization");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.projection = materials::PsdProjection::NONE; }),
