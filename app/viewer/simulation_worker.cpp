@@ -36,6 +36,9 @@ struct SimulationWorker::State {
 SimulationWorker::SimulationWorker(const scene::Scene& scene, bool playing) : m_state(std::make_unique<State>())
 {
     m_state->scene = scene;
+    // A user dragging the body wants it to keep moving: an unconverged step shows its last
+    // iterate (and the stats count it) instead of pausing the session.
+    m_state->scene.time.on_not_converged = "continue";
     m_state->playing = playing;
     rebuild(false);
     m_boundary = m_state->sim->model().boundary();
@@ -119,7 +122,7 @@ void SimulationWorker::step()
         const time_integration::StepReport report = s.sim->step();
         ++s.steps;
         if (report.status == time_integration::StepStatus::DIVERGED) {
-            s.message = fmt::format("step {} diverged: paused (lower dt, or reset)", s.steps);
+            s.message = fmt::format("step {} failed: {}; paused (lower dt, or reset)", s.steps, report.message);
             s.playing = false;
         }
     } catch (const std::exception& e) {
