@@ -126,18 +126,19 @@ time_integration::StepReport Simulation::step()
 {
     using time_integration::StepStatus;
     const double t_end = m_state.t + m_scene.time.dt;
-    // A step that may be refused must be undoable: its state and the scheme's history.
-    const bool stop_if_not_converged = m_scene.time.on_not_converged == "stop";
-    std::optional<time_integration::State> before;
-    std::string history_before;
-    if (stop_if_not_converged) {
-        before = m_state;
-        history_before = m_integrator->save_history();
-    }
+    // A failed step is undone whole: the state and the scheme's history (BDF2's previous
+    // states, Newmark's acceleration) as they were, so the checkpoint of the last good state
+    // resumes exactly. advance() restores the state but not the history of a half step.
+    const time_integration::State before = m_state;
+    const std::string history_before = m_integrator->save_history();
     time_integration::StepReport report = advance(m_scene.time.dt, 0);
-    if (stop_if_not_converged && report.status == StepStatus::NOT_CONVERGED) {
-        m_state = *before;
+    const bool refused =
+        report.status == StepStatus::NOT_CONVERGED && m_scene.time.on_not_converged == "stop";
+    if (refused || report.status == StepStatus::DIVERGED) {
+        m_state = before;
         m_integrator->load_history(history_before);
+    }
+    if (refused) {
         report.status = StepStatus::DIVERGED;
         report.message = fmt::format("did not converge even in {} substeps ({}; time.on_not_converged is "
                                      "\"stop\")", report.substeps, report.message);
