@@ -81,7 +81,7 @@ public:
         if (!connectivity || !offsets || !types)
             fail(m_piece_position, "the Piece's <Cells> needs DataArrays named connectivity, offsets and types");
 
-        const std::vector<double> xyz = decode(*points, 3 * m_num_points);
+        const std::vector<double> xyz = decode(*points, 3 * static_cast<std::int64_t>(m_num_points));
         if (points->get("NumberOfComponents", "1") != "3")
             fail(points->position, "the Points DataArray must have NumberOfComponents=\"3\"");
         Points X = Eigen::Map<const Points>(xyz.data(), m_num_points, 3);

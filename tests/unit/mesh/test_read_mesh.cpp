@@ -176,6 +176,8 @@ const BadFile BAD_FILES[] = {
     {"tetgen_first_index.node", 2, "TetGen numbers points from 0 or 1"},
     {"tetgen_missing_column.node", 2,
      "expected 5 numbers (index, x, y, z, 1 attribute, 0 boundary markers), found 4"},
+    // VTK XML. Found by fuzz/fuzz_read_vtu: 3 × NumberOfPoints once overflowed an int.
+    {"vtu_points_count_overflows.vtu", 7, "2999999985 values cannot fit in its 59 characters"},
     // Dispatch
     {"points.xyz", 0, "unsupported mesh file extension '.xyz'; supported are .mesh"},
     {"surface.obj", 0, "a closed surface needs at least 4 vertices and 4 triangles"},
