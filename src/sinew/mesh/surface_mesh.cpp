@@ -19,8 +19,10 @@ namespace {
 struct CellHash {
     std::size_t operator()(const std::array<std::int64_t, 3>& c) const
     {
-        // Large odd multipliers spread neighbouring cells over the table.
-        return static_cast<std::size_t>(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
+        // Large odd multipliers spread neighbouring cells over the table. Unsigned, so that the
+        // products of far-out cells wrap instead of overflowing (undefined for signed integers).
+        const auto u = [](std::int64_t x) { return static_cast<std::uint64_t>(x); };
+        return static_cast<std::size_t>(u(c[0]) * 73856093ULL ^ u(c[1]) * 19349663ULL ^ u(c[2]) * 83492791ULL);
     }
 };
 
