@@ -1,6 +1,7 @@
 #include <sinew/render/offscreen_context.hpp>
 
 #include <cstring>
+#include <string>
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -36,34 +37,60 @@ EGLContext create_core_context(EGLDisplay display, EGLConfig config)
     return eglCreateContext(display, config, EGL_NO_CONTEXT, attributes);
 }
 
+/// The process's EGL display, initialized on first use and never terminated. eglTerminate makes
+/// Mesa unload its driver, so a display per context would load the driver again for every
+/// render (the run's frames, the tests) and leave the driver's allocations to LeakSanitizer as
+/// leaks of an unloaded, unnamed library. EGL keeps one display per platform anyway.
+struct SharedDisplay {
+    EGLDisplay display = EGL_NO_DISPLAY;
+    bool surfaceless = false;
+    std::string error;  // why there is no display, when there is none
+};
+
+SharedDisplay open_display()
+{
+    SharedDisplay shared;
+    const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    if (has_extension(client_extensions, "EGL_MESA_platform_surfaceless")) {
+        auto get_platform_display =
+            reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+        if (get_platform_display) {
+            shared.display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+            shared.surfaceless = shared.display != EGL_NO_DISPLAY && eglInitialize(shared.display, nullptr, nullptr);
+            if (!shared.surfaceless) shared.display = EGL_NO_DISPLAY;
+        }
+    }
+    if (!shared.surfaceless) {
+        shared.display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+        if (shared.display == EGL_NO_DISPLAY || !eglInitialize(shared.display, nullptr, nullptr)) {
+            shared.error = fmt::format(
+                "no OpenGL available for rendering: EGL found no display (error 0x{:x}); an EGL vendor "
+                "library and Mesa's drivers are needed ({})", eglGetError(), PACKAGES);
+            shared.display = EGL_NO_DISPLAY;
+        }
+    }
+    return shared;
+}
+
+const SharedDisplay& shared_display()
+{
+    static const SharedDisplay shared = open_display();  // initialized once, thread-safe
+    return shared;
+}
+
 }  // namespace
 
 OffscreenContext::OffscreenContext() : m_egl(std::make_unique<Egl>())
 {
     Egl& egl = *m_egl;
-    const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    bool surfaceless = false;
-    if (has_extension(client_extensions, "EGL_MESA_platform_surfaceless")) {
-        auto get_platform_display =
-            reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-        if (get_platform_display) {
-            egl.display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-            surfaceless = egl.display != EGL_NO_DISPLAY && eglInitialize(egl.display, nullptr, nullptr);
-            if (!surfaceless) egl.display = EGL_NO_DISPLAY;
-        }
-    }
-    if (!surfaceless) {
-        egl.display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
-        if (egl.display == EGL_NO_DISPLAY || !eglInitialize(egl.display, nullptr, nullptr))
-            throw RenderUnavailable(fmt::format(
-                "no OpenGL available for rendering: EGL found no display (error 0x{:x}); an EGL vendor "
-                "library and Mesa's drivers are needed ({})", eglGetError(), PACKAGES));
-    }
-    if (!eglBindAPI(EGL_OPENGL_API)) {
-        eglTerminate(egl.display);
+    const SharedDisplay& shared = shared_display();
+    if (shared.display == EGL_NO_DISPLAY) throw RenderUnavailable(shared.error);
+    egl.display = shared.display;
+    const bool surfaceless = shared.surfaceless;
+    // The bound API is per thread, so every context binds it.
+    if (!eglBindAPI(EGL_OPENGL_API))
         throw RenderUnavailable(fmt::format("no OpenGL available for rendering: EGL does not offer desktop "
                                             "OpenGL (error 0x{:x}; {})", eglGetError(), PACKAGES));
-    }
     const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
                                         EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
     EGLConfig config = nullptr;
@@ -84,7 +111,6 @@ OffscreenContext::OffscreenContext() : m_egl(std::make_unique<Egl>())
     if (egl.context == EGL_NO_CONTEXT) {
         const EGLint error = eglGetError();
         if (egl.surface != EGL_NO_SURFACE) eglDestroySurface(egl.display, egl.surface);
-        eglTerminate(egl.display);
         throw RenderUnavailable(fmt::format("no OpenGL available for rendering: EGL could not create an OpenGL "
                                             "3.3 core context (error 0x{:x}; {})", error, PACKAGES));
     }
@@ -99,7 +125,6 @@ OffscreenContext::~OffscreenContext()
     eglMakeCurrent(m_egl->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(m_egl->display, m_egl->context);
     if (m_egl->surface != EGL_NO_SURFACE) eglDestroySurface(m_egl->display, m_egl->surface);
-    eglTerminate(m_egl->display);
 }
 
 void OffscreenContext::make_current() const

@@ -20,7 +20,8 @@ public:
 /// An OpenGL 3.3 core context with no window, current on the constructing thread.
 ///
 /// Tries EGL's surfaceless platform (EGL_MESA_platform_surfaceless) first and the default
-/// display with a 1×1 pbuffer second. Not copyable; the context is destroyed with the object.
+/// display with a 1×1 pbuffer second. Not copyable; the context is destroyed with the object,
+/// while the EGL display it was made on stays initialized for the rest of the process.
 class OffscreenContext {
 public:
     /// @throws RenderUnavailable when no context can be made
