@@ -76,35 +76,57 @@ SINEW_FUZZ_SCRATCH="$(mktemp -d "$([ -d /dev/shm ] && echo /dev/shm || echo "${T
 export SINEW_FUZZ_SCRATCH
 trap 'rm -rf "$SINEW_FUZZ_SCRATCH"' EXIT
 
-status=0
-summary=()
-for target in "${targets[@]}"; do
-  corpus="$build/corpus/$target"
-  findings="$build/findings/$target"
-  log="$build/logs/$target.log"
+# Runs one target and leaves its summary line in logs/TARGET.summary and its status in
+# logs/TARGET.status (0, or 1 for a finding).
+fuzz_one() {  # fuzz_one TARGET
+  local target="$1"
+  local corpus="$build/corpus/$target" findings="$build/findings/$target" log="$build/logs/$target.log"
   mkdir -p "$corpus" "$findings" "$(dirname "$log")"
+  local start rc=0
   start=$(date +%s)
-  rc=0
   # A fixed seed (SINEW_FUZZ_SEED, default 1): the same inputs mutate the same way on every
   # machine, so a short run in CI repeats what a longer run here already explored.
   "$build/fuzz/$target" -seed="${SINEW_FUZZ_SEED:-1}" -max_total_time="$seconds" -timeout=10 \
     -max_len="$(max_len "$target")" \
     -print_final_stats=1 -artifact_prefix="$findings/" "$corpus" "$build/seeds/$target" \
     > "$log" 2>&1 || rc=$?
+  local elapsed runs speed found
   elapsed=$(( $(date +%s) - start ))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   found=$(find "$findings" -type f | wc -l)
-  line=$(printf '%-18s %10s execs %7s exec/s %5ss  findings: %s' "$target" "${runs:-?}" "${speed:-?}" "$elapsed" "$found")
-  echo "$line"
-  summary+=("$line")
+  printf '%-18s %10s execs %7s exec/s %5ss  findings: %s\n' "$target" "${runs:-?}" "${speed:-?}" "$elapsed" \
+    "$found" > "$build/logs/$target.summary"
   if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
-    status=1
-    echo "  FINDING (exit $rc); log: $log; inputs: $findings/" >&2
-    grep -m 5 -E '^==[0-9]+==ERROR|runtime error|deadly signal|timeout|out-of-memory|terminate called' "$log" >&2 || true
+    echo 1 > "$build/logs/$target.status"
+    {
+      echo "  FINDING in $target (exit $rc); log: $log; inputs: $findings/"
+      grep -m 5 -E '^==[0-9]+==ERROR|runtime error|deadly signal|timeout|out-of-memory|terminate called' "$log" || true
+    } >&2
+  else
+    echo 0 > "$build/logs/$target.status"
   fi
+  cat "$build/logs/$target.summary"
+}
+
+# The targets run SINEW_FUZZ_JOBS at a time (default: one per core); each is single-threaded,
+# so this divides the wall time without changing what each target explores in its seconds.
+mkdir -p "$build/logs"
+rm -f "$build"/logs/*.summary "$build"/logs/*.status
+running=0
+for target in "${targets[@]}"; do
+  if [ "$running" -ge "$jobs" ]; then wait -n || true; running=$((running - 1)); fi
+  fuzz_one "$target" &
+  running=$((running + 1))
 done
+wait
+
+status=0
 echo
-echo "Fuzzing summary (${seconds} s per target):"
-printf '  %s\n' "${summary[@]}"
+echo "Fuzzing summary (${seconds} s per target, ${jobs} at a time):"
+for target in "${targets[@]}"; do
+  printf '  %s' "$(cat "$build/logs/$target.summary" 2>/dev/null || echo "$target: no result")"
+  echo
+  [ "$(cat "$build/logs/$target.status" 2>/dev/null || echo 1)" = 0 ] || status=1
+done
 exit "$status"
