@@ -9,7 +9,12 @@
 namespace sinew::distributed {
 namespace {
 
-/// A term of the model's potential used as it is: every rank evaluates it on the whole body.
+/// A term of the model's potential used as it is: every rank evaluates it on the whole body,
+/// alike (the same code on the same bit-identical positions, so the same bits). Its Hessian
+/// goes into the serial `values`, whose owned columns each rank adds to the distributed matrix
+/// (DistributedHessian::prepare), so it counts once. That needs its nonzeros inside the serial
+/// pattern, which holds for every such term: springs, contact and friction add 3×3 blocks on a
+/// vertex's own DOFs only (HessianPattern::add_vertex_block), wherever the active set moves.
 class ReplicatedTerm final : public energies::PotentialTerm {
 public:
     explicit ReplicatedTerm(const energies::PotentialTerm& term) : m_term(term) {}
@@ -36,15 +41,16 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
 {
     const std::string where = fmt::format("the distributed path ({} rank{}, docs/distributed.md) ", num_ranks,
                                           num_ranks == 1 ? "" : "s");
+    // The implicit schemes are all a minimization per step (docs/solver.md); the explicit ones
+    // have no Newton system to distribute.
     const std::string& integrator = scene.time.integrator;
-    if (integrator != "backward_euler" && integrator != "quasi_static")
-        throw SceneError("/time/integrator", where + "runs backward_euler and quasi_static, not " + integrator);
-    if (!scene.contact.obstacles.empty())
-        throw SceneError("/contact/obstacles", where + "does not handle contact yet: remove the obstacles or run serially");
-    if (!scene.springs.empty())
-        throw SceneError("/springs", where + "does not handle springs yet: remove them or run serially");
-    if (scene.damping.mass > 0 || scene.damping.stiffness > 0)
-        throw SceneError("/damping", where + "does not handle Rayleigh damping yet: set it to zero or run serially");
+    if (integrator != "backward_euler" && integrator != "bdf2" && integrator != "newmark" &&
+        integrator != "implicit_midpoint" && integrator != "quasi_static")
+        throw SceneError("/time/integrator", where + "runs the implicit integrators (backward_euler, bdf2, newmark, "
+                                                     "implicit_midpoint, quasi_static), not " + integrator);
+    // Contact, friction, springs and Rayleigh damping need nothing here: they are replicated
+    // terms (DistributedSystem), their Hessians inside the serial pattern.
+
     // Each rank reads its own clock: a budget would stop some ranks and leave the others
     // waiting for them.
     if (scene.time.max_wall_seconds > 0)
@@ -82,6 +88,10 @@ DistributedSystem::DistributedSystem(const Session& session, const simulation::M
             m_potential.add(std::make_unique<ReplicatedTerm>(*term));
     }
     m_system.potential = &m_potential;
+    // m_system.damping stays the model's RayleighDamping: replicated like the mass. Its K is
+    // the serial elastic energy's whole-body Hessian, clamped, evaluated by every rank once per
+    // step (Model::begin_step); its value and gradient (K v) and its Hessian part (through the
+    // serial `values`) are then the same on every rank, as for the mass.
     optimization::register_linear_solver(
         "petsc", [hessian = m_hessian.get()] { return std::make_unique<PetscLinearSolver>(*hessian); });
 }

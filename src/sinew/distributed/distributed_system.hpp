@@ -2,7 +2,8 @@
 /// @file
 /// A Model's body spread over the ranks of a Session: the element partition, DOF ownership, the
 /// distributed Hessian and a MechanicalSystem whose potential has the rank's elastic elements
-/// (summed over the ranks) and the model's other terms replicated. A Simulation stepping this
+/// (summed over the ranks) and the model's other terms replicated (gravity, nodal forces,
+/// springs, contact, friction; the mass and Rayleigh damping too). A Simulation stepping this
 /// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
 /// stopping test unchanged: every quantity they see is the whole body's, the same on every
 /// rank, and the Newton direction comes from PETSc ("petsc" linear solver).
@@ -28,9 +29,10 @@ namespace sinew::distributed {
 class DistributedElastic;
 class DistributedHessian;
 
-/// Checks that `scene` uses only what the distributed path supports (backward_euler or
-/// quasi_static; elastic energy of any material, gravity, nodal forces, fixed and prescribed
-/// vertices) and sets it up for it: the "petsc" linear solver, every Hessian PSD-projected (so
+/// Checks that `scene` uses only what the distributed path supports (the implicit integrators
+/// backward_euler, bdf2, newmark, implicit_midpoint and quasi_static; elastic energy of any
+/// material, gravity, nodal forces, springs, obstacle contact with friction, Rayleigh damping,
+/// fixed and prescribed vertices) and sets it up for it: the "petsc" linear solver, every Hessian PSD-projected (so
 /// CG applies), one thread per rank unless scene.threads says otherwise. Throws SceneError
 /// naming the key of the first unsupported feature.
 /// @param num_ranks  ranks of the run (the message says so)

@@ -132,6 +132,77 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
     }
 }
 
+// The replicated terms and the other implicit integrators, serially and on two ranks: each
+// scene converges each step to a dimensionless residual of 1e-9 with Newton directions that
+// agree to the KSP's 1e-10, as the cantilever above, so the same argument gives 1e-9·L per step
+// and 1e-8 m over 5 steps with a margin of two on the 1 m beams; the contact block is 0.15 m
+// across, so its bound, 1e-8 m, has a margin of more than ten. What makes a replicated term
+// go wrong on two ranks (a Hessian part added by both ranks or by none, ranks that decide
+// differently) changes the iterates far more than that, or makes the ranks hang.
+struct ReplicatedCase {
+    const char* scene;
+    // A stats column that is non-zero at the last step when the term acts (null: the term
+    // has no column; Rayleigh damping is in every step objective of its scene).
+    const char* active_column;
+    friend void PrintTo(const ReplicatedCase& c, std::ostream* os) { *os << c.scene; }
+};
+
+class DistributedTerms : public ::testing::TestWithParam<ReplicatedCase> {};
+
+TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
+{
+    SINEW_REQUIRE_CLI();
+    const ReplicatedCase& c = GetParam();
+    const fs::path scene = testing::test_data(std::string("distributed/") + c.scene);
+    const fs::path tmp = testing::temp_dir(std::string("distributed_terms_") + fs::path(c.scene).stem().string());
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", scene.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi = testing::run_process(
+        {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca", "btl",
+         "self,vader", "--mca", "mpi_yield_when_idle", "1", testing::sinew_cli().string(), "run", scene.string(), "-o",
+         (tmp / "mpi").string()},
+        std::chrono::seconds(60));
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.err + mpi.out, HasSubstr("distributed over 2 ranks")) << mpi.describe();
+
+    const Points x_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu").X;
+    const Points x_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu").X;
+    EXPECT_LT(max_difference(x_serial, x_mpi), POSITION_TOLERANCE);
+    EXPECT_GT(max_difference(x_serial, mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X), 1e-3);
+
+    const auto rows_serial = read_csv(tmp / "serial" / "stats.csv");
+    const auto rows_mpi = read_csv(tmp / "mpi" / "stats.csv");
+    ASSERT_EQ(rows_serial.size(), 6u);
+    ASSERT_EQ(rows_mpi.size(), rows_serial.size());
+    const std::vector<std::string>& header = rows_serial[0];
+    ASSERT_EQ(rows_mpi[0], header);
+    bool active = c.active_column == nullptr;
+    for (std::size_t column = 0; column < header.size(); ++column) {
+        const std::string& name = header[column];
+        if (c.active_column != nullptr && name == c.active_column) active = std::stod(rows_serial.back()[column]) != 0;
+        for (std::size_t k = 1; k < rows_serial.size(); ++k) {
+            if (name == "iterations" || name == "status" || name == "substeps" || name == "contact_pairs") {
+                EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << name << ", step " << k;
+            }
+            if (name.ends_with("_energy") || name == "barrier_stiffness") {
+                const double a = std::stod(rows_serial[k][column]);
+                const double b = std::stod(rows_mpi[k][column]);
+                EXPECT_NEAR(a, b, 1e-7 * std::abs(a) + 1e-12) << name << ", step " << k;
+            }
+        }
+    }
+    EXPECT_TRUE(active) << c.active_column << " is zero at the last step: the scene does not test its term";
+}
+
+INSTANTIATE_TEST_SUITE_P(ContactSpringsDamping, DistributedTerms,
+                         ::testing::Values(ReplicatedCase{"contact.json", "contact_pairs"},
+                                           ReplicatedCase{"spring.json", "springs_energy"},
+                                           ReplicatedCase{"damping.json", nullptr}),
+                         [](const ::testing::TestParamInfo<ReplicatedCase>& test) {
+                             return fs::path(test.param.scene).stem().string();
+                         });
+
 TEST(DistributedSystem, PetscOptionsReachKspAndAreRefusedOnTheSerialPath)
 {
     SINEW_REQUIRE_CLI();
@@ -172,11 +243,13 @@ TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
     };
     EXPECT_EQ(refused_key([](scene::Scene&) {}), "accepted");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.integrator = "quasi_static"; }), "accepted");
-    EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.integrator = "bdf2"; }), "/time/integrator");
+    for (const char* implicit : {"bdf2", "newmark", "implicit_midpoint"})
+        EXPECT_EQ(refused_key([&](scene::Scene& s) { s.time.integrator = implicit; }), "accepted") << implicit;
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.integrator = "symplectic_euler"; }), "/time/integrator");
-    EXPECT_EQ(refused_key([](scene::Scene& s) { s.contact.obstacles.emplace_back(); }), "/contact/obstacles");
-    EXPECT_EQ(refused_key([](scene::Scene& s) { s.springs.emplace_back(); }), "/springs");
-    EXPECT_EQ(refused_key([](scene::Scene& s) { s.damping.mass = 1; }), "/damping");
+    EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.integrator = "forward_euler"; }), "/time/integrator");
+    EXPECT_EQ(refused_key([](scene::Scene& s) { s.contact.obstacles.emplace_back(); }), "accepted");
+    EXPECT_EQ(refused_key([](scene::Scene& s) { s.springs.emplace_back(); }), "accepted");
+    EXPECT_EQ(refused_key([](scene::Scene& s) { s.damping.mass = 1; s.damping.stiffness = 1e-3; }), "accepted");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.max_wall_seconds = 60; }), "/time/max_wall_seconds");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.integrator_options.optimizer.reuse_factorization = true; }),
               "/solver/reuse_factorization");
