@@ -105,6 +105,11 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
     PC pc = nullptr;
     check(KSPGetPC(m_ksp, &pc), "KSPGetPC");
     check(PCSetType(pc, PCGAMG), "PCSetType");
+    // The Chebyshev smoothers' eigenvalue bounds from their own Krylov estimate, not from the
+    // smoothed-aggregation step's: with the barrier's stiff vertex blocks (a body hitting the
+    // ground) the latter underestimated and the preconditioner became indefinite (CG stopped
+    // with DIVERGED_INDEFINITE_PC on example 05's first contact).
+    check(PCGAMGSetUseSAEstEig(pc, PETSC_FALSE), "PCGAMGSetUseSAEstEig");
     check(KSPSetNormType(m_ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
     check(KSPSetTolerances(m_ksp, DEFAULT_KSP_RTOL, 1e-300, PETSC_DEFAULT, DEFAULT_KSP_MAX_ITERATIONS),
           "KSPSetTolerances");
