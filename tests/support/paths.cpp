@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <functional>
+
 namespace sinew::testing {
 
 std::filesystem::path test_data(const std::string& name)
@@ -22,7 +26,13 @@ std::filesystem::path temp_dir(const std::string& name)
 {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string test = info ? std::string(info->test_suite_name()) + "." + info->name() : "none";
-    const auto dir = std::filesystem::temp_directory_path() / "sinew_tests" / (test + "_" + name);
+    // One folder per build tree (the test binary's path, hashed): two suites running at once
+    // from different builds (the normal one and the sanitizer one) must not remove each
+    // other's files, while reruns from one build reuse and replace theirs.
+    std::error_code ec;
+    const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::string build = fmt::format("{:016x}", std::hash<std::string>{}(ec ? "" : binary.string()));
+    const auto dir = std::filesystem::temp_directory_path() / "sinew_tests" / build / (test + "_" + name);
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

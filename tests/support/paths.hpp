@@ -18,7 +18,8 @@ std::optional<std::filesystem::path> shared_mesh(const std::string& name);
 /// The repository root (examples/, docs/).
 std::filesystem::path source_dir();
 
-/// A fresh, empty temporary folder for this test (removed at the next run of the same test).
+/// A fresh, empty temporary folder for this test and this build tree (removed at the next run
+/// of the same test from the same build).
 std::filesystem::path temp_dir(const std::string& name);
 
 }  // namespace sinew::testing
