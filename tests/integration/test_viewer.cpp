@@ -97,11 +97,19 @@ TEST(Viewer, ScriptedDragUnderXvfbMovesTheBodyAndTakesAScreenshot)
     }
     const fs::path after = tmp / "after.png";
     const fs::path report_file = tmp / "report.json";
-    const ProcessResult r = run_process({xvfb_run.string(), "-a", "-s", "-screen 0 1280x720x24", sinew_cli().string(),
-                                         "view", (tmp / "scene.json").string(), "--script", (tmp / "drag.txt").string(),
-                                         "--screenshot", after.string(), "--report", report_file.string(), "--width",
-                                         std::to_string(WIDTH), "--height", std::to_string(HEIGHT), "--samples", "1"},
-                                        180s);
+    std::vector<std::string> command = {xvfb_run.string(), "-a", "-s", "-screen 0 1280x720x24", sinew_cli().string(),
+                                        "view", (tmp / "scene.json").string(), "--script", (tmp / "drag.txt").string(),
+                                        "--screenshot", after.string(), "--report", report_file.string(), "--width",
+                                        std::to_string(WIDTH), "--height", std::to_string(HEIGHT), "--samples", "1"};
+#if defined(__SANITIZE_ADDRESS__)
+    // GLX and Mesa unload their drivers when the window closes, and LeakSanitizer then reports
+    // what those keep (about 5 kB) as leaks of an unnamed library, which no suppression can
+    // name. The viewer's process is still checked for every memory error, only not for leaks.
+    const char* asan_options = std::getenv("ASAN_OPTIONS");
+    command.insert(command.begin(),
+                   {"env", "ASAN_OPTIONS=" + std::string(asan_options ? asan_options : "") + ":detect_leaks=0"});
+#endif
+    const ProcessResult r = run_process(command, 180s);
     if (r.exit_code == 1 && r.err.find("built without the viewer") != std::string::npos)
         GTEST_SKIP() << "this build has no viewer: " << r.err;
     ASSERT_EQ(r.exit_code, 0) << r.describe();
