@@ -18,6 +18,6 @@ endif()
 # `sinew run` under mpirun (docs/distributed.md), when PETSc was found.
 if(TARGET sinew_distributed)
   target_link_libraries(sinew_cli PRIVATE sinew_distributed)
-  set_property(SOURCE commands.cpp APPEND PROPERTY COMPILE_DEFINITIONS SINEW_HAVE_PETSC=1)
+  set_property(SOURCE commands.cpp ensemble_launch.cpp APPEND PROPERTY COMPILE_DEFINITIONS SINEW_HAVE_PETSC=1)
 endif()
 install(TARGETS sinew_cli RUNTIME DESTINATION bin)

@@ -1,4 +1,5 @@
 #include "fit_commands.hpp"
+#include "ensemble_launch.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -49,7 +50,14 @@ int capture_command(const CaptureArguments& a)
 
 int fit_command(const FitArguments& a)
 {
-    const scene::Scene scene = scene::load_scene(a.scene);
+    // Under mpirun the probes' equilibrium solves are spread over the ranks; every rank runs
+    // the same Levenberg–Marquardt steps on the shared results, rank 0 writes and prints.
+    const EnsembleLaunch launch("fit");
+    const Ensemble& ensemble = launch.ensemble();
+    if (!launch.writes()) set_log_level(LogLevel::WARNING);
+    scene::Scene scene = scene::load_scene(a.scene);
+    // One thread per rank unless the scene says otherwise (the results do not depend on it).
+    if (ensemble.size() > 1 && scene.threads == 0) scene.threads = 1;
     fitting::MeasurementSet set = fitting::read_measurements(a.measurements);
     // The command line overrides the scene's fit settings.
     std::string parameters = a.parameters.empty() ? scene.fit.parameters : a.parameters;
@@ -68,7 +76,9 @@ int fit_command(const FitArguments& a)
     options.prior = a.prior.value_or(scene.fit.prior);
     return naming_scene(a.scene, [&] {
         fitting::ProbeProblem problem(scene, std::move(set), parametrization);
+        problem.use_ensemble(&ensemble);
         const fitting::FitResult result = fitting::fit(problem, options);
+        if (!launch.writes()) return 0;
         fitting::write_fit(a.output, problem, result);
         const std::size_t shown = 12;  // per-element fits: the rest is in parameters.csv
         const int nu = problem.poisson_parameter();
@@ -88,9 +98,11 @@ int fit_command(const FitArguments& a)
                         result.youngs_modulus.head(moduli).maxCoeff(), result.smoothness, result.prior,
                         result.effective_parameters);
         }
-        std::printf("cost %.6g after %zu iterations%s; %d simulations in %.2f s -> %s\n", result.cost,
+        std::printf("cost %.6g after %zu iterations%s; %d simulations in %.2f s%s -> %s\n", result.cost,
                     result.history.size() - 1, result.converged ? "" : " (not converged)", result.simulations,
-                    result.wall_seconds, (a.output / "summary.json").string().c_str());
+                    result.wall_seconds,
+                    ensemble.size() > 1 ? fmt::format(" on {} ranks", ensemble.size()).c_str() : "",
+                    (a.output / "summary.json").string().c_str());
         if (!result.converged) warn("the fit stopped at --max-iterations {} before converging", a.max_iterations);
         return 0;
     });

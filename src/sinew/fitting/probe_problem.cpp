@@ -1,9 +1,12 @@
 #include <sinew/fitting/probe_problem.hpp>
 
-#include <cmath>
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <exception>
 #include <set>
 #include <span>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
@@ -302,7 +305,8 @@ ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, 
         s.forces.push_back(load);
     }
     simulation::Simulation sim(s);
-    VecX& warm = m_warm[static_cast<std::size_t>(index)];
+    // The caller records the equilibrium as the next warm start (evaluate: on every rank).
+    const VecX& warm = m_warm[static_cast<std::size_t>(index)];
     if (warm.size() == sim.state().q.size()) sim.state().q = warm;
     const time_integration::StepReport report = sim.step();
     ++m_simulations;
@@ -313,7 +317,6 @@ ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, 
     const simulation::Model& model = sim.model();
     ProbeResult result;
     result.x = sim.state().q;
-    warm = result.x;
     result.footprint = footprint;
     const mesh::TetMesh& mesh = model.mesh();
     for (const Marker& k : m.markers) {
@@ -469,6 +472,36 @@ ProbeResult ProbeProblem::solve(int index, const scene::Scene& materials_scene, 
     return result;
 }
 
+namespace {
+
+/// The layout of one measurement's result in the buffer an ensemble shares: a status, the
+/// solves it counted, the force, the back-solves, the marker positions, the equilibrium
+/// positions, then the Jacobian (column-major) when asked for.
+struct ResultLayout {
+    static constexpr int STATUS = 0;
+    static constexpr int SOLVES = 1;
+    static constexpr int FORCE = 2;
+    static constexpr int BACK_SOLVES = 3;
+    static constexpr int MARKERS = 4;
+    int markers = 0;    ///< marker count
+    int dofs = 0;       ///< 3#V
+    int rows = 0;       ///< residual rows
+    int jacobian = 0;   ///< rows × parameters, or 0 without the Jacobian
+    int x() const { return MARKERS + 3 * markers; }
+    int J() const { return x() + dofs; }
+    int size() const { return J() + jacobian; }
+};
+
+/// What happened to a measurement's solve.
+enum TaskStatus : int {
+    SOLVED = 0,
+    FAILED = 1,         ///< an Error: no equilibrium (the fit takes a shorter step)
+    FAILED_OTHER = 2,   ///< another exception: the evaluation cannot go on
+    NOT_RUN = 3,        ///< an earlier measurement of this rank failed
+};
+
+}  // namespace
+
 ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, const std::vector<int>& which)
 {
     if (theta.size() != num_parameters()) fail("evaluate: {} parameters given, the problem has {}", theta.size(), num_parameters());
@@ -478,19 +511,90 @@ ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, co
     out.measurements = which;
     if (out.measurements.empty())
         for (int i = 0; i < static_cast<int>(m_set.measurements.size()); ++i) out.measurements.push_back(i);
-    int rows = 0;
-    for (int i : out.measurements) {
-        const Measurement& m = m_set.measurements[static_cast<std::size_t>(i)];
-        rows += 3 * static_cast<int>(m.markers.size()) + ((m.force && m.displacement) ? 1 : 0);
-    }
     const int p = num_parameters();
+    const int dofs = 3 * static_cast<int>(mesh().X.rows());
+    const int num_tasks = static_cast<int>(out.measurements.size());
+    std::vector<ResultLayout> layouts(static_cast<std::size_t>(num_tasks));
+    std::vector<int> sizes(static_cast<std::size_t>(num_tasks));
+    int rows = 0;
+    for (int t = 0; t < num_tasks; ++t) {
+        const Measurement& m = m_set.measurements[static_cast<std::size_t>(out.measurements[static_cast<std::size_t>(t)])];
+        ResultLayout& layout = layouts[static_cast<std::size_t>(t)];
+        layout.markers = static_cast<int>(m.markers.size());
+        layout.dofs = dofs;
+        layout.rows = 3 * layout.markers + ((m.force && m.displacement) ? 1 : 0);
+        layout.jacobian = with_jacobian ? layout.rows * p : 0;
+        sizes[static_cast<std::size_t>(t)] = layout.size();
+        rows += layout.rows;
+    }
+
+    // Each rank solves its measurements in order and stops at its first failure (as the
+    // serial loop does); the solves are counted, and warm starts recorded, once the results
+    // are shared, on every rank in measurement order.
+    const Ensemble serial;
+    const Ensemble& ensemble = m_ensemble != nullptr ? *m_ensemble : serial;
+    std::exception_ptr local_failure;
+    std::string local_message;
+    const std::vector<double> shared = run_tasks(ensemble, sizes, [&](int t, std::span<double> buffer) {
+        const ResultLayout& layout = layouts[static_cast<std::size_t>(t)];
+        if (local_failure) {
+            buffer[ResultLayout::STATUS] = NOT_RUN;
+            return;
+        }
+        const int solves_before = m_simulations;
+        MatX J;
+        int back_solves = 0;
+        try {
+            const ProbeResult result = solve(out.measurements[static_cast<std::size_t>(t)], s, with_jacobian, &J, &back_solves);
+            buffer[ResultLayout::STATUS] = SOLVED;
+            buffer[ResultLayout::FORCE] = result.force;
+            buffer[ResultLayout::BACK_SOLVES] = back_solves;
+            for (int j = 0; j < layout.markers; ++j)
+                for (int c = 0; c < 3; ++c)
+                    buffer[static_cast<std::size_t>(ResultLayout::MARKERS + 3 * j + c)] =
+                        result.marker_positions[static_cast<std::size_t>(j)][c];
+            std::copy(result.x.data(), result.x.data() + layout.dofs, buffer.begin() + layout.x());
+            if (with_jacobian) std::copy(J.data(), J.data() + layout.jacobian, buffer.begin() + layout.J());
+        } catch (const Error& e) {
+            buffer[ResultLayout::STATUS] = FAILED;
+            local_failure = std::current_exception();
+            local_message = e.what();
+        } catch (const std::exception& e) {
+            buffer[ResultLayout::STATUS] = FAILED_OTHER;
+            local_failure = std::current_exception();
+            local_message = e.what();
+        }
+        buffer[ResultLayout::SOLVES] = m_simulations - solves_before;
+        m_simulations = solves_before;
+    });
+
     out.residuals = VecX::Zero(rows);
     if (with_jacobian) out.jacobian = MatX::Zero(rows, p);
     int row = 0;
-    for (int i : out.measurements) {
+    for (int t = 0; t < num_tasks; ++t) {
+        const ResultLayout& layout = layouts[static_cast<std::size_t>(t)];
+        const double* buffer = shared.data() + task_offset(sizes, t);
+        const int i = out.measurements[static_cast<std::size_t>(t)];
+        m_simulations += static_cast<int>(buffer[ResultLayout::SOLVES]);
+        const int status = static_cast<int>(buffer[ResultLayout::STATUS]);
+        if (status != SOLVED) {
+            // The first failure in measurement order is the serial loop's: its rank throws the
+            // exception itself, the others its message.
+            const std::string message = ensemble.broadcast(local_message, ensemble.owner(t));
+            if (ensemble.runs(t)) std::rethrow_exception(local_failure);
+            if (status == FAILED) throw Error(message);
+            throw std::runtime_error(message);
+        }
         const Measurement& m = m_set.measurements[static_cast<std::size_t>(i)];
-        MatX J;
-        ProbeResult result = solve(i, s, with_jacobian, &J, &out.back_solves);
+        ProbeResult result;
+        result.force = buffer[ResultLayout::FORCE];
+        out.back_solves += static_cast<int>(buffer[ResultLayout::BACK_SOLVES]);
+        for (int j = 0; j < layout.markers; ++j)
+            result.marker_positions.emplace_back(buffer[ResultLayout::MARKERS + 3 * j], buffer[ResultLayout::MARKERS + 3 * j + 1],
+                                                 buffer[ResultLayout::MARKERS + 3 * j + 2]);
+        result.x = Eigen::Map<const VecX>(buffer + layout.x(), layout.dofs);
+        result.footprint = m_impl->footprints[static_cast<std::size_t>(i)];
+        m_warm[static_cast<std::size_t>(i)] = result.x;
         const int begin = row;
         for (std::size_t j = 0; j < m.markers.size(); ++j) {
             const Marker& k = m.markers[j];
@@ -501,7 +605,7 @@ ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, co
             out.residuals[row] = (result.force - *m.force) / m.force_sigma;
             ++row;
         }
-        if (with_jacobian) out.jacobian.middleRows(begin, row - begin) = J;
+        if (with_jacobian) out.jacobian.middleRows(begin, row - begin) = Eigen::Map<const MatX>(buffer + layout.J(), layout.rows, p);
         out.results.push_back(std::move(result));
     }
     return out;
@@ -509,7 +613,9 @@ ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, co
 
 ProbeResult ProbeProblem::simulate_scene_materials(int index)
 {
-    return solve(index, m_impl->base, false, nullptr, nullptr);
+    ProbeResult result = solve(index, m_impl->base, false, nullptr, nullptr);
+    m_warm[static_cast<std::size_t>(index)] = result.x;
+    return result;
 }
 
 }  // namespace sinew::fitting

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include <sinew/common/ensemble.hpp>
 #include <sinew/fitting/measurements.hpp>
 #include <sinew/mesh/tet_mesh.hpp>
 #include <sinew/scene/scene.hpp>
@@ -119,16 +120,24 @@ public:
     int poisson_parameter() const { return m_poisson_parameter; }
 
     /// Simulates the measurements `which` (all when empty) with E = exp(theta) and returns
-    /// their residuals, and the Jacobian when `with_jacobian`. Throws Error naming the
-    /// measurement whose equilibrium did not converge.
+    /// their residuals, and the Jacobian when `with_jacobian`. Throws Error naming the first
+    /// measurement (in the order of `which`) whose equilibrium did not converge. Under an
+    /// ensemble of several ranks (use_ensemble) the measurements' solves are spread over the
+    /// ranks and every rank returns the same evaluation, bit for bit; every rank must call it
+    /// with the same arguments.
     ProbeEvaluation evaluate(const VecX& theta, bool with_jacobian, const std::vector<int>& which = {});
 
     /// Simulates measurement `index` on the scene's own materials (the ground truth of
     /// capture-synth), without sensitivities.
     ProbeResult simulate_scene_materials(int index);
 
-    /// Equilibrium solves done so far.
+    /// Equilibrium solves done so far (by all ranks of the ensemble together).
     int simulations() const { return m_simulations; }
+
+    /// Spreads evaluate()'s equilibrium solves over the ranks of `ensemble` (round robin over
+    /// the measurements evaluated, each rank solving its share serially); null: this process
+    /// solves them all. The ensemble must outlive its use here.
+    void use_ensemble(const Ensemble* ensemble) { m_ensemble = ensemble; }
 
 private:
     struct Impl;
@@ -146,6 +155,7 @@ private:
     int m_poisson_parameter = -1;
     VecX m_theta;  ///< θ of the evaluation under way (the ν sensitivities need E and ν)
     int m_simulations = 0;
+    const Ensemble* m_ensemble = nullptr;
 };
 
 /// The probe's footprint: boundary vertices within `radius` of `contact` that are not fixed.
