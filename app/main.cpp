@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "fit_commands.hpp"
+#include "sweep_command.hpp"
 #include "viewer/view_command.hpp"
 
 int main(int argc, char** argv)
@@ -121,6 +122,9 @@ int main(int argc, char** argv)
     FitCommands fitting;
     add_fit_commands(app, fitting);
 
+    SweepCommand sweep;
+    add_sweep_command(app, sweep);
+
     CLI::App* list_cmd = app.add_subcommand("list", "Materials, integrators, solvers and mesh formats");
 
     std::string topic = "scene";
@@ -135,7 +139,7 @@ int main(int argc, char** argv)
         std::string names;
         bool known = false;
         for (const CLI::App* sub : {run_cmd, validate_cmd, info_cmd, tet_cmd, convert_cmd, render_cmd, plot_cmd, view_cmd,
-                                  fitting.capture, fitting.fit, list_cmd, docs_cmd}) {
+                                  fitting.capture, fitting.fit, sweep.command, list_cmd, docs_cmd}) {
             known = known || sub->get_name() == argv[1];
             names += (names.empty() ? "" : ", ") + sub->get_name();
         }
@@ -171,6 +175,7 @@ int main(int argc, char** argv)
 #endif
         }
         if (const std::optional<int> status = run_fit_commands(fitting)) return *status;
+        if (const std::optional<int> status = run_sweep_command(sweep)) return *status;
         if (*list_cmd) return list_command();
         if (*docs_cmd) return docs_command(topic, docs_output);
     } catch (const sinew::Error& e) {

@@ -351,7 +351,7 @@ TEST(Cli, HelpListsEverySubcommand)
     const ProcessResult r = run_sinew({"--help"});
     ASSERT_TRUE(r.exited_normally()) << r.describe();
     EXPECT_EQ(r.exit_code, 0) << r.describe();
-    for (const char* sub : {"run", "validate", "info", "list", "docs", "render", "plot", "capture-synth", "fit"})
+    for (const char* sub : {"run", "validate", "info", "list", "docs", "render", "plot", "capture-synth", "fit", "sweep"})
         EXPECT_THAT(r.out, HasSubstr(sub));
 }
 

@@ -1,5 +1,6 @@
 // Ensemble mode: independent serial solves spread over two ranks under mpirun give what one
-// process gives, bit for bit — a fit's parameters and every file it writes — because each solve runs the same serial code on the
+// process gives, bit for bit — a sweep's runs (sweep.csv numbers, final frames) and a fit's
+// parameters and every file it writes — because each solve runs the same serial code on the
 // same inputs and the results are copied, then combined in task order on every rank.
 
 #include <sinew/distributed/mpi_ensemble.hpp>
@@ -10,6 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include <sinew/mesh/read_vtk.hpp>
 
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
@@ -35,6 +38,78 @@ std::string file_text(const fs::path& path)
     std::stringstream text;
     text << in.rdbuf();
     return text.str();
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& path)
+{
+    std::ifstream in(path);
+    std::vector<std::vector<std::string>> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> row;
+        std::stringstream fields(line);
+        std::string field;
+        while (std::getline(fields, field, ',')) row.push_back(field);
+        if (!line.empty() && line.back() == ',') row.emplace_back();  // an empty last column
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+TEST(MpiEnsemble, SweepOnTwoRanksMatchesTheSerialSweep)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("ensemble_sweep");
+    const std::vector<std::string> sweep = {"sweep", testing::test_data("distributed/cantilever.json").string(),
+                                            "--set", "/materials/0/youngs_modulus=1e6,3e6", "--set",
+                                            "/time/dt=0.01,0.02", "--steps", "2", "--threads", "1"};
+    std::vector<std::string> serial_arguments = sweep;
+    serial_arguments.insert(serial_arguments.end(), {"-o", (tmp / "serial").string()});
+    const testing::ProcessResult serial = testing::run_sinew(serial_arguments, std::chrono::seconds(60));
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    std::vector<std::string> mpi_arguments = sweep;
+    mpi_arguments.insert(mpi_arguments.end(), {"-o", (tmp / "mpi").string()});
+    const testing::ProcessResult mpi = run_two_ranks(mpi_arguments);
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.err, HasSubstr("run_001 on rank 1")) << mpi.describe();
+    EXPECT_THAT(mpi.err, HasSubstr("4 runs on 2 ranks")) << mpi.describe();
+
+    const auto rows_serial = read_csv(tmp / "serial" / "sweep.csv");
+    const auto rows_mpi = read_csv(tmp / "mpi" / "sweep.csv");
+    ASSERT_EQ(rows_serial.size(), 5u);
+    ASSERT_EQ(rows_mpi.size(), rows_serial.size());
+    const std::vector<std::string>& header = rows_serial[0];
+    ASSERT_EQ(rows_mpi[0], header);
+    for (std::size_t k = 1; k < rows_serial.size(); ++k) {
+        ASSERT_EQ(rows_serial[k].size(), header.size()) << k;
+        ASSERT_EQ(rows_mpi[k].size(), header.size()) << k;
+        for (std::size_t column = 0; column < header.size(); ++column) {
+            if (header[column] == "wall_seconds") continue;
+            if (header[column] == "rank") {
+                EXPECT_EQ(rows_serial[k][column], "0");
+                EXPECT_EQ(rows_mpi[k][column], std::to_string((k - 1) % 2)) << "round robin";
+                continue;
+            }
+            EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << header[column] << ", run " << k - 1;
+        }
+    }
+    // Each rank wrote its runs' folders: the same final frames, to the bit.
+    for (const char* run : {"run_000", "run_001", "run_002", "run_003"}) {
+        const Points a = mesh::read_vtu(tmp / "serial" / run / "frame_00002.vtu").X;
+        const Points b = mesh::read_vtu(tmp / "mpi" / run / "frame_00002.vtu").X;
+        ASSERT_EQ(a.rows(), b.rows());
+        EXPECT_EQ((a - b).cwiseAbs().maxCoeff(), 0.0) << run;
+        // Its stats, step by step, but for the timings.
+        const auto stats_serial = read_csv(tmp / "serial" / run / "stats.csv");
+        const auto stats_mpi = read_csv(tmp / "mpi" / run / "stats.csv");
+        ASSERT_EQ(stats_serial.size(), 3u);
+        ASSERT_EQ(stats_mpi.size(), 3u);
+        for (std::size_t column = 0; column < stats_serial[0].size(); ++column) {
+            const std::string& name = stats_serial[0][column];
+            if (name.size() > 8 && name.substr(name.size() - 8) == "_seconds") continue;
+            for (std::size_t k = 1; k < 3; ++k) EXPECT_EQ(stats_mpi[k][column], stats_serial[k][column]) << run << " " << name;
+        }
+    }
 }
 
 // The fit of examples/08_tissue_fit, shortened (3 probes, 20 markers), per region with the
