@@ -199,7 +199,7 @@ std::vector<SweepRunResult> run_sweep(const fs::path& scene_path, const std::vec
             scenes.push_back(scene::scene_from_json(sweep_document(base, axes, choice), scene_path));
         } catch (const SceneError& e) {
             throw SceneError(e.json_path(),
-                             fmt::format("{} (run {}: {})", e.problem(), sweep_run_name(k, count), describe_choice(axes, choice)),
+                             fmt::format("{} ({}: {})", e.problem(), sweep_run_name(k, count), describe_choice(axes, choice)),
                              scene_path.string());
         }
         if (options.threads) scenes.back().threads = *options.threads;
@@ -281,8 +281,9 @@ void write_sweep_csv(const fs::path& path, const std::vector<SweepAxis>& axes, c
         text += sweep_run_name(r.run, count);
         for (std::size_t k = 0; k < axes.size(); ++k)
             text += "," + csv_field(axes[k].values[static_cast<std::size_t>(r.choice[k])].dump());
-        text += fmt::format(",{},{},{},{},{},{},{}\n", to_string(r.status), r.steps, r.newton_iterations,
-                            number(r.wall_seconds), number(r.final_energy), r.rank, csv_field(r.message));
+        // Energies round-trip (17 digits); times to the millisecond.
+        text += fmt::format(",{},{},{},{:.3f},{},{},{}\n", to_string(r.status), r.steps, r.newton_iterations,
+                            r.wall_seconds, number(r.final_energy), r.rank, csv_field(r.message));
     }
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
     write_file_atomically(path, text);
