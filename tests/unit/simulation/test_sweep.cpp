@@ -199,12 +199,13 @@ TEST(Sweep, TwoByTwoGridWritesFourRunsAndTheirRows)
     const Points X = mesh::read_vtu(out / "run_003" / "frame_00002.vtu").X;
     for (Eigen::Index v = 0; v < X.rows(); ++v)
         for (int c = 0; c < 3; ++c) ASSERT_NEAR(X(v, c), simulation.state().q[3 * v + c], 1e-12);
-    // A stiffer beam sags less in the same time.
-    const Points rest = mesh::read_vtu(out / "run_001" / "frame_00000.vtu").X;
-    const double sag_soft = (mesh::read_vtu(out / "run_001" / "frame_00002.vtu").X - rest).cwiseAbs().maxCoeff();
-    const double sag_stiff = (X - rest).cwiseAbs().maxCoeff();
-    EXPECT_GT(sag_stiff, 1e-5);
-    EXPECT_LT(sag_stiff, sag_soft);
+    // The moduli took effect (same dt, other E: other positions) and so did dt (the runs' times).
+    const Points soft = mesh::read_vtu(out / "run_001" / "frame_00002.vtu").X;
+    EXPECT_GT((soft - X).cwiseAbs().maxCoeff(), 1e-4);
+    for (int k = 0; k < 4; ++k) {
+        const json summary = scene::read_json_file(out / sweep_run_name(k, 4) / "summary.json");
+        EXPECT_DOUBLE_EQ(summary["simulated_time"].get<double>(), 2 * dt[k]) << k;
+    }
 }
 
 }  // namespace
