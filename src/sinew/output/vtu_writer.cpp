@@ -94,6 +94,44 @@ void write_vtu(const std::filesystem::path& path, const Points& x, const Tets& T
     write_file_atomically(path, out);
 }
 
+VtuArrays vtu_arrays(const std::vector<Field>& point_fields, const std::vector<Field>& cell_fields,
+                     const std::vector<IntField>& cell_int_fields)
+{
+    VtuArrays arrays;
+    for (const Field& f : point_fields) arrays.point.push_back({"Float64", f.name, f.components});
+    for (const Field& f : cell_fields) arrays.cell.push_back({"Float64", f.name, f.components});
+    for (const IntField& f : cell_int_fields) arrays.cell.push_back({"Int32", f.name, 1});
+    return arrays;
+}
+
+void write_pvtu(const std::filesystem::path& path, const VtuArrays& arrays, const std::vector<std::string>& pieces)
+{
+    for (const std::string& piece : pieces) {
+        if (piece.empty() || piece.front() == '/' || std::filesystem::path(piece).is_absolute())
+            fail("{}: piece '{}' must be a path relative to the .pvtu's folder", path.string(), piece);
+        if (piece.find_first_of("\"&<>") != std::string::npos)
+            fail("{}: piece '{}' holds a character XML would need escaped", path.string(), piece);
+    }
+    auto declare = [](std::string& out, const ArrayInfo& a) {
+        out += fmt::format("      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n", a.type, a.name,
+                           a.components);
+    };
+    std::string out = "<?xml version=\"1.0\"?>\n"
+                      "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                      "header_type=\"UInt64\">\n"
+                      "  <PUnstructuredGrid GhostLevel=\"0\">\n"
+                      "    <PPoints>\n";
+    declare(out, {"Float64", "Points", 3});
+    out += "    </PPoints>\n    <PPointData>\n";
+    for (const ArrayInfo& a : arrays.point) declare(out, a);
+    out += "    </PPointData>\n    <PCellData>\n";
+    for (const ArrayInfo& a : arrays.cell) declare(out, a);
+    out += "    </PCellData>\n";
+    for (const std::string& piece : pieces) out += fmt::format("    <Piece Source=\"{}\"/>\n", piece);
+    out += "  </PUnstructuredGrid>\n</VTKFile>\n";
+    write_file_atomically(path, out);
+}
+
 void write_pvd(const std::filesystem::path& path, const std::vector<std::pair<double, std::string>>& frames)
 {
     std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";

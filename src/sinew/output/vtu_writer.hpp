@@ -30,6 +30,32 @@ void write_vtu(const std::filesystem::path& path, const Points& x, const Tets& T
                const std::vector<Field>& point_fields, const std::vector<Field>& cell_fields,
                const std::vector<IntField>& cell_int_fields);
 
+/// One data array of a .vtu as a parallel file (.pvtu) declares it: its VTK type, name and
+/// component count.
+struct ArrayInfo {
+    std::string type;  ///< "Float64" or "Int32", as write_vtu writes the field
+    std::string name;
+    int components = 1;
+};
+
+/// The arrays write_vtu writes for these fields: point arrays, then cell arrays (the Float64
+/// cell fields, then the Int32 ones), each in the given order. Values are not looked at.
+struct VtuArrays {
+    std::vector<ArrayInfo> point;
+    std::vector<ArrayInfo> cell;
+};
+VtuArrays vtu_arrays(const std::vector<Field>& point_fields, const std::vector<Field>& cell_fields,
+                     const std::vector<IntField>& cell_int_fields);
+
+/// Writes a parallel unstructured grid (.pvtu) atomically: the arrays every piece holds
+/// (PPoints, PPointData, PCellData) and one Piece per file. ParaView loads the pieces
+/// together as one dataset.
+/// @param path  the .pvtu;  @param arrays  what each piece holds (vtu_arrays of its fields)
+/// @param pieces  the piece .vtu files, relative to the .pvtu's folder (forward slashes)
+/// @throws Error when a piece path is empty, absolute, or holds a character that XML would
+///         need to escape (", &, <, >)
+void write_pvtu(const std::filesystem::path& path, const VtuArrays& arrays, const std::vector<std::string>& pieces);
+
 /// A ParaView .pvd collection: (time, file relative to the .pvd) per frame. Written atomically.
 void write_pvd(const std::filesystem::path& path,
                const std::vector<std::pair<double, std::string>>& frames);
