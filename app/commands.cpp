@@ -27,6 +27,7 @@
 #include <sinew/simulation/simulation.hpp>
 #ifdef SINEW_HAVE_PETSC
 #include <sinew/distributed/distributed_system.hpp>
+#include <sinew/distributed/frame_pieces.hpp>
 #include <sinew/distributed/session.hpp>
 #endif
 
@@ -139,8 +140,9 @@ int run_command(const RunArguments& arguments)
 #ifdef SINEW_HAVE_PETSC
     std::unique_ptr<distributed::DistributedSystem> body;
     if (session) {
-        body = std::make_unique<distributed::DistributedSystem>(*session, simulation.model());
+        body = std::make_unique<distributed::DistributedSystem>(*session, simulation.model(), scene.partitioner);
         simulation.use_system(&body->system());
+        simulation.set_frame_piece(distributed::frame_piece(*session, *body));
     }
     const bool writes = !session || session->rank() == 0;
 #else
@@ -165,6 +167,7 @@ int run_command(const RunArguments& arguments)
     options.max_steps = arguments.max_steps;
     // Other ranks step along and write nothing; rank 0 has the whole state.
     options.write_outputs = writes;
+    options.write_frame_piece = true;  // output.distributed_frames = "pieces": every rank its own
     // SIGINT (Ctrl-C) and SIGTERM stop the run at the next step boundary, after a checkpoint.
     g_stop_signal = 0;
     if (!distributed) {
@@ -192,6 +195,9 @@ int run_command(const RunArguments& arguments)
     if (arguments.render || scene.output.render) {
         if (!scene.output.vtu)
             throw SceneError("/output/vtu", "rendering draws the .vtu frames: output.vtu must be true",
+                             arguments.scene.string());
+        if (scene.output.distributed_frames == "pieces")
+            throw SceneError("/output/distributed_frames", "rendering draws whole .vtu frames: use \"gather\"",
                              arguments.scene.string());
         const double frame_dt = scene.time.frame_dt > 0 ? scene.time.frame_dt : scene.time.dt;
         pictures = std::make_unique<RunPictures>(scene.output.render.value_or(scene::OutputSettings::Render{}),

@@ -27,3 +27,9 @@ if(SINEW_BUILD_TESTS)
     set_tests_properties(bench_smoke_${module} PROPERTIES LABELS bench TIMEOUT 120)
   endforeach()
 endif()
+
+# The partitioners' interface sizes (docs/distributed.md), when the distributed module is built.
+if(TARGET sinew_distributed)
+  add_executable(sinew_partition_quality distributed/partition_quality.cpp)
+  target_link_libraries(sinew_partition_quality PRIVATE sinew::sinew sinew_distributed sinew_warnings)
+endif()

@@ -5,6 +5,7 @@
 #include <sinew/common/error.hpp>
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
+#include <sinew/distributed/graph_partition.hpp>
 
 namespace sinew::distributed {
 namespace {
@@ -66,11 +67,15 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
     if (scene.threads == 0) scene.threads = 1;
 }
 
-DistributedSystem::DistributedSystem(const Session& session, const simulation::Model& model)
+DistributedSystem::DistributedSystem(const Session& session, const simulation::Model& model,
+                                     const std::string& partitioner)
     : m_session(session), m_system(model.system())
 {
     const mesh::TetMesh& mesh = model.mesh();
-    m_partition = partition_elements(mesh.X, mesh.T, session.size());
+    if (partitioner != "rcb" && partitioner != "petsc")
+        fail("DistributedSystem: unknown partitioner '{}' (rcb or petsc)", partitioner);
+    m_partition = partitioner == "petsc" ? graph_partition(session, mesh.T, session.size())
+                                         : partition_elements(mesh.X, mesh.T, session.size());
     m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, model.dofs());
     m_hessian = std::make_unique<DistributedHessian>(session, *model.system().pattern, m_ownership,
                                                      &model.rest_positions());

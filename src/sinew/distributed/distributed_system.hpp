@@ -40,7 +40,9 @@ class DistributedSystem {
 public:
     /// @param session, model  outlive this. Registers the "petsc" linear solver for the
     /// lifetime of this object. Collective.
-    DistributedSystem(const Session& session, const simulation::Model& model);
+    /// @param partitioner  solver.partitioner: "rcb" (partition_elements) or "petsc"
+    ///        (graph_partition)
+    DistributedSystem(const Session& session, const simulation::Model& model, const std::string& partitioner = "rcb");
     ~DistributedSystem();
     DistributedSystem(const DistributedSystem&) = delete;
     DistributedSystem& operator=(const DistributedSystem&) = delete;

@@ -367,6 +367,7 @@ Scene convert(const json& j, const std::filesystem::path& source)
     scene.projection = to_projection(solver["psd_projection"].get<std::string>());
     scene.project_on_demand = solver["project_on_demand"].get<bool>();
     scene.petsc_options = solver["petsc_options"].get<std::string>();
+    scene.partitioner = solver["partitioner"].get<std::string>();
 
     const json& output = j["output"];
     scene.output.directory = output["directory"].get<std::string>();
@@ -381,6 +382,7 @@ Scene convert(const json& j, const std::filesystem::path& source)
         scene.output.display = display.is_absolute() ? display : base / display;
     }
     scene.output.checkpoint_every = output["checkpoint_every"].get<int>();
+    scene.output.distributed_frames = output["distributed_frames"].get<std::string>();
     if (output.contains("render")) {
         const json& render = output["render"];
         OutputSettings::Render settings;
@@ -391,6 +393,13 @@ Scene convert(const json& j, const std::filesystem::path& source)
         settings.video = render.value("video", settings.video.string());
         scene.output.render = settings;
     }
+    if (scene.output.distributed_frames == "pieces" && !scene.output.vtu)
+        throw SceneError("/output/distributed_frames", "\"pieces\" splits the .vtu frames, and output.vtu is false: "
+                                                       "set output.vtu to true or leave distributed_frames out");
+    if (scene.output.distributed_frames == "pieces" && scene.output.render)
+        throw SceneError("/output/distributed_frames", "\"pieces\" writes no whole frame_NNNNN.vtu for the pictures "
+                                                       "output.render draws: use \"gather\" or render afterwards from "
+                                                       "a gathered run");
     const json& fit = j["fit"];
     scene.fit.parameters = fit["parameters"].get<std::string>();
     scene.fit.elements_of = fit["elements_of"].get<std::vector<int>>();

@@ -196,6 +196,10 @@ struct OutputSettings {
     /// tets by barycentric coordinates and written per frame as display_NNNNN.obj.
     std::optional<std::filesystem::path> display;
     int checkpoint_every = 0;  ///< frames between checkpoints (0: only on SIGINT/SIGTERM)
+    /// How the .vtu frames of a distributed run are written: "gather" (rank 0 writes each
+    /// frame whole) or "pieces" (each rank writes its elements, rank 0 a .pvtu naming them;
+    /// one piece on one process).
+    std::string distributed_frames = "gather";
     /// Pictures rendered as the run goes (`sinew run --render` asks for the defaults).
     struct Render {
         std::string field = "displacement";  ///< displacement, energy_density, J or region
@@ -239,6 +243,10 @@ struct Scene {
     bool project_on_demand = true;
     /// solver.petsc_options: PETSc options for the distributed path's KSP ("" for none).
     std::string petsc_options;
+    /// solver.partitioner: how the distributed path spreads the elements over the ranks, "rcb"
+    /// (recursive coordinate bisection) or "petsc" (PETSc's MatPartitioning of the element
+    /// graph, PT-Scotch where PETSc has it).
+    std::string partitioner = "rcb";
     ContactSettings contact;
     OutputSettings output;
     FitSettings fit;

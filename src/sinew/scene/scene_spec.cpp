@@ -372,6 +372,14 @@ Spec build_scene_spec()
                                              "a command line (e.g. `-ksp_type cg -pc_type hypre`); the command "
                                              "line's --petsc-options come after and win (docs/distributed.md).")
                                     .default_value(""))
+        .field("partitioner", Spec::string("Distributed path: how the elements are spread over the ranks: recursive "
+                                           "coordinate bisection of their centroids (`rcb`), or PETSc's "
+                                           "MatPartitioning of the elements' face-adjacency graph (`petsc`: "
+                                           "PT-Scotch where PETSc has it, `-mat_partitioning_type` in "
+                                           "`petsc_options` picks another). Serial runs have no partition "
+                                           "(docs/distributed.md).")
+                                   .choices({"rcb", "petsc"})
+                                   .default_value("rcb"))
         .field("line_search", line_search.default_value(json::object()));
 
     Spec output = Spec::object("What is written, and where.")
@@ -392,6 +400,14 @@ Spec build_scene_spec()
         .field("checkpoint_every", Spec::integer("Write a checkpoint (checkpoint.bin, for `sinew run --resume`) "
                                                  "every this many frames; 0: only when interrupted (SIGINT, SIGTERM).")
                                        .default_value(output_defaults.checkpoint_every).minimum(0))
+        .field("distributed_frames", Spec::string("How the .vtu frames are written under `mpirun`: `gather` (rank 0 "
+                                                  "writes each frame whole, frame_NNNNN.vtu) or `pieces` (each rank "
+                                                  "writes its own elements as frame_NNNNN/piece_RRRR.vtu with a "
+                                                  "`rank` and an `element_id` cell array, rank 0 a frame_NNNNN.pvtu "
+                                                  "naming them, listed in frames.pvd; one piece on one process). "
+                                                  "Other outputs stay whole, on rank 0 (docs/distributed.md).")
+                                       .choices({"gather", "pieces"})
+                                       .default_value(output_defaults.distributed_frames))
         .field("render", Spec::object("Render PNG frames of the surface as the run goes (as `sinew run "
                                       "--render`; headless OpenGL). The camera frames the first frame; "
                                       "`sinew render` afterwards frames the whole run.")

@@ -47,6 +47,45 @@ std::vector<std::string> stats_columns(const Model& model)
     return columns;
 }
 
+/// A frame restricted to some of its elements: the points they use, in increasing index,
+/// renumbered from 0, and the elements' tets in that numbering.
+struct PieceMesh {
+    std::vector<int> vertices;  ///< piece point → mesh vertex
+    Tets T;
+};
+
+PieceMesh piece_mesh(const Tets& T, int num_vertices, const std::vector<int>& elements)
+{
+    std::vector<int> local(static_cast<std::size_t>(num_vertices), -1);
+    for (int e : elements)
+        for (int a = 0; a < 4; ++a) local[static_cast<std::size_t>(T(e, a))] = 0;
+    PieceMesh piece;
+    for (int v = 0; v < num_vertices; ++v)
+        if (local[static_cast<std::size_t>(v)] == 0) {
+            local[static_cast<std::size_t>(v)] = static_cast<int>(piece.vertices.size());
+            piece.vertices.push_back(v);
+        }
+    piece.T.resize(static_cast<Eigen::Index>(elements.size()), 4);
+    for (std::size_t i = 0; i < elements.size(); ++i)
+        for (int a = 0; a < 4; ++a)
+            piece.T(static_cast<Eigen::Index>(i), a) = local[static_cast<std::size_t>(T(elements[i], a))];
+    return piece;
+}
+
+/// The entries `rows` of a field (components values per entry).
+std::vector<double> rows_of(const std::vector<double>& values, int components, const std::vector<int>& rows)
+{
+    std::vector<double> out;
+    out.reserve(rows.size() * static_cast<std::size_t>(components));
+    for (int r : rows)
+        for (int c = 0; c < components; ++c)
+            out.push_back(values[static_cast<std::size_t>(r) * static_cast<std::size_t>(components) +
+                                 static_cast<std::size_t>(c)]);
+    return out;
+}
+
+std::string piece_file(const std::string& stem, int piece) { return fmt::format("{}/piece_{:04d}.vtu", stem, piece); }
+
 }  // namespace
 
 Simulation::Simulation(const scene::Scene& scene)
@@ -64,6 +103,8 @@ Simulation::Simulation(const scene::Scene& scene)
     m_num_steps = std::max(m_num_steps, 1);
     if (scene.time.frame_dt > 0)
         m_steps_per_frame = std::max(1, static_cast<int>(std::llround(scene.time.frame_dt / scene.time.dt)));
+    m_piece.elements.resize(static_cast<std::size_t>(m_model->mesh().num_tets()));
+    for (std::size_t e = 0; e < m_piece.elements.size(); ++e) m_piece.elements[e] = static_cast<int>(e);
     if (scene.output.display) {
         mesh::SurfaceMesh surface = mesh::read_surface(*scene.output.display);
         surface.V = transformed(scene.mesh, surface.V);  // into the frame of the simulation mesh
@@ -183,11 +224,23 @@ void Simulation::record_stats(const time_integration::StepReport& report)
     m_stats.add_row(std::move(row));
 }
 
-void Simulation::write_frame(const std::filesystem::path& directory, int index)
+void Simulation::set_frame_piece(FramePiece piece)
+{
+    if (piece.count < 1 || piece.index < 0 || piece.index >= piece.count)
+        fail("frame piece {} of {}: the index must lie in [0, count)", piece.index, piece.count);
+    const int nt = m_model->mesh().num_tets();
+    for (std::size_t i = 0; i < piece.elements.size(); ++i)
+        if (piece.elements[i] < 0 || piece.elements[i] >= nt || (i > 0 && piece.elements[i] <= piece.elements[i - 1]))
+            fail("frame piece {}: element {} is not an increasing index below {}", piece.index, piece.elements[i], nt);
+    m_piece = std::move(piece);
+}
+
+void Simulation::write_frame(const std::filesystem::path& directory, int index, bool everything)
 {
     const Model& model = *m_model;
     const Points x = as_points(m_state.q);
-    if (m_scene.output.vtu) {
+    const bool pieces = m_scene.output.distributed_frames == "pieces";
+    if (m_scene.output.vtu && (everything || pieces)) {
         const std::string name = fmt::format("frame_{:05d}.vtu", index);
         const VecX u = m_state.q - model.rest_positions();
         const VecX psi = model.elastic().energy_densities(m_state.q);
@@ -206,10 +259,42 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index)
             {"region", std::vector<int>(mesh.region.data(), mesh.region.data() + mesh.region.size())},
             {"material", std::vector<int>(model.material_of_element().data(),
                                           model.material_of_element().data() + model.material_of_element().size())}};
-        output::write_vtu(directory / name, x, mesh.T, point_fields, cell_fields, int_fields);
-        m_frames.emplace_back(m_state.t, name);
-        output::write_pvd(directory / "frames.pvd", m_frames);
+        if (!pieces) {
+            output::write_vtu(directory / name, x, mesh.T, point_fields, cell_fields, int_fields);
+            m_frames.emplace_back(m_state.t, name);
+            output::write_pvd(directory / "frames.pvd", m_frames);
+        } else {
+            // The piece holds the whole frame's values on its elements and their points (point
+            // fields that average over elements, such as stresses, are the whole body's).
+            const std::string stem = fmt::format("frame_{:05d}", index);
+            const PieceMesh piece = piece_mesh(mesh.T, mesh.num_vertices(), m_piece.elements);
+            Points x_piece(static_cast<Eigen::Index>(piece.vertices.size()), 3);
+            for (std::size_t i = 0; i < piece.vertices.size(); ++i)
+                x_piece.row(static_cast<Eigen::Index>(i)) = x.row(piece.vertices[i]);
+            for (output::Field& f : point_fields) f.values = rows_of(f.values, f.components, piece.vertices);
+            for (output::Field& f : cell_fields) f.values = rows_of(f.values, f.components, m_piece.elements);
+            for (output::IntField& f : int_fields) {
+                std::vector<int> values;
+                values.reserve(m_piece.elements.size());
+                for (int e : m_piece.elements) values.push_back(f.values[static_cast<std::size_t>(e)]);
+                f.values = std::move(values);
+            }
+            int_fields.push_back({"element_id", m_piece.elements});
+            int_fields.push_back({"rank", std::vector<int>(m_piece.elements.size(), m_piece.index)});
+            output::write_vtu(directory / piece_file(stem, m_piece.index), x_piece, piece.T, point_fields,
+                              cell_fields, int_fields);
+            if (m_piece.wait_for_pieces) m_piece.wait_for_pieces();
+            if (everything) {
+                std::vector<std::string> files;
+                for (int r = 0; r < m_piece.count; ++r) files.push_back(piece_file(stem, r));
+                output::write_pvtu(directory / (stem + ".pvtu"),
+                                   output::vtu_arrays(point_fields, cell_fields, int_fields), files);
+                m_frames.emplace_back(m_state.t, stem + ".pvtu");
+                output::write_pvd(directory / "frames.pvd", m_frames);
+            }
+        }
     }
+    if (!everything) return;
     if (m_scene.output.obj) output::write_obj(directory / fmt::format("surface_{:05d}.obj", index), x, model.boundary());
     if (m_scene.output.msh) mesh::write_msh(directory / fmt::format("frame_{:05d}.msh", index), model.mesh(), &x);
     if (m_scene.output.medit) {
@@ -268,7 +353,8 @@ RunSummary Simulation::run(const RunOptions& options)
     // A resumed run has written its frames up to the checkpoint already.
     int frame_index = m_frames_written;
     if (frame_index == 0) {
-        if (options.write_outputs) write_frame(summary.output_directory, frame_index);
+        if (options.write_outputs || options.write_frame_piece)
+            write_frame(summary.output_directory, frame_index, options.write_outputs);
         m_frames_written = ++frame_index;
         frame_done();
     }
@@ -310,7 +396,8 @@ RunSummary Simulation::run(const RunOptions& options)
         }
         const bool frame_due = (m_steps_taken % m_steps_per_frame == 0) || m_steps_taken == last_step;
         if (frame_due) {
-            if (options.write_outputs) write_frame(summary.output_directory, frame_index);
+            if (options.write_outputs || options.write_frame_piece)
+                write_frame(summary.output_directory, frame_index, options.write_outputs);
             m_frames_written = ++frame_index;
             write_stats();
             frame_done();

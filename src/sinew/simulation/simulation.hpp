@@ -33,12 +33,28 @@ struct Progress {
     double elapsed_seconds = 0;
 };
 
+/// One process's share of each .vtu frame when a scene writes its frames as pieces
+/// (output.distributed_frames = "pieces", docs/distributed.md): piece `index` of `count`, the
+/// given elements with the points they use.
+struct FramePiece {
+    int index = 0;  ///< this piece, 0 … count − 1 (the rank); the `rank` cell array
+    int count = 1;  ///< pieces per frame (the ranks)
+    std::vector<int> elements;  ///< the piece's elements, increasing (empty: every element)
+    /// Called by every piece's process once its piece of a frame is written, before the
+    /// .pvtu naming all pieces is: waits until all are written (a barrier across the ranks),
+    /// so a .pvtu never names a missing piece. Null on one process.
+    std::function<void()> wait_for_pieces;
+};
+
 struct RunOptions {
     /// Overrides the scene's output directory when set.
     std::optional<std::filesystem::path> output_directory;
     /// Runs at most this many steps (tests, previews); the scene's duration otherwise.
     std::optional<int> max_steps;
     bool write_outputs = true;
+    /// With write_outputs false: still write this process's piece of each frame when the
+    /// scene writes pieces (the other ranks of a distributed run; set_frame_piece).
+    bool write_frame_piece = false;
     /// Called after every frame.
     std::function<void(const Progress&)> on_frame;
     /// Polled after every step: when it returns true (a signal handler's flag), the run writes
@@ -98,7 +114,14 @@ public:
     RunSummary run(const RunOptions& options);
 
     /// Writes the current state as frame `index` into `directory` (vtu and/or obj per scene).
-    void write_frame(const std::filesystem::path& directory, int index);
+    /// With output.distributed_frames = "pieces": frame_NNNNN/piece_RRRR.vtu of this process's
+    /// piece (set_frame_piece) and frame_NNNNN.pvtu naming every piece.
+    void write_frame(const std::filesystem::path& directory, int index) { write_frame(directory, index, true); }
+
+    /// The piece of each frame this process writes when the scene writes pieces; by default
+    /// piece 0 of 1 with every element. `piece.elements` must be valid element indices.
+    void set_frame_piece(FramePiece piece);
+    const FramePiece& frame_piece() const { return m_piece; }
 
     /// The stats collected so far, one row per step.
     const output::StatsTable& stats() const { return m_stats; }
@@ -122,6 +145,8 @@ public:
 
 private:
     void record_stats(const time_integration::StepReport& report);
+    /// everything false: only this process's frame piece (pieces scenes; nothing otherwise).
+    void write_frame(const std::filesystem::path& directory, int index, bool everything);
     /// One step of size h, split recursively while it fails (depth: splits so far).
     time_integration::StepReport advance(double h, int depth);
 
@@ -138,6 +163,7 @@ private:
     std::vector<std::pair<double, std::string>> m_frames;  // for the .pvd
     int m_frames_written = 0;                               // frames 0 … m_frames_written − 1 done
     std::unique_ptr<DisplayMesh> m_display;
+    FramePiece m_piece;  // output.distributed_frames = "pieces"
     output::PointCache m_surface_cache;  // output.pc2: the boundary surface per frame
     output::PointCache m_display_cache;  // and the display mesh
     std::vector<int> m_surface_vertices; // the boundary vertices, in surface_NNNNN.obj's order

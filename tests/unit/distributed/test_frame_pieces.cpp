@@ -1,0 +1,151 @@
+// Per-rank frames under mpirun: with output.distributed_frames = "pieces" each of two ranks
+// writes its own elements, rank 0 a .pvtu naming both pieces, and the pieces together are the
+// serial run's frame.
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sinew/distributed/partition.hpp>
+#include <sinew/mesh/read_vtk.hpp>
+#include <sinew/scene/json_reader.hpp>
+#include <sinew/scene/load_scene.hpp>
+#include <sinew/simulation/model.hpp>
+
+#include "support/paths.hpp"
+#include "support/run_process.hpp"
+
+namespace sinew::distributed {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+// As in DistributedSystem.TwoRanksUnderMpirunMatchTheSerialRun: 1e-9 m per step over 5 steps,
+// with a margin of two.
+constexpr double POSITION_TOLERANCE = 1e-8;
+
+std::string read_text(const fs::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::vector<std::string> matches(const std::string& text, const std::string& pattern)
+{
+    const std::regex re(pattern);
+    std::vector<std::string> found;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
+        found.push_back((*it)[1]);
+    return found;
+}
+
+/// The names of the PDataArrays in `section` of a .pvtu.
+std::set<std::string> declared(const std::string& pvtu, const std::string& section)
+{
+    const std::size_t begin = pvtu.find("<" + section + ">");
+    const std::size_t end = pvtu.find("</" + section + ">");
+    if (begin == std::string::npos || end == std::string::npos) return {};
+    const std::vector<std::string> names = matches(pvtu.substr(begin, end - begin), R"re(<PDataArray [^>]*Name="([^"]+)")re");
+    return {names.begin(), names.end()};
+}
+
+testing::ProcessResult mpirun(int ranks, const std::vector<std::string>& arguments)
+{
+    std::vector<std::string> command = {SINEW_MPIEXEC, "-n", std::to_string(ranks), "--allow-run-as-root",
+                                        "--oversubscribe", "--bind-to", "none", "--mca", "btl", "self,vader", "--mca",
+                                        "mpi_yield_when_idle", "1", testing::sinew_cli().string()};
+    command.insert(command.end(), arguments.begin(), arguments.end());
+    return testing::run_process(command, std::chrono::seconds(60));
+}
+
+TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_frame_pieces");
+    const fs::path cantilever = testing::test_data("distributed/cantilever.json");
+    nlohmann::json scene_json = scene::read_json_file(cantilever);
+    scene_json["output"]["distributed_frames"] = "pieces";
+    std::ofstream(tmp / "pieces.json") << scene_json.dump(2);
+
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", cantilever.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi = mpirun(2, {"run", (tmp / "pieces.json").string(), "-o", (tmp / "mpi").string()});
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.err + mpi.out, HasSubstr("distributed over 2 ranks")) << mpi.describe();
+
+    // Rank 0's whole-body outputs as before; frames as .pvtu files of pieces.
+    const fs::path out = tmp / "mpi";
+    for (const char* name : {"stats.csv", "summary.json", "frames.pvd", "frame_00005.pvtu"})
+        EXPECT_TRUE(fs::exists(out / name)) << name;
+    EXPECT_FALSE(fs::exists(out / "frame_00005.vtu"));
+    const std::vector<std::string> listed = matches(read_text(out / "frames.pvd"), R"re(file="([^"]+)")re");
+    ASSERT_EQ(listed.size(), 6u);
+    EXPECT_EQ(listed.back(), "frame_00005.pvtu");
+
+    const std::string pvtu = read_text(out / "frame_00005.pvtu");
+    EXPECT_EQ(pvtu.rfind("<?xml", 0), 0u);
+    EXPECT_THAT(pvtu, HasSubstr("<VTKFile type=\"PUnstructuredGrid\""));
+    EXPECT_THAT(pvtu, ::testing::EndsWith("</VTKFile>\n"));
+    const std::vector<std::string> sources = matches(pvtu, R"re(<Piece Source="([^"]+)"/>)re");
+    ASSERT_EQ(sources, (std::vector<std::string>{"frame_00005/piece_0000.vtu", "frame_00005/piece_0001.vtu"}));
+
+    // Each piece holds exactly its rank's elements (the partition every rank computes), and
+    // their vertices where the serial run put them.
+    const simulation::Model model(scene::load_scene(cantilever));
+    const mesh::TetMesh& rest = model.mesh();
+    const ElementPartition partition = partition_elements(rest.X, rest.T, 2);
+    const mesh::TetMesh serial_frame = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu");
+    ASSERT_EQ(serial_frame.num_tets(), rest.num_tets());
+    std::vector<int> seen(static_cast<std::size_t>(rest.num_tets()), 0);
+    double worst = 0;
+    for (int r = 0; r < 2; ++r) {
+        SCOPED_TRACE(sources[static_cast<std::size_t>(r)]);
+        ASSERT_TRUE(fs::exists(out / sources[static_cast<std::size_t>(r)]));
+        const mesh::TetMesh piece = mesh::read_vtu(out / sources[static_cast<std::size_t>(r)]);
+        // The serial frame's point fields, declared and present in each piece.
+        std::set<std::string> point_fields;
+        for (const auto& [name, values] : serial_frame.point_data) point_fields.insert(name);
+        EXPECT_EQ(declared(pvtu, "PPointData"), point_fields);
+        for (const auto& [name, values] : piece.point_data) EXPECT_TRUE(declared(pvtu, "PPointData").count(name));
+        EXPECT_EQ(piece.point_data.size(), point_fields.size());
+        for (const auto& [name, values] : piece.cell_data) EXPECT_TRUE(declared(pvtu, "PCellData").count(name)) << name;
+        const VecX& ids = piece.cell_data.at("element_id");
+        const VecX& rank = piece.cell_data.at("rank");
+        std::vector<int> elements;
+        for (int i = 0; i < piece.num_tets(); ++i) {
+            const int e = static_cast<int>(ids[i]);
+            ASSERT_GE(e, 0);
+            ASSERT_LT(e, rest.num_tets());
+            elements.push_back(e);
+            ++seen[static_cast<std::size_t>(e)];
+            EXPECT_EQ(rank[i], r);
+            for (int a = 0; a < 4; ++a) {
+                worst = std::max(worst, (piece.X.row(piece.T(i, a)) - serial_frame.X.row(serial_frame.T(e, a)))
+                                            .cwiseAbs()
+                                            .maxCoeff());
+                EXPECT_LT((piece.point_data.at("displacement").row(piece.T(i, a)) -
+                           serial_frame.point_data.at("displacement").row(serial_frame.T(e, a)))
+                              .cwiseAbs()
+                              .maxCoeff(),
+                          POSITION_TOLERANCE);
+            }
+        }
+        EXPECT_EQ(elements, partition.elements[static_cast<std::size_t>(r)]);
+    }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), rest.num_tets()) << "every element in exactly one piece";
+    EXPECT_LT(worst, POSITION_TOLERANCE);
+    EXPECT_GT((serial_frame.X - mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X).cwiseAbs().maxCoeff(), 1e-3)
+        << "the beam must move";
+}
+
+}  // namespace
+}  // namespace sinew::distributed

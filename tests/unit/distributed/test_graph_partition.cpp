@@ -1,0 +1,264 @@
+// The PETSc (PT-Scotch) partitioner: the dual graph and edge cut against brute force, the
+// partition and ownership invariants of the coordinate bisection also for graph parts, its
+// balance, its interface against RCB's on a real mesh, and a two-rank run with it against the
+// serial run.
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+
+#include <fmt/format.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sinew/common/error.hpp>
+#include <sinew/distributed/graph_partition.hpp>
+#include <sinew/mesh/box_mesh.hpp>
+#include <sinew/mesh/read_mesh.hpp>
+#include <sinew/mesh/read_vtk.hpp>
+#include <sinew/scene/json_reader.hpp>
+
+#include "support/paths.hpp"
+#include "support/run_process.hpp"
+
+namespace sinew::distributed {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+/// One PETSc for every test of this file that runs in this process (PETSc starts once per
+/// process; MPI cannot restart after it finalizes).
+const Session& session()
+{
+    setenv("OMPI_MCA_btl", "self,vader", 0);  // singleton MPI: loopback only
+    static const Session s("", "");
+    return s;
+}
+
+/// A 6 × 3 × 2-cell box (216 tets) with the x = 0 face fixed and one vertex fixed in y only.
+struct Case {
+    mesh::TetMesh mesh;
+    fem::DofMap dofs;
+};
+
+Case box_case()
+{
+    Case c{mesh::box_mesh(Vec3(0, 0, 0), Vec3(3, 1, 0.5), Vec3i(6, 3, 2)), {}};
+    std::vector<bool> fixed(static_cast<std::size_t>(3 * c.mesh.num_vertices()), false);
+    for (int v = 0; v < c.mesh.num_vertices(); ++v)
+        if (c.mesh.X(v, 0) == 0)
+            for (int a = 0; a < 3; ++a) fixed[static_cast<std::size_t>(3 * v + a)] = true;
+    fixed[static_cast<std::size_t>(3 * (c.mesh.num_vertices() - 1) + 1)] = true;
+    c.dofs = fem::DofMap(fixed);
+    return c;
+}
+
+int shared_vertices(const Tets& T, int e, int f)
+{
+    int shared = 0;
+    for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) shared += T(e, a) == T(f, b);
+    return shared;
+}
+
+/// Σ over ranks of the ghost DOFs: the interface each Newton solve exchanges.
+long total_ghosts(const DofOwnership& own)
+{
+    long total = 0;
+    for (const std::vector<int>& g : own.ghosts) total += static_cast<long>(g.size());
+    return total;
+}
+
+TEST(ElementGraph, NeighboursAreTheTetsSharingAFace)
+{
+    const Case c = box_case();
+    const ElementGraph graph = element_graph(c.mesh.T);
+    const int nt = c.mesh.num_tets();
+    ASSERT_EQ(graph.offsets.size(), static_cast<std::size_t>(nt + 1));
+    long edges = 0;
+    for (int e = 0; e < nt; ++e) {
+        std::vector<int> expected;
+        for (int f = 0; f < nt; ++f)
+            if (f != e && shared_vertices(c.mesh.T, e, f) == 3) expected.push_back(f);
+        const std::vector<int> neighbours(graph.neighbours.begin() + graph.offsets[static_cast<std::size_t>(e)],
+                                          graph.neighbours.begin() + graph.offsets[static_cast<std::size_t>(e + 1)]);
+        EXPECT_EQ(neighbours, expected) << "element " << e;
+        edges += static_cast<long>(expected.size());
+    }
+    EXPECT_GT(edges, 0);
+
+    // The cut of a partition: the face-sharing pairs on different ranks.
+    const ElementPartition p = partition_elements(c.mesh.X, c.mesh.T, 3);
+    long cut = 0;
+    for (int e = 0; e < nt; ++e)
+        for (int f = e + 1; f < nt; ++f)
+            cut += shared_vertices(c.mesh.T, e, f) == 3 &&
+                   p.rank_of_element[static_cast<std::size_t>(e)] != p.rank_of_element[static_cast<std::size_t>(f)];
+    EXPECT_GT(cut, 0);
+    EXPECT_EQ(edge_cut(graph, p), cut);
+    EXPECT_EQ(edge_cut(graph, partition_elements(c.mesh.X, c.mesh.T, 1)), 0);
+}
+
+TEST(ElementGraph, PartitionFromRanksListsEachRanksElements)
+{
+    const ElementPartition p = partition_from_ranks({1, 0, 1, 2}, 3);
+    EXPECT_EQ(p.elements, (std::vector<std::vector<int>>{{1}, {0, 2}, {3}}));
+    EXPECT_THROW(partition_from_ranks({0, 3}, 3), Error);
+    EXPECT_THROW(partition_from_ranks({0, -1}, 3), Error);
+}
+
+TEST(PetscPartition, EveryElementOnExactlyOneRankInBalancedShares)
+{
+    const Case c = box_case();
+    const int nt = c.mesh.num_tets();
+    for (int parts : {1, 2, 3, 5}) {
+        SCOPED_TRACE(fmt::format("{} parts", parts));
+        std::string type;
+        const ElementPartition p = graph_partition(session(), c.mesh.T, parts, &type);
+        if (has_ptscotch()) {
+            EXPECT_EQ(type, "ptscotch");
+        }
+        EXPECT_FALSE(type.empty());
+        ASSERT_EQ(p.num_ranks, parts);
+        ASSERT_EQ(p.elements.size(), static_cast<std::size_t>(parts));
+        std::vector<int> seen(static_cast<std::size_t>(nt), 0);
+        std::size_t largest = 0;
+        for (int r = 0; r < parts; ++r) {
+            const std::vector<int>& mine = p.elements[static_cast<std::size_t>(r)];
+            EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end()));
+            EXPECT_FALSE(mine.empty());
+            largest = std::max(largest, mine.size());
+            for (int e : mine) {
+                ++seen[static_cast<std::size_t>(e)];
+                EXPECT_EQ(p.rank_of_element[static_cast<std::size_t>(e)], r);
+            }
+        }
+        EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int n) { return n == 1; }));
+        // PT-Scotch's imbalance tolerance is 1 %; allow 5 % and one element.
+        EXPECT_LE(static_cast<double>(largest), 1.05 * nt / parts + 1);
+    }
+}
+
+TEST(PetscPartition, OwnershipRulesAndGhostsAsForCoordinateBisection)
+{
+    const Case c = box_case();
+    const int nf = c.dofs.num_free();
+    const int parts = 3;
+    const ElementPartition p = graph_partition(session(), c.mesh.T, parts);
+    const DofOwnership own = dof_ownership(c.mesh.T, c.mesh.num_vertices(), p, c.dofs);
+    ASSERT_EQ(own.ranges.size(), static_cast<std::size_t>(parts + 1));
+    EXPECT_EQ(own.ranges.front(), 0);
+    EXPECT_EQ(own.ranges.back(), nf);
+    EXPECT_TRUE(std::is_sorted(own.ranges.begin(), own.ranges.end()));
+    std::vector<int> sorted = own.global_index;
+    std::sort(sorted.begin(), sorted.end());
+    for (int k = 0; k < nf; ++k) {
+        ASSERT_EQ(sorted[static_cast<std::size_t>(k)], k) << "owned once";
+        EXPECT_EQ(own.free_of_global[static_cast<std::size_t>(own.global_index[static_cast<std::size_t>(k)])], k);
+    }
+    for (int r = 0; r < parts; ++r) {
+        // Brute force from the definition: the owner is the lowest rank with an element on a
+        // vertex; a rank's ghosts are the free DOFs of its elements owned elsewhere.
+        std::set<int> expected;
+        for (int e : p.elements[static_cast<std::size_t>(r)])
+            for (int a = 0; a < 4; ++a) {
+                const int v = c.mesh.T(e, a);
+                int lowest = parts;
+                for (int f = 0; f < c.mesh.num_tets(); ++f)
+                    for (int b = 0; b < 4; ++b)
+                        if (c.mesh.T(f, b) == v) lowest = std::min(lowest, p.rank_of_element[static_cast<std::size_t>(f)]);
+                ASSERT_EQ(own.owner_of_vertex[static_cast<std::size_t>(v)], lowest);
+                const int g_begin = own.ranges[static_cast<std::size_t>(lowest)];
+                const int g_end = own.ranges[static_cast<std::size_t>(lowest + 1)];
+                for (int d = 0; d < 3; ++d) {
+                    const int k = c.dofs.free_index(3 * v + d);
+                    if (k < 0) continue;
+                    const int g = own.global_index[static_cast<std::size_t>(k)];
+                    EXPECT_TRUE(g >= g_begin && g < g_end) << "a DOF in its owner's range";
+                    if (lowest != r) expected.insert(g);
+                }
+            }
+        EXPECT_EQ(std::vector<int>(expected.begin(), expected.end()), own.ghosts[static_cast<std::size_t>(r)])
+            << "rank " << r;
+    }
+    EXPECT_GT(total_ghosts(own), 0);
+}
+
+/// Ghost DOFs (all vertices free) and edge cut of both partitioners.
+struct Interface {
+    long rcb_ghosts, petsc_ghosts, rcb_cut, petsc_cut;
+};
+
+Interface interfaces(const mesh::TetMesh& mesh, int parts)
+{
+    const fem::DofMap dofs(std::vector<bool>(static_cast<std::size_t>(3 * mesh.num_vertices()), false));
+    const ElementGraph graph = element_graph(mesh.T);
+    const ElementPartition rcb = partition_elements(mesh.X, mesh.T, parts);
+    const ElementPartition petsc = graph_partition(session(), mesh.T, parts);
+    return {total_ghosts(dof_ownership(mesh.T, mesh.num_vertices(), rcb, dofs)),
+            total_ghosts(dof_ownership(mesh.T, mesh.num_vertices(), petsc, dofs)), edge_cut(graph, rcb),
+            edge_cut(graph, petsc)};
+}
+
+TEST(PetscPartition, InterfaceOfARealMeshAgainstCoordinateBisection)
+{
+    SINEW_REQUIRE_SHARED_MESH(path, "polyfem_bunny.msh");
+    const mesh::TetMesh bunny = mesh::read_mesh(path);
+    for (int parts : {2, 4}) {
+        const Interface i = interfaces(bunny, parts);
+        std::printf("bunny (%d tets), %d parts: ghost DOFs RCB %ld, PT-Scotch %ld; faces cut RCB %ld, PT-Scotch %ld\n",
+                    bunny.num_tets(), parts, i.rcb_ghosts, i.petsc_ghosts, i.rcb_cut, i.petsc_cut);
+        // A graph partitioner minimizes the cut; it should not be much worse than planes.
+        EXPECT_LE(i.petsc_cut, 1.25 * static_cast<double>(i.rcb_cut)) << parts << " parts";
+        EXPECT_GT(i.petsc_cut, 0);
+    }
+}
+
+TEST(PetscPartition, TwoRanksUnderMpirunMatchTheSerialRun)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_petsc_partitioner");
+    const fs::path cantilever = testing::test_data("distributed/cantilever.json");
+    nlohmann::json scene_json = scene::read_json_file(cantilever);
+    scene_json["solver"]["partitioner"] = "petsc";
+    std::ofstream(tmp / "petsc.json") << scene_json.dump(2);
+
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", cantilever.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    auto mpirun = [&](const std::vector<std::string>& extra) {
+        std::vector<std::string> command = {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe",
+                                            "--bind-to", "none", "--mca", "btl", "self,vader", "--mca",
+                                            "mpi_yield_when_idle", "1", testing::sinew_cli().string(), "run",
+                                            (tmp / "petsc.json").string()};
+        command.insert(command.end(), extra.begin(), extra.end());
+        return testing::run_process(command, std::chrono::seconds(60));
+    };
+    const testing::ProcessResult mpi = mpirun({"-o", (tmp / "mpi").string()});
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    const std::string log = mpi.err + mpi.out;
+    EXPECT_THAT(log, HasSubstr("partitioned 288 elements into 2 parts with PETSc's MatPartitioning (")) << log;
+    if (has_ptscotch()) {
+        EXPECT_THAT(log, HasSubstr("(ptscotch)")) << log;
+    }
+    const Points x_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu").X;
+    const Points x_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu").X;
+    ASSERT_EQ(x_mpi.rows(), x_serial.rows());
+    EXPECT_LT((x_serial - x_mpi).cwiseAbs().maxCoeff(), 1e-8);
+    EXPECT_EQ(mesh::read_vtu(tmp / "serial" / "frame_00005.vtu").T, mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu").T);
+    // The same Newton iterations per step (stats.csv's "iterations" column).
+    EXPECT_EQ(nlohmann::json::parse(std::ifstream(tmp / "mpi" / "summary.json"))["mean_iterations"],
+              nlohmann::json::parse(std::ifstream(tmp / "serial" / "summary.json"))["mean_iterations"]);
+
+    // PETSc's own option picks another MatPartitioning type.
+    const testing::ProcessResult current =
+        mpirun({"-o", (tmp / "current").string(), "--steps", "1", "--petsc-options", "-mat_partitioning_type current"});
+    EXPECT_EQ(current.exit_code, 0) << current.describe();
+    EXPECT_THAT(current.err + current.out, HasSubstr("MatPartitioning (current)")) << current.describe();
+}
+
+}  // namespace
+}  // namespace sinew::distributed
