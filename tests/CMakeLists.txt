@@ -39,3 +39,8 @@ endif()
 
 include(GoogleTest)
 gtest_discover_tests(sinew_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
+
+# ctest -j starts the costliest tests first, but a fresh clone has no timings yet: without this
+# the kill test (the longest by far, 4 minutes under the sanitizers) may start last and run alone.
+# Read by ctest after the discovered tests are defined.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)
