@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "ensemble_launch.hpp"
 #include "run_pictures.hpp"
 
 #include <cctype>
@@ -90,13 +91,8 @@ void write_mesh_file(const std::filesystem::path& path, const mesh::TetMesh& mes
     }
 }
 
-/// Ranks this process was launched among (the launcher's environment; MPI is not touched).
-int launched_ranks()
-{
-    for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
-        if (const char* value = std::getenv(name); value != nullptr && std::atoi(value) >= 1) return std::atoi(value);
-    return 1;
-}
+/// What a "continue with" hint puts before `sinew run`: the launcher, for a run on several ranks.
+std::string relaunch_prefix(int ranks) { return ranks > 1 ? fmt::format("mpirun -n {} ", ranks) : std::string(); }
 
 }  // namespace
 
@@ -116,7 +112,6 @@ int run_command(const RunArguments& arguments)
              "set solver.linear_solver to \"petsc\" (docs/distributed.md)");
     std::unique_ptr<distributed::Session> session;
     if (distributed) {
-        if (arguments.resume) fail("--resume is not supported on the distributed path yet");
         if (arguments.render || scene.output.render)
             fail("rendering during a run is not supported on the distributed path: render the run's folder "
                  "afterwards with `sinew render`");
@@ -169,18 +164,19 @@ int run_command(const RunArguments& arguments)
     options.write_outputs = writes;
     options.write_frame_piece = true;  // output.distributed_frames = "pieces": every rank its own
     // SIGINT (Ctrl-C) and SIGTERM stop the run at the next step boundary, after a checkpoint.
+    // Under mpirun every rank gets the signal (mpirun sends SIGTERM to all), perhaps during
+    // different steps: the ranks agree after each step (any_process), so all stop after the same one.
     g_stop_signal = 0;
-    if (!distributed) {
-        std::signal(SIGINT, request_stop);
-        std::signal(SIGTERM, request_stop);
-    }
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
     int steps_here = 0;
-    // Ranks could see a signal at different steps and stop out of step, so a distributed run
-    // has no checkpoint-on-signal (a signal ends it).
-    if (!distributed) options.should_stop = [&] {
+    options.should_stop = [&] {
         if (arguments.interrupt_after_steps && ++steps_here == *arguments.interrupt_after_steps) std::raise(SIGINT);
         return g_stop_signal != 0;
     };
+#ifdef SINEW_HAVE_PETSC
+    if (session) options.any_process = [&session = *session](bool local) { return session.any_rank(local); };
+#endif
     if (live)
         options.on_frame = [](const simulation::Progress& p) {
             const double rate = p.elapsed_seconds > 0 ? p.step / p.elapsed_seconds : 0;
@@ -218,12 +214,15 @@ int run_command(const RunArguments& arguments)
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
     if (summary.interrupted) {
-        const int signal = g_stop_signal;
+        // A rank that saw no signal itself stopped with the one that did.
+        const int signal = g_stop_signal != 0 ? static_cast<int>(g_stop_signal) : SIGTERM;
+        if (!writes) return EXIT_SIGNAL_BASE + signal;  // rank 0 says it, once
         std::fprintf(stderr,
                      "interrupted by %s at step %d (t = %.6g s): checkpoint written to %s\n"
-                     "continue with: sinew run %s --resume %s\n",
-                     signal == SIGTERM ? "SIGTERM" : "SIGINT", simulation.steps_taken(), simulation.state().t,
-                     summary.checkpoint.c_str(), arguments.scene.c_str(), summary.output_directory.c_str());
+                     "continue with: %ssinew run %s --resume %s\n",
+                     g_stop_signal == 0 ? "a signal to another rank" : signal == SIGTERM ? "SIGTERM" : "SIGINT",
+                     simulation.steps_taken(), simulation.state().t, summary.checkpoint.c_str(),
+                     relaunch_prefix(ranks).c_str(), arguments.scene.c_str(), summary.output_directory.c_str());
         return EXIT_SIGNAL_BASE + signal;
     }
 
@@ -241,11 +240,12 @@ int run_command(const RunArguments& arguments)
         return EXIT_DIVERGED;
     }
     if (summary.out_of_time) {
+        if (!writes) return EXIT_OUT_OF_TIME;
         std::fprintf(stderr, "stopped at the wall-time budget (time.max_wall_seconds = %g s) after step %d\n",
                      scene.time.max_wall_seconds, simulation.steps_taken());
         resume_hint();
-        std::fprintf(stderr, "continue with: sinew run %s --resume %s\n", arguments.scene.c_str(),
-                     summary.output_directory.c_str());
+        std::fprintf(stderr, "continue with: %ssinew run %s --resume %s\n", relaunch_prefix(ranks).c_str(),
+                     arguments.scene.c_str(), summary.output_directory.c_str());
         return EXIT_OUT_OF_TIME;
     }
     info("{} steps in {:.2f} s ({:.1f} steps/s), {:.2f} iterations per step (max {}), {} backtracks{}",

@@ -92,6 +92,38 @@ TEST_P(CheckpointTest, ResumedRunIsBitIdenticalToAnUninterruptedOne)
 INSTANTIATE_TEST_SUITE_P(EveryIntegrator, CheckpointTest,
                          ::testing::ValuesIn(time_integration::available_integrators()));
 
+// A distributed run stops when any process asks (RunOptions::any_process): here the stand-in
+// for the other ranks asks after step 2 though this process never does, and then the wall-time
+// budget of another rank runs out; this process stops with them after the same step, each time
+// with the checkpoint only the writing process writes.
+TEST(Checkpoint, AStopAnotherProcessAsksForStopsThisOneAfterTheSameStep)
+{
+    const fs::path dir = temp_dir("checkpoint_any_process");
+    auto sim = simulation_from_text(scene_json("backward_euler", dir / "signal"));
+    simulation::RunOptions options;
+    int polls = 0;
+    options.should_stop = [] { return false; };
+    options.any_process = [&](bool local) { return local || ++polls == 2; };
+    const simulation::RunSummary interrupted = sim->run(options);
+    EXPECT_TRUE(interrupted.interrupted);
+    EXPECT_EQ(sim->steps_taken(), 2);
+    EXPECT_TRUE(fs::exists(dir / "signal" / "checkpoint.bin"));
+
+    // A rank that writes nothing stops as well, without a checkpoint of its own.
+    std::string text = scene_json("backward_euler", dir / "budget");
+    text.replace(text.find(R"("frame_dt")"), 0, R"("max_wall_seconds": 3600, )");
+    auto other = simulation_from_text(text);
+    simulation::RunOptions silent;
+    silent.write_outputs = false;
+    polls = 0;
+    silent.any_process = [&](bool local) { return local || ++polls == 3; };
+    const simulation::RunSummary out_of_time = other->run(silent);
+    EXPECT_TRUE(out_of_time.out_of_time);
+    EXPECT_EQ(other->steps_taken(), 3);
+    EXPECT_TRUE(out_of_time.checkpoint.empty());
+    EXPECT_FALSE(fs::exists(dir / "budget" / "checkpoint.bin"));
+}
+
 TEST(Checkpoint, DamagedOrForeignCheckpointsAreRejected)
 {
     const fs::path dir = temp_dir("checkpoint_bad");

@@ -42,20 +42,23 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
 {
     const std::string where = fmt::format("the distributed path ({} rank{}, docs/distributed.md) ", num_ranks,
                                           num_ranks == 1 ? "" : "s");
-    // The implicit schemes are all a minimization per step (docs/solver.md); the explicit ones
-    // have no Newton system to distribute.
+    // The implicit schemes are all a minimization per step (docs/solver.md), whose Newton
+    // systems PETSc solves. The explicit ones need only the potential's gradient, which the
+    // distributed elastic term sums over the ranks, and the mass, which is replicated: each rank
+    // computes the same acceleration (a consistent mass matrix is factored once per rank).
     const std::string& integrator = scene.time.integrator;
-    if (integrator != "backward_euler" && integrator != "bdf2" && integrator != "newmark" &&
+    const bool is_explicit = integrator == "forward_euler" || integrator == "symplectic_euler";
+    if (!is_explicit && integrator != "backward_euler" && integrator != "bdf2" && integrator != "newmark" &&
         integrator != "implicit_midpoint" && integrator != "quasi_static")
-        throw SceneError("/time/integrator", where + "runs the implicit integrators (backward_euler, bdf2, newmark, "
-                                                     "implicit_midpoint, quasi_static), not " + integrator);
+        throw SceneError("/time/integrator", where + "has no integrator named " + integrator);
     // Contact, friction, springs and Rayleigh damping need nothing here: they are replicated
     // terms (DistributedSystem), their Hessians inside the serial pattern.
 
-    // Each rank reads its own clock: a budget would stop some ranks and leave the others
-    // waiting for them.
-    if (scene.time.max_wall_seconds > 0)
-        throw SceneError("/time/max_wall_seconds", where + "has no wall-time budget yet: set it to 0 or run serially");
+    // time.max_wall_seconds needs nothing either: the ranks agree after each step whether any
+    // is past it (RunOptions::any_process).
+    if (scene.threads == 0) scene.threads = 1;
+    if (is_explicit) return;  // no Newton system: the solver settings below do not apply
+
     optimization::OptimizerSettings& o = scene.integrator_options.optimizer;
     if (o.method != optimization::DescentMethod::NEWTON)
         throw SceneError("/solver/method", where + "runs Newton's method only");
@@ -70,7 +73,6 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
     if (scene.projection == materials::PsdProjection::NONE)
         throw SceneError("/solver/psd_projection", where + "solves with conjugate gradients, which need PSD "
                                                            "Hessians: use clamp or abs");
-    if (scene.threads == 0) scene.threads = 1;
 }
 
 DistributedSystem::DistributedSystem(const Session& session, const simulation::Model& model,

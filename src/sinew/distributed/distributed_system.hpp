@@ -29,12 +29,13 @@ namespace sinew::distributed {
 class DistributedElastic;
 class DistributedHessian;
 
-/// Checks that `scene` uses only what the distributed path supports (the implicit integrators
-/// backward_euler, bdf2, newmark, implicit_midpoint and quasi_static; elastic energy of any
-/// material, gravity, nodal forces, springs, obstacle contact with friction, Rayleigh damping,
-/// fixed and prescribed vertices) and sets it up for it: the "petsc" linear solver, every Hessian PSD-projected (so
-/// CG applies), one thread per rank unless scene.threads says otherwise. Throws SceneError
-/// naming the key of the first unsupported feature.
+/// Checks that `scene` uses only what the distributed path supports (every integrator: the
+/// implicit backward_euler, bdf2, newmark, implicit_midpoint and quasi_static, and the explicit
+/// forward_euler and symplectic_euler; elastic energy of any material, gravity, nodal forces,
+/// springs, obstacle contact with friction, Rayleigh damping, fixed and prescribed vertices) and
+/// sets it up for it: for the implicit integrators the "petsc" linear solver and every Hessian
+/// PSD-projected (so CG applies); one thread per rank unless scene.threads says otherwise.
+/// Throws SceneError naming the key of the first unsupported feature.
 /// @param num_ranks  ranks of the run (the message says so)
 void prepare_scene(scene::Scene& scene, int num_ranks);
 

@@ -55,6 +55,14 @@ std::vector<double> Session::gather_all(std::span<const double> values, const st
     return all;
 }
 
+bool Session::any_rank(bool local) const
+{
+    int mine = local ? 1 : 0;
+    int any = 0;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_LOR, PETSC_COMM_WORLD);
+    return any != 0;
+}
+
 void Session::barrier() const { MPI_Barrier(PETSC_COMM_WORLD); }
 
 }  // namespace sinew::distributed

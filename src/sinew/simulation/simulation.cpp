@@ -404,16 +404,17 @@ RunSummary Simulation::run(const RunOptions& options)
             const int every = m_scene.output.checkpoint_every;
             if (options.write_outputs && every > 0 && frame_index % every == 0) checkpoint();
         }
+        const auto agreed = [&](bool local) { return options.any_process ? options.any_process(local) : local; };
         const double budget = m_scene.time.max_wall_seconds;
         if (budget > 0 && m_steps_taken < last_step &&
-            std::chrono::duration<double>(Clock::now() - start).count() > budget) {
+            agreed(std::chrono::duration<double>(Clock::now() - start).count() > budget)) {
             if (options.write_outputs) checkpoint();
             summary.out_of_time = true;
             break;
         }
-        if (options.should_stop && options.should_stop()) {
+        if (options.should_stop && agreed(options.should_stop())) {
             write_stats();
-            checkpoint();
+            if (options.write_outputs) checkpoint();
             summary.interrupted = true;
             break;
         }

@@ -60,6 +60,11 @@ struct RunOptions {
     /// Polled after every step: when it returns true (a signal handler's flag), the run writes
     /// a checkpoint and stops with summary.interrupted set.
     std::function<bool()> should_stop;
+    /// In a distributed run, where every process steps the same state: true on every process
+    /// when `local` is true on any (Session::any_rank), so that a stop seen by one process (its
+    /// signal, its clock past time.max_wall_seconds) stops all of them after the same step.
+    /// Collective. Null: one process.
+    std::function<bool(bool local)> any_process;
 };
 
 struct RunSummary {

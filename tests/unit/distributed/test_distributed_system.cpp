@@ -2,12 +2,18 @@
 // KSP tolerance) on one rank in this process and on two ranks under mpirun; what the path
 // does not distribute yet is refused with the scene key named.
 
+#include <algorithm>
+#include <cctype>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <sinew/common/error.hpp>
 #include <sinew/distributed/distributed_system.hpp>
@@ -55,6 +61,18 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& path)
     return rows;
 }
 
+// `sinew ARGUMENTS…` on two ranks: loopback only, as root in containers too, on however many
+// cores there are; waiting ranks yield their core (busy polling on a loaded machine made the
+// run 10× slower).
+testing::ProcessResult run_on_two_ranks(const std::vector<std::string>& arguments)
+{
+    std::vector<std::string> command = {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe",
+                                        "--bind-to", "none", "--mca", "btl", "self,vader", "--mca",
+                                        "mpi_yield_when_idle", "1", testing::sinew_cli().string()};
+    command.insert(command.end(), arguments.begin(), arguments.end());
+    return testing::run_process(command, std::chrono::seconds(60));
+}
+
 TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
 {
     scene::Scene scene = scene::load_scene(cantilever());
@@ -93,12 +111,7 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
     ASSERT_EQ(serial.exit_code, 0) << serial.describe();
     EXPECT_THAT(serial.err, ::testing::Not(HasSubstr("distributed over"))) << "a plain run stays serial";
 
-    // Loopback only, as root in containers too, two ranks on however many cores there are;
-    // waiting ranks yield their core (busy polling on a loaded machine made the run 10× slower).
-    const testing::ProcessResult mpi = testing::run_process(
-        {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca", "btl",
-         "self,vader", "--mca", "mpi_yield_when_idle", "1", testing::sinew_cli().string(), "run", cantilever().string(), "-o", (tmp / "mpi").string()},
-        std::chrono::seconds(60));
+    const testing::ProcessResult mpi = run_on_two_ranks({"run", cantilever().string(), "-o", (tmp / "mpi").string()});
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
     EXPECT_THAT(mpi.err + mpi.out, HasSubstr("distributed over 2 ranks")) << mpi.describe();
 
@@ -132,11 +145,13 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
     }
 }
 
-// The replicated terms and the other implicit integrators, serially and on two ranks: each
+// The replicated terms and the other integrators, serially and on two ranks: each implicit
 // scene converges each step to a dimensionless residual of 1e-9 with Newton directions that
 // agree to the KSP's 1e-10, as the cantilever above, so the same argument gives 1e-9·L per step
 // and 1e-8 m over 5 steps with a margin of two on the 1 m beams; the contact block is 0.15 m
-// across, so its bound, 1e-8 m, has a margin of more than ten. What makes a replicated term
+// across, so its bound, 1e-8 m, has a margin of more than ten. The explicit scene solves no
+// system on PETSc: its ranks differ from the serial run by the rounding of the gradient's sum
+// over ranks only. What makes a replicated term
 // go wrong on two ranks (a Hessian part added by both ranks or by none, ranks that decide
 // differently) changes the iterates far more than that, or makes the ranks hang.
 struct ReplicatedCase {
@@ -158,11 +173,7 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
     const testing::ProcessResult serial =
         testing::run_sinew({"run", scene.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
     ASSERT_EQ(serial.exit_code, 0) << serial.describe();
-    const testing::ProcessResult mpi = testing::run_process(
-        {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "--mca", "btl",
-         "self,vader", "--mca", "mpi_yield_when_idle", "1", testing::sinew_cli().string(), "run", scene.string(), "-o",
-         (tmp / "mpi").string()},
-        std::chrono::seconds(60));
+    const testing::ProcessResult mpi = run_on_two_ranks({"run", scene.string(), "-o", (tmp / "mpi").string()});
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
     EXPECT_THAT(mpi.err + mpi.out, HasSubstr("distributed over 2 ranks")) << mpi.describe();
 
@@ -195,13 +206,117 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
     EXPECT_TRUE(active) << c.active_column << " is zero at the last step: the scene does not test its term";
 }
 
-INSTANTIATE_TEST_SUITE_P(ContactSpringsDamping, DistributedTerms,
+INSTANTIATE_TEST_SUITE_P(TermsAndIntegrators, DistributedTerms,
                          ::testing::Values(ReplicatedCase{"contact.json", "contact_pairs"},
                                            ReplicatedCase{"spring.json", "springs_energy"},
-                                           ReplicatedCase{"damping.json", nullptr}),
+                                           ReplicatedCase{"damping.json", nullptr},
+                                           ReplicatedCase{"explicit.json", "nodal_forces_energy"}),
                          [](const ::testing::TestParamInfo<ReplicatedCase>& test) {
                              return fs::path(test.param.scene).stem().string();
                          });
+
+// Every example scene (examples/*/*.json), its first three steps serially and on two ranks.
+// The serial run solves with the exact Hessian first (project_on_demand) and the distributed
+// one with every element Hessian projected, so their Newton iterates differ and each run stops
+// at the scene's tolerance on its own: the two agree to that tolerance, not to rounding. What a
+// wrong sum over the ranks does is an error of the size of the motion itself; the bound, 1e-4 of
+// the largest vertex motion, is far below that and above the largest difference measured
+// (below 1e-5 of it).
+std::vector<std::string> example_scenes()
+{
+    std::vector<std::string> scenes;
+    const fs::path examples = testing::source_dir() / "examples";
+    if (!fs::is_directory(examples)) return scenes;
+    for (const auto& folder : fs::directory_iterator(examples))
+        if (folder.is_directory())
+            for (const auto& entry : fs::directory_iterator(folder.path()))
+                if (entry.path().extension() == ".json")
+                    scenes.push_back(fs::relative(entry.path(), examples).generic_string());
+    std::sort(scenes.begin(), scenes.end());
+    return scenes;
+}
+
+class DistributedExample : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DistributedExample, FirstStepsOnTwoRanksMatchTheSerialRun)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path scene = testing::source_dir() / "examples" / GetParam();
+    const fs::path tmp = testing::temp_dir("distributed_example_" + scene.parent_path().filename().string() + "_" +
+                                           scene.stem().string());
+    const testing::ProcessResult serial = testing::run_sinew(
+        {"run", scene.string(), "-o", (tmp / "serial").string(), "-q", "--threads", "1", "--steps", "3"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi =
+        run_on_two_ranks({"run", scene.string(), "-o", (tmp / "mpi").string(), "-q", "--steps", "3"});
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(tmp / "serial" / "summary.json"));
+    const nlohmann::json summary_mpi = nlohmann::json::parse(std::ifstream(tmp / "mpi" / "summary.json"));
+    EXPECT_EQ(summary_mpi["steps"], summary["steps"]);
+    ASSERT_EQ(summary_mpi["frames"], summary["frames"]);
+    const std::string last = fmt::format("frame_{:05d}.vtu", summary["frames"].get<int>() - 1);
+    const Points x_rest = mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X;
+    const Points x_serial = mesh::read_vtu(tmp / "serial" / last).X;
+    const Points x_mpi = mesh::read_vtu(tmp / "mpi" / last).X;
+    const double motion = max_difference(x_serial, x_rest);
+    if (motion == 0) GTEST_SKIP() << GetParam() << " has no loads of its own (a fit's model, moved by its probes)";
+    const double difference = max_difference(x_serial, x_mpi);
+    std::cout << GetParam() << ": " << last << " differs by " << difference << " m, " << difference / motion
+              << " of the largest motion, " << motion << " m\n";
+    EXPECT_LT(difference, 1e-4 * motion);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, DistributedExample, ::testing::ValuesIn(example_scenes()),
+                         [](const ::testing::TestParamInfo<std::string>& test) {
+                             std::string name = test.param.substr(0, test.param.size() - 5);  // no ".json"
+                             for (char& c : name)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return name;
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(DistributedExample);
+
+// A signal to the ranks stops them after the same step with rank 0's checkpoint (the ranks
+// agree on stopping after every step), and `mpirun … --resume` carries on to the serial run's
+// end state. The budget of time.max_wall_seconds does the same; a budget of 1 µs stops every
+// run after its first step, so five resumed runs make the five steps.
+TEST(DistributedSystem, InterruptedAndOutOfTimeRunsResumeOnTwoRanksToTheSerialResult)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_resume");
+    const fs::path scene = testing::test_data("distributed/damping.json");
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", scene.string(), "-o", (tmp / "serial").string(), "--threads", "1", "-q"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const Points x_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu").X;
+
+    const testing::ProcessResult interrupted =
+        run_on_two_ranks({"run", scene.string(), "-o", (tmp / "signal").string(), "--interrupt-after-steps", "2"});
+    EXPECT_EQ(interrupted.exit_code, 128 + SIGINT) << interrupted.describe();
+    EXPECT_THAT(interrupted.err, HasSubstr("interrupted by SIGINT at step 2")) << interrupted.describe();
+    EXPECT_THAT(interrupted.err, HasSubstr("continue with: mpirun -n 2 sinew run")) << interrupted.describe();
+    ASSERT_TRUE(fs::exists(tmp / "signal" / "checkpoint.bin"));
+    EXPECT_FALSE(fs::exists(tmp / "signal" / "frame_00003.vtu"));
+    const testing::ProcessResult resumed = run_on_two_ranks({"run", scene.string(), "--resume", (tmp / "signal").string()});
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.describe();
+    EXPECT_THAT(resumed.err, HasSubstr("resuming")) << resumed.describe();
+    EXPECT_LT(max_difference(x_serial, mesh::read_vtu(tmp / "signal" / "frame_00005.vtu").X), POSITION_TOLERANCE);
+    EXPECT_EQ(read_csv(tmp / "signal" / "stats.csv").size(), 6u);
+
+    nlohmann::json budgeted = nlohmann::json::parse(std::ifstream(scene));
+    budgeted["time"]["max_wall_seconds"] = 1e-6;
+    std::ofstream(tmp / "budget.json") << budgeted.dump();
+    const fs::path out = tmp / "budget";
+    testing::ProcessResult run = run_on_two_ranks({"run", (tmp / "budget.json").string(), "-o", out.string()});
+    int runs = 1;
+    for (; run.exit_code == 4 && runs < 10; ++runs) {
+        EXPECT_THAT(run.err, HasSubstr("stopped at the wall-time budget")) << run.describe();
+        run = run_on_two_ranks({"run", (tmp / "budget.json").string(), "--resume", out.string()});
+    }
+    ASSERT_EQ(run.exit_code, 0) << run.describe();
+    EXPECT_EQ(runs, 5) << "each run stops after its first step";
+    EXPECT_LT(max_difference(x_serial, mesh::read_vtu(out / "frame_00005.vtu").X), POSITION_TOLERANCE);
+}
 
 TEST(DistributedSystem, PetscOptionsReachKspAndAreRefusedOnTheSerialPath)
 {
@@ -245,12 +360,21 @@ TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.integrator = "quasi_static"; }), "accepted");
     for (const char* implicit : {"bdf2", "newmark", "implicit_midpoint"})
         EXPECT_EQ(refused_key([&](scene::Scene& s) { s.time.integrator = implicit; }), "accepted") << implicit;
-    EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.integrator = "symplectic_euler"; }), "/time/integrator");
-    EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.integrator = "forward_euler"; }), "/time/integrator");
+    for (const char* explicit_scheme : {"forward_euler", "symplectic_euler"}) {
+        // No Newton system, so none of the solver's settings matter.
+        EXPECT_EQ(refused_key([&](scene::Scene& s) {
+                      s.time.integrator = explicit_scheme;
+                      s.integrator_options.optimizer.reuse_factorization = true;
+                      s.projection = materials::PsdProjection::NONE;
+                  }),
+                  "accepted")
+            << explicit_scheme;
+    }
+    EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.integrator = "leapfrog"; }), "/time/integrator");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.contact.obstacles.emplace_back(); }), "accepted");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.springs.emplace_back(); }), "accepted");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.damping.mass = 1; s.damping.stiffness = 1e-3; }), "accepted");
-    EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.max_wall_seconds = 60; }), "/time/max_wall_seconds");
+    EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.max_wall_seconds = 60; }), "accepted");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.integrator_options.optimizer.reuse_factorization = true; }),
               "/solver/reuse_factorization");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.projection = materials::PsdProjection::NONE; }),
