@@ -71,7 +71,7 @@ int main(int argc, char** argv)
         ->capture_default_str();
 
     ConvertArguments convert;
-    CLI::App* convert_cmd = app.add_subcommand("convert", "Convert a tet mesh (or a frame .vtu) to .msh, .mesh or .vtu");
+    CLI::App* convert_cmd = app.add_subcommand("convert", "Convert a tet mesh (or a frame .vtu or .pvtu) to .msh, .mesh or .vtu");
     convert_cmd->add_option("input", convert.input, "Mesh file (any format of `sinew list`)")->required();
     convert_cmd->add_option("output", convert.output, "Mesh to write: .msh (Gmsh 2.2), .mesh (MEDIT) or .vtu")
         ->required();

@@ -16,12 +16,14 @@ if [ "$#" -gt 0 ]; then targets=("$@"); else targets=("${all_targets[@]}"); fi
 build=build-fuzz
 jobs="${SINEW_FUZZ_JOBS:-$(nproc 2>/dev/null || echo 2)}"
 
-if [ ! -f "$build/build.ninja" ]; then
-  cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DSINEW_BUILD_FUZZERS=ON -DSINEW_BUILD_TESTS=OFF -DSINEW_BUILD_APP=OFF \
-    -DSINEW_BUILD_PYTHON=OFF -DSINEW_BUILD_BENCHMARKS=OFF \
-    "-DSINEW_MODULES=common;mesh;fem;materials;energies;optimization;time_integration;scene"
-fi
+# -O1 with line tables, as libFuzzer's documentation advises (fast to build, and reports name
+# file and line); a unity build parses the library's headers once per 8 sources.
+cmake -S . -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=8 \
+  -DSINEW_BUILD_FUZZERS=ON -DSINEW_BUILD_TESTS=OFF -DSINEW_BUILD_APP=OFF \
+  -DSINEW_BUILD_PYTHON=OFF -DSINEW_BUILD_BENCHMARKS=OFF \
+  "-DSINEW_MODULES=common;mesh;fem;materials;energies;optimization;time_integration;scene" > /dev/null
 cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 
 shared=../shared/meshes

@@ -15,13 +15,6 @@ void value_error(const std::string& message)
 
 namespace {
 
-std::string shape_text(const py::array& a)
-{
-    std::string text = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) text += (i ? ", " : "") + std::to_string(a.shape(i));
-    return text + (a.ndim() == 1 ? ",)" : ")");
-}
-
 DoubleArray as_double_array(const py::handle& a, const char* what)
 {
     if (a.is_none()) value_error(fmt::format("{}: expected an array of numbers, got None", what));
@@ -35,6 +28,14 @@ DoubleArray as_double_array(const py::handle& a, const char* what)
 }
 
 }  // namespace
+
+std::string shape_text(const py::array& a)
+{
+    std::string text = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) text += (i ? ", " : "") + std::to_string(a.shape(i));
+    return text + (a.ndim() == 1 ? ",)" : ")");
+}
+
 
 Points to_points(const py::handle& a, const char* what, Eigen::Index rows)
 {

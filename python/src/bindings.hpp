@@ -45,6 +45,9 @@ using IntArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
 /// #V×3 points from an (n, 3) array-like.
 /// @param a  the array-like;  @param what  its name in the ValueError a bad shape raises
 /// @param rows  the required n, or −1 for any
+/// An array's shape as Python prints it: "(4, 3)", "(9,)".
+std::string shape_text(const py::array& a);
+
 Points to_points(const py::handle& a, const char* what, Eigen::Index rows = -1);
 
 /// A 3-vector from a sequence of three numbers; ValueError naming `what` otherwise.

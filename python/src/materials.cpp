@@ -18,13 +18,6 @@ namespace {
 using materials::Material;
 using materials::PsdProjection;
 
-std::string shape_text(const py::array& a)
-{
-    std::string text = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) text += (i ? ", " : "") + std::to_string(a.shape(i));
-    return text + (a.ndim() == 1 ? ",)" : ")");
-}
-
 /// Deformation gradients and parameter rows of one call, in the library's layout.
 struct Batch {
     std::vector<Mat3> F;

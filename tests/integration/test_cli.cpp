@@ -30,14 +30,6 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-std::string read_text(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    return buffer.str();
-}
-
 /// tests/data/scenes/<name>: the bad-input fixtures.
 fs::path scene_fixture(const std::string& name)
 {

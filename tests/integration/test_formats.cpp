@@ -35,23 +35,13 @@ namespace fs = std::filesystem;
     GTEST_SKIP() << "this build has no tetrahedral mesher (SINEW_WITH_TETGEN=OFF or "            \
                     "libtet1.5-dev absent)"
 
-bool have_meshio()
-{
-    if (!fs::exists("/usr/bin/python3")) return false;
-    try {
-        return run_process({"/usr/bin/python3", "-c", "import meshio"}, std::chrono::seconds(30)).exit_code == 0;
-    } catch (const std::exception&) {
-        return false;
-    }
-}
-
 #define SINEW_REQUIRE_MESHIO()                                                                   \
     if (!have_meshio())                                                                          \
     GTEST_SKIP() << "Debian's python3-meshio is not installed (/usr/bin/python3 -c 'import "     \
                     "meshio' failed)"
 
 // One JSON line per file: points, cells by type, point and cell data, as meshio reads them.
-const char* const MESHIO_SNIPPET = R"(
+const char* const MESH_SUMMARY_SNIPPET = R"(
 import json, sys
 import meshio
 import numpy as np
@@ -68,7 +58,7 @@ for path in sys.argv[1:]:
 
 std::vector<nlohmann::json> meshio_read(const std::vector<fs::path>& files)
 {
-    std::vector<std::string> command = {"/usr/bin/python3", "-c", MESHIO_SNIPPET};
+    std::vector<std::string> command = {"/usr/bin/python3", "-c", MESH_SUMMARY_SNIPPET};
     for (const fs::path& f : files) command.push_back(f.string());
     const ProcessResult r = run_process(command, std::chrono::seconds(60));
     EXPECT_EQ(r.exit_code, 0) << r.describe();

@@ -24,13 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string read_text(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using testing::read_text;
 
 /// Every Source / file attribute of `tag` elements in `xml`, in order.
 std::vector<std::string> attributes(const std::string& xml, const std::string& tag, const std::string& attribute)
@@ -94,8 +88,15 @@ TEST(FramePieces, OneProcessWritesOnePieceThatIsTheWholeFrame)
         // All elements use all points, so the piece is the frame in its own numbering.
         EXPECT_EQ(piece.X, whole.X);
         EXPECT_EQ(piece.T, whole.T);
-        ASSERT_EQ(piece.point_data.size(), whole.point_data.size());
+        ASSERT_EQ(piece.point_data.size(), whole.point_data.size() + 1) << "the frame's and vertex_id";
         for (const auto& [name, values] : whole.point_data) EXPECT_EQ(piece.point_data.at(name), values) << name;
+        const MatX& vertex_ids = piece.point_data.at("vertex_id");
+        for (Eigen::Index v = 0; v < vertex_ids.rows(); ++v) EXPECT_EQ(vertex_ids(v, 0), static_cast<double>(v));
+        // Read back as a .pvtu, it is the whole frame.
+        const mesh::TetMesh joined = mesh::read_pvtu(dir / "pieces" / (stem + ".pvtu"));
+        EXPECT_EQ(joined.X, whole.X);
+        EXPECT_EQ(joined.T, whole.T);
+        for (const auto& [name, values] : whole.point_data) EXPECT_EQ(joined.point_data.at(name), values) << name;
         for (const auto& [name, values] : whole.cell_data) EXPECT_EQ(piece.cell_data.at(name), values) << name;
         const VecX& ids = piece.cell_data.at("element_id");
         for (Eigen::Index e = 0; e < ids.size(); ++e) EXPECT_EQ(ids[e], static_cast<double>(e));

@@ -31,14 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-std::string read_text(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    return buffer.str();
-}
-
 // ---------------------------------------------------------------------------------------------
 // The scene: a 0.3 × 0.1 × 0.1 box of 3 × 1 × 1 cubes (16 vertices, 18 tets), clamped at
 // x = 0, sagging under gravity; soft, except a ten times stiffer material on the elements whose
@@ -526,21 +518,8 @@ TEST_F(Outputs, NoTemporaryFilesAreLeft)
     EXPECT_EQ(names, expected);
 }
 
-/// Debian's python3 (/usr/bin/python3, not whichever python3 is first on PATH) when it can
-/// import meshio.
-bool have_meshio()
-{
-    if (!fs::exists("/usr/bin/python3")) return false;
-    try {
-        return run_process({"/usr/bin/python3", "-c", "import meshio"}, std::chrono::seconds(30))
-                   .exit_code == 0;
-    } catch (const std::exception&) {
-        return false;
-    }
-}
-
 // Prints one JSON line per .vtu: counts and every array, as meshio reads them.
-const char* const MESHIO_SNIPPET = R"(
+const char* const VTU_SUMMARY_SNIPPET = R"(
 import json, sys
 import meshio
 import numpy as np
@@ -564,7 +543,7 @@ TEST_F(Outputs, MeshioReadsTheSameValues)
         GTEST_SKIP()
             << "Debian's python3-meshio is not installed (/usr/bin/python3 -c 'import meshio' "
                "failed): apt install python3-meshio to cross-check the .vtu files with meshio";
-    std::vector<std::string> command = {"/usr/bin/python3", "-c", MESHIO_SNIPPET};
+    std::vector<std::string> command = {"/usr/bin/python3", "-c", VTU_SUMMARY_SNIPPET};
     for (int i = 0; i < NUM_FRAMES; ++i)
         command.push_back((m_out / frame_name("frame_%05d.vtu", i)).string());
     const ProcessResult r = run_process(command, std::chrono::seconds(60));

@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <fstream>
 #include <functional>
+#include <iterator>
 
 namespace sinew::testing {
 
@@ -21,6 +23,12 @@ std::optional<std::filesystem::path> shared_mesh(const std::string& name)
 }
 
 std::filesystem::path source_dir() { return SINEW_SOURCE_DIR; }
+
+std::string read_text(const std::filesystem::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::filesystem::path temp_dir(const std::string& name)
 {

@@ -18,6 +18,9 @@ std::optional<std::filesystem::path> shared_mesh(const std::string& name);
 /// The repository root (examples/, docs/).
 std::filesystem::path source_dir();
 
+/// The whole file as bytes ("" when it cannot be read).
+std::string read_text(const std::filesystem::path& path);
+
 /// A fresh, empty temporary folder for this test and this build tree (removed at the next run
 /// of the same test from the same build).
 std::filesystem::path temp_dir(const std::string& name);

@@ -200,4 +200,14 @@ ProcessResult run_sinew(const std::vector<std::string>& arguments,
     return run_process(command, timeout, working_directory);
 }
 
+bool have_meshio()
+{
+    if (!std::filesystem::exists("/usr/bin/python3")) return false;
+    try {
+        return run_process({"/usr/bin/python3", "-c", "import meshio"}, std::chrono::seconds(30)).exit_code == 0;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
 }  // namespace sinew::testing

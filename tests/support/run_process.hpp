@@ -55,6 +55,10 @@ ProcessResult run_sinew(
     std::chrono::milliseconds timeout = std::chrono::seconds(30),
     const std::optional<std::filesystem::path>& working_directory = std::nullopt);
 
+/// True when Debian's python3 (/usr/bin/python3, not whichever python3 is first on PATH)
+/// imports meshio, the reader the output tests check files against.
+bool have_meshio();
+
 }  // namespace sinew::testing
 
 /// Skips the current test when the build has no `sinew` program (SINEW_BUILD_APP=OFF).

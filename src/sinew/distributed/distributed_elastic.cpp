@@ -2,17 +2,12 @@
 
 #include <chrono>
 
+#include <sinew/distributed/petsc_support.hpp>
+
 namespace sinew::distributed {
-namespace {
 
+using detail::seconds_since;
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start)
-{
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-}  // namespace
 
 DistributedElastic::DistributedElastic(const Session& session, const energies::ElasticEnergy& body, const Points& X,
                                        const Tets& T, const ElementPartition& partition,

@@ -5,23 +5,13 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/common/log.hpp>
+#include <sinew/distributed/petsc_support.hpp>
 
 namespace sinew::distributed {
-namespace {
 
+using detail::check;
+using detail::seconds_since;
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start)
-{
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-void check(PetscErrorCode code, const char* what)
-{
-    if (code != 0) fail("PETSc: {} failed (error {})", what, static_cast<int>(code));
-}
-
-}  // namespace
 
 DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
                                        const DofOwnership& ownership, const VecX* rest_positions)

@@ -7,16 +7,11 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/common/log.hpp>
+#include <sinew/distributed/petsc_support.hpp>
 
 namespace sinew::distributed {
-namespace {
 
-void check(PetscErrorCode code, const char* what)
-{
-    if (code != 0) fail("PETSc: {} failed (error {})", what, static_cast<int>(code));
-}
-
-}  // namespace
+using detail::check;
 
 ElementGraph element_graph(const Tets& T)
 {

@@ -5,16 +5,11 @@
 #include <petscsys.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/distributed/petsc_support.hpp>
 
 namespace sinew::distributed {
-namespace {
 
-void check(PetscErrorCode code, const char* what)
-{
-    if (code != 0) fail("PETSc: {} failed (error {})", what, static_cast<int>(code));
-}
-
-}  // namespace
+using detail::check;
 
 Session::Session(const std::string& scene_options, const std::string& command_line_options)
 {

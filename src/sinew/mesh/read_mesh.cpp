@@ -27,6 +27,7 @@ std::vector<std::pair<std::string, std::string>> supported_mesh_formats()
             {".ele", "TetGen .ele with its .node"},
             {".vtk", "legacy VTK unstructured grid, ASCII or binary"},
             {".vtu", "VTK XML unstructured grid: ascii, base64, zlib, appended"},
+            {".pvtu", "VTK XML parallel unstructured grid: its .vtu pieces joined"},
             {".obj", "Wavefront OBJ surface, tetrahedralized"},
             {".off", "OFF surface, tetrahedralized"},
             {".stl", "STL surface (ASCII or binary, welded), tetrahedralized"},
@@ -111,6 +112,8 @@ TetMesh read_mesh(const std::filesystem::path& path, const ReadOptions& options)
         mesh = read_vtk(path, options);
     } else if (extension == ".vtu") {
         mesh = read_vtu(path, options);
+    } else if (extension == ".pvtu") {
+        mesh = read_pvtu(path, options);
     } else if (is_surface_file(path)) {
         mesh = mesh_surface(path, options);
     } else {

@@ -37,6 +37,22 @@ TetMesh parse_vtk(std::string_view text, const std::filesystem::path& source,
 ///         e.g. bad base64, a zlib block that does not inflate, counts that do not match
 TetMesh read_vtu(const std::filesystem::path& path, const ReadOptions& options = {});
 
+/// Reads a parallel unstructured grid (.pvtu, as `sinew run` writes with
+/// output.distributed_frames = "pieces") as one mesh: each <Piece Source="…">, relative to the
+/// .pvtu's folder, read with read_vtu, and the pieces joined.
+/// - Points: the pieces' `vertex_id` point array numbers them when present (then the mesh is
+///   the serial frame, vertex for vertex); else points with the same position and point data,
+///   bit for bit, are one vertex, numbered in piece order. `vertex_id` itself is dropped.
+/// - Cells: at their `element_id` cell array when present (each id once, 0 … #T − 1; then the
+///   serial frame's order), else in piece order. `element_id` is dropped; `rank` stays.
+/// @throws InputError naming the .pvtu (and line) when it is malformed or names a missing
+///         piece, or a piece when it is bad itself, holds other arrays than the first, or has
+///         an element_id out of range or also in another piece
+TetMesh read_pvtu(const std::filesystem::path& path, const ReadOptions& options = {});
+
+/// read_pvtu for a .pvtu path, read_vtu otherwise: a run's frame either way.
+TetMesh read_vtu_or_pvtu(const std::filesystem::path& path);
+
 /// Parses .vtu text already in memory, by the rules of read_vtu.
 TetMesh parse_vtu(std::string_view text, const std::filesystem::path& source,
                   const ReadOptions& options = {});

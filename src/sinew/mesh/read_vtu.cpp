@@ -61,7 +61,19 @@ int base64_value(char c)
 
 class VtuReader {
 public:
-    VtuReader(std::string_view text, const std::filesystem::path& source) : m_text(text), m_source(source) {}
+    /// @param parallel  read a .pvtu (PUnstructuredGrid): only its pieces' Source attributes
+    VtuReader(std::string_view text, const std::filesystem::path& source, bool parallel = false)
+        : m_text(text), m_source(source), m_parallel(parallel)
+    {
+    }
+
+    /// A .pvtu's <Piece Source="…"> values, with the byte position of each tag.
+    std::vector<std::pair<std::string, std::size_t>> piece_sources()
+    {
+        parse_tags();
+        if (m_sources.empty()) fail(0, "no <Piece Source=\"…\"> in the <PUnstructuredGrid> (is this a .pvtu file?)");
+        return m_sources;
+    }
 
     TetMesh read(const ReadOptions& options)
     {
@@ -215,7 +227,9 @@ private:
 
             if (name == "VTKFile") {
                 have_vtkfile = true;
-                if (attributes["type"] != "UnstructuredGrid")
+                if (m_parallel && attributes["type"] != "PUnstructuredGrid")
+                    fail(lt, fmt::format("VTKFile type=\"{}\": a .pvtu is a PUnstructuredGrid", attributes["type"]));
+                if (!m_parallel && attributes["type"] != "UnstructuredGrid")
                     fail(lt, fmt::format("VTKFile type=\"{}\": only UnstructuredGrid (.vtu) holds tetrahedra",
                                          attributes["type"]));
                 m_big_endian = attributes["byte_order"] == "BigEndian";
@@ -231,6 +245,11 @@ private:
                 }
             } else if (!have_vtkfile) {
                 fail(lt, fmt::format("<{}> before <VTKFile>: not a VTK XML file", name));
+            } else if (name == "Piece" && m_parallel) {
+                const auto source = attributes.find("Source");
+                if (source == attributes.end() || source->second.empty())
+                    fail(lt, "a <Piece> of the .pvtu has no Source (the piece's .vtu file)");
+                m_sources.emplace_back(source->second, lt);
             } else if (name == "Piece") {
                 if (++pieces == 1) {
                     m_have_piece = true;
@@ -554,6 +573,8 @@ private:
 
     std::string_view m_text;
     std::filesystem::path m_source;
+    bool m_parallel = false;
+    std::vector<std::pair<std::string, std::size_t>> m_sources;
     bool m_big_endian = false;
     bool m_compressed = false;
     int m_header_bytes = 4;
@@ -577,6 +598,152 @@ TetMesh read_vtu(const std::filesystem::path& path, const ReadOptions& options)
 {
     const std::string text = detail::read_file_contents(path);
     return parse_vtu(text, path, options);
+}
+
+namespace {
+
+/// A point's position and point-data values as bytes: the same bytes in two pieces are the
+/// same vertex (every piece writes the same values for it).
+std::string point_key(const std::vector<const MatX*>& data, const TetMesh& piece, Eigen::Index v)
+{
+    std::string key;
+    auto append = [&](double x) { key.append(reinterpret_cast<const char*>(&x), sizeof x); };
+    for (int c = 0; c < 3; ++c) append(piece.X(v, c));
+    for (const MatX* d : data)
+        for (Eigen::Index c = 0; c < d->cols(); ++c) append((*d)(v, c));
+    return key;
+}
+
+/// The whole-mesh index of each cell of each piece: its element_id, checked to number every
+/// cell once.
+std::vector<std::vector<Eigen::Index>> cell_places(const std::vector<TetMesh>& pieces,
+                                                   const std::vector<std::filesystem::path>& files, Eigen::Index total)
+{
+    std::vector<std::vector<Eigen::Index>> place(pieces.size());
+    std::vector<int> owner(static_cast<std::size_t>(total), -1);
+    for (std::size_t p = 0; p < pieces.size(); ++p) {
+        const VecX& ids = pieces[p].cell_data.at("element_id");
+        for (Eigen::Index e = 0; e < ids.size(); ++e) {
+            const double id = ids[e];
+            if (!(id >= 0 && id < static_cast<double>(total) && id == std::floor(id)))
+                throw InputError(files[p], 0, fmt::format("element_id {} of cell {} is not one of the {} cells' "
+                                                          "0 … {}", id, e, total, total - 1));
+            const auto at = static_cast<std::size_t>(id);
+            if (owner[at] >= 0)
+                throw InputError(files[p], 0, fmt::format("element_id {} is also in {}", at,
+                                                          files[static_cast<std::size_t>(owner[at])].string()));
+            owner[at] = static_cast<int>(p);
+            place[p].push_back(static_cast<Eigen::Index>(at));
+        }
+    }
+    return place;  // total cells and no id twice: every id once
+}
+
+}  // namespace
+
+TetMesh read_pvtu(const std::filesystem::path& path, const ReadOptions& options)
+{
+    const std::string text = detail::read_file_contents(path);
+    VtuReader reader(text, path, /*parallel=*/true);
+    std::vector<std::filesystem::path> files;
+    std::vector<TetMesh> pieces;
+    for (const auto& [source, position] : reader.piece_sources()) {
+        const std::filesystem::path file = path.parent_path() / source;
+        std::error_code error;
+        if (!std::filesystem::is_regular_file(file, error))
+            throw InputError(path, 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(position), '\n'),
+                             fmt::format("its piece {} does not exist", file.string()));
+        pieces.push_back(read_vtu(file, options));
+        files.push_back(file);
+    }
+
+    // Every piece holds the same arrays (the .pvtu declares one set for all).
+    const TetMesh& first = pieces.front();
+    auto names = [](const auto& map) {
+        std::vector<std::string> n;
+        for (const auto& [name, values] : map) n.push_back(name);
+        return n;
+    };
+    for (std::size_t p = 1; p < pieces.size(); ++p)
+        if (names(pieces[p].point_data) != names(first.point_data) || names(pieces[p].cell_data) != names(first.cell_data))
+            throw InputError(files[p], 0, fmt::format("holds other arrays than the first piece, {}", files[0].string()));
+
+    TetMesh whole;
+    whole.region_names = first.region_names;
+    // Points: by their vertex_id when the pieces have one (as `sinew run` writes them: the whole
+    // mesh's numbering), else one per distinct position and point data, in piece order.
+    const bool numbered = first.point_data.count("vertex_id") > 0;
+    std::vector<const MatX*> data_of_first;
+    std::vector<std::vector<Eigen::Index>> vertex_of(pieces.size());
+    std::vector<std::pair<std::size_t, Eigen::Index>> origin;  // (piece, point) of each vertex
+    std::map<std::string, Eigen::Index> by_key;
+    for (std::size_t p = 0; p < pieces.size(); ++p) {
+        const TetMesh& piece = pieces[p];
+        std::vector<const MatX*> data;
+        for (const auto& [name, values] : piece.point_data) data.push_back(&values);
+        for (Eigen::Index v = 0; v < piece.X.rows(); ++v) {
+            Eigen::Index index = 0;
+            if (numbered) {
+                const double id = piece.point_data.at("vertex_id")(v, 0);
+                if (!(id >= 0 && id < 1e9 && id == std::floor(id)))
+                    throw InputError(files[p], 0, fmt::format("vertex_id {} of point {} is not an index", id, v));
+                index = static_cast<Eigen::Index>(id);
+                if (index >= static_cast<Eigen::Index>(origin.size())) origin.resize(static_cast<std::size_t>(index) + 1, {pieces.size(), 0});
+                if (origin[static_cast<std::size_t>(index)].first == pieces.size()) origin[static_cast<std::size_t>(index)] = {p, v};
+            } else {
+                const auto [it, inserted] = by_key.try_emplace(point_key(data, piece, v), static_cast<Eigen::Index>(origin.size()));
+                if (inserted) origin.emplace_back(p, v);
+                index = it->second;
+            }
+            vertex_of[p].push_back(index);
+        }
+    }
+    for (std::size_t i = 0; i < origin.size(); ++i)
+        if (origin[i].first == pieces.size())
+            throw InputError(path, 0, fmt::format("no piece holds vertex {} (the pieces' vertex_id skip it)", i));
+    const auto nv = static_cast<Eigen::Index>(origin.size());
+    whole.X.resize(nv, 3);
+    for (Eigen::Index i = 0; i < nv; ++i) whole.X.row(i) = pieces[origin[static_cast<std::size_t>(i)].first].X.row(origin[static_cast<std::size_t>(i)].second);
+    for (const auto& [name, values] : first.point_data) {
+        if (name == "vertex_id") continue;
+        MatX joined(nv, values.cols());
+        for (Eigen::Index i = 0; i < nv; ++i) {
+            const auto [p, v] = origin[static_cast<std::size_t>(i)];
+            joined.row(i) = pieces[p].point_data.at(name).row(v);
+        }
+        whole.point_data[name] = std::move(joined);
+    }
+
+    // Cells: at their element_id when the pieces have one, else in piece order.
+    Eigen::Index total = 0;
+    for (const TetMesh& piece : pieces) total += piece.T.rows();
+    std::vector<std::vector<Eigen::Index>> place;
+    if (first.cell_data.count("element_id")) {
+        place = cell_places(pieces, files, total);
+    } else {
+        Eigen::Index next = 0;
+        for (const TetMesh& piece : pieces) {
+            place.emplace_back();
+            for (Eigen::Index e = 0; e < piece.T.rows(); ++e) place.back().push_back(next++);
+        }
+    }
+    whole.T.resize(total, 4);
+    whole.region.resize(total);
+    for (const auto& [name, values] : first.cell_data)
+        if (name != "element_id") whole.cell_data[name].resize(total);
+    for (std::size_t p = 0; p < pieces.size(); ++p)
+        for (Eigen::Index e = 0; e < pieces[p].T.rows(); ++e) {
+            const Eigen::Index at = place[p][static_cast<std::size_t>(e)];
+            for (int k = 0; k < 4; ++k) whole.T(at, k) = static_cast<int>(vertex_of[p][static_cast<std::size_t>(pieces[p].T(e, k))]);
+            whole.region[at] = pieces[p].region[e];
+            for (auto& [name, values] : whole.cell_data) values[at] = pieces[p].cell_data.at(name)[e];
+        }
+    return whole;
+}
+
+TetMesh read_vtu_or_pvtu(const std::filesystem::path& path)
+{
+    return path.extension() == ".pvtu" ? read_pvtu(path) : read_vtu(path);
 }
 
 }  // namespace sinew::mesh

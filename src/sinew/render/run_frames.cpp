@@ -236,7 +236,7 @@ RenderSummary render_run(const std::filesystem::path& run_directory, const std::
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
     Vec3 hi = -lo;
     for (const PvdFrame& frame : frames) {
-        const mesh::TetMesh mesh = mesh::read_vtu(frame.file);
+        const mesh::TetMesh mesh = mesh::read_vtu_or_pvtu(frame.file);
         if (!boundary) boundary = boundary_surface(mesh.T);
         if (mesh.T.rows() == 0 || mesh.X.rows() <= boundary->F.maxCoeff())
             throw InputError(frame.file, 0, "its tets differ from those of the run's first frame");
@@ -287,7 +287,7 @@ LiveRenderer::LiveRenderer(const RenderOptions& options, std::filesystem::path f
 void LiveRenderer::render(const std::filesystem::path& vtu)
 {
     const auto start = Clock::now();
-    const mesh::TetMesh mesh = mesh::read_vtu(vtu);
+    const mesh::TetMesh mesh = mesh::read_vtu_or_pvtu(vtu);
     if (!m_boundary) m_boundary = boundary_surface(mesh.T);
     const Surface surface = frame_surface(mesh, *m_boundary, m_options.field, vtu);
     if (!m_view) {

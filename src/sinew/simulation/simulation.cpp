@@ -272,6 +272,9 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
             for (std::size_t i = 0; i < piece.vertices.size(); ++i)
                 x_piece.row(static_cast<Eigen::Index>(i)) = x.row(piece.vertices[i]);
             for (output::Field& f : point_fields) f.values = rows_of(f.values, f.components, piece.vertices);
+            // The whole mesh's vertex numbers, so the pieces join into the serial frame
+            // (mesh::read_pvtu), as element_id does for the cells.
+            point_fields.push_back({"vertex_id", 1, std::vector<double>(piece.vertices.begin(), piece.vertices.end())});
             for (output::Field& f : cell_fields) f.values = rows_of(f.values, f.components, m_piece.elements);
             for (output::IntField& f : int_fields) {
                 std::vector<int> values;

@@ -7,12 +7,14 @@
 #include <set>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <sinew/distributed/partition.hpp>
 #include <sinew/mesh/read_vtk.hpp>
+#include <sinew/render/image.hpp>
 #include <sinew/scene/json_reader.hpp>
 #include <sinew/scene/load_scene.hpp>
 #include <sinew/simulation/model.hpp>
@@ -30,13 +32,7 @@ using ::testing::HasSubstr;
 // with a margin of two.
 constexpr double POSITION_TOLERANCE = 1e-8;
 
-std::string read_text(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using testing::read_text;
 
 std::vector<std::string> matches(const std::string& text, const std::string& pattern)
 {
@@ -112,7 +108,7 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
         ASSERT_TRUE(fs::exists(out / sources[static_cast<std::size_t>(r)]));
         const mesh::TetMesh piece = mesh::read_vtu(out / sources[static_cast<std::size_t>(r)]);
         // The serial frame's point fields, declared and present in each piece.
-        std::set<std::string> point_fields;
+        std::set<std::string> point_fields = {"vertex_id"};  // the whole mesh's numbers, for joining
         for (const auto& [name, values] : serial_frame.point_data) point_fields.insert(name);
         EXPECT_EQ(declared(pvtu, "PPointData"), point_fields);
         for (const auto& [name, values] : piece.point_data) EXPECT_TRUE(declared(pvtu, "PPointData").count(name));
@@ -145,6 +141,39 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
     EXPECT_LT(worst, POSITION_TOLERANCE);
     EXPECT_GT((serial_frame.X - mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X).cwiseAbs().maxCoeff(), 1e-3)
         << "the beam must move";
+
+    // The pieces join into the serial frame, numbering included (mesh::read_pvtu), so `sinew
+    // convert` and `sinew render` take the run as they take a gathered one.
+    const mesh::TetMesh joined = mesh::read_pvtu(out / "frame_00005.pvtu");
+    EXPECT_TRUE(joined.T == serial_frame.T);
+    ASSERT_EQ(joined.X.rows(), serial_frame.X.rows());
+    EXPECT_LT((joined.X - serial_frame.X).cwiseAbs().maxCoeff(), POSITION_TOLERANCE);
+    for (const char* name : {"displacement", "velocity"}) {
+        ASSERT_TRUE(joined.point_data.count(name)) << name;
+        EXPECT_LT((joined.point_data.at(name) - serial_frame.point_data.at(name)).cwiseAbs().maxCoeff(), 1e-6) << name;
+    }
+    const testing::ProcessResult convert =
+        testing::run_sinew({"convert", (out / "frame_00005.pvtu").string(), (tmp / "joined.msh").string()});
+    EXPECT_EQ(convert.exit_code, 0) << convert.describe();
+    EXPECT_THAT(convert.out, HasSubstr(fmt::format("{} vertices, {} tets", rest.num_vertices(), rest.num_tets())));
+
+    const testing::ProcessResult render_serial = testing::run_sinew(
+        {"render", (tmp / "serial").string(), "-o", (tmp / "png_serial").string(), "--width", "160", "--height", "90"},
+        std::chrono::seconds(120));
+    if (render_serial.exit_code == 1 && render_serial.err.find("no OpenGL available") != std::string::npos)
+        GTEST_SKIP() << "no headless OpenGL on this machine: " << render_serial.err;
+    ASSERT_EQ(render_serial.exit_code, 0) << render_serial.describe();
+    const testing::ProcessResult render_pieces = testing::run_sinew(
+        {"render", out.string(), "-o", (tmp / "png_pieces").string(), "--width", "160", "--height", "90"},
+        std::chrono::seconds(120));
+    ASSERT_EQ(render_pieces.exit_code, 0) << render_pieces.describe();
+    // The same picture: positions 1e-8 m apart, far below a pixel.
+    const render::Image a = render::read_png(tmp / "png_serial" / "frame_00005.png");
+    const render::Image b = render::read_png(tmp / "png_pieces" / "frame_00005.png");
+    ASSERT_EQ(a.rgb.size(), b.rgb.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < a.rgb.size(); ++i) differing += std::abs(int(a.rgb[i]) - int(b.rgb[i])) > 8;
+    EXPECT_LT(differing, a.rgb.size() / 1000) << "channels that differ by more than 8 of 255";
 }
 
 }  // namespace

@@ -24,11 +24,7 @@ namespace {
 
 using fixtures::Bytes;
 
-std::string read_text(const std::filesystem::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::read_text;
 
 void expect_two_tets(const TetMesh& mesh)
 {

@@ -20,13 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_text(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using testing::read_text;
 
 /// Checks that `xml` is one well-formed element tree (after the declaration): every tag closes
 /// in order, attributes are quoted. Returns "" or what is wrong.
