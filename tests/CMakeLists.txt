@@ -30,10 +30,8 @@ endif()
 # PETSc was found with.
 if(TARGET sinew_distributed)
   target_link_libraries(sinew_tests PRIVATE sinew_distributed)
-  set_property(SOURCE unit/distributed/test_distributed_system.cpp unit/distributed/test_mpi_ensemble.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  set_property(SOURCE unit/distributed/mpirun.cpp APPEND PROPERTY COMPILE_DEFINITIONS
                SINEW_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  set_property(SOURCE unit/distributed/test_frame_pieces.cpp unit/distributed/test_graph_partition.cpp APPEND
-               PROPERTY COMPILE_DEFINITIONS SINEW_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 
 

@@ -24,6 +24,7 @@
 
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
+#include "unit/distributed/mpirun.hpp"
 
 namespace sinew::distributed {
 namespace {
@@ -61,16 +62,9 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& path)
     return rows;
 }
 
-// `sinew ARGUMENTS…` on two ranks: loopback only, as root in containers too, on however many
-// cores there are; waiting ranks yield their core (busy polling on a loaded machine made the
-// run 10× slower).
 testing::ProcessResult run_on_two_ranks(const std::vector<std::string>& arguments)
 {
-    std::vector<std::string> command = {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe",
-                                        "--bind-to", "none", "--mca", "btl", "self,vader", "--mca",
-                                        "mpi_yield_when_idle", "1", testing::sinew_cli().string()};
-    command.insert(command.end(), arguments.begin(), arguments.end());
-    return testing::run_process(command, std::chrono::seconds(60));
+    return testing::run_sinew_on_ranks(2, arguments, std::chrono::seconds(60));
 }
 
 TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)

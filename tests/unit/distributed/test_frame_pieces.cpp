@@ -21,6 +21,7 @@
 
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
+#include "unit/distributed/mpirun.hpp"
 
 namespace sinew::distributed {
 namespace {
@@ -55,11 +56,7 @@ std::set<std::string> declared(const std::string& pvtu, const std::string& secti
 
 testing::ProcessResult mpirun(int ranks, const std::vector<std::string>& arguments)
 {
-    std::vector<std::string> command = {SINEW_MPIEXEC, "-n", std::to_string(ranks), "--allow-run-as-root",
-                                        "--oversubscribe", "--bind-to", "none", "--mca", "btl", "self,vader", "--mca",
-                                        "mpi_yield_when_idle", "1", testing::sinew_cli().string()};
-    command.insert(command.end(), arguments.begin(), arguments.end());
-    return testing::run_process(command, std::chrono::seconds(60));
+    return testing::run_sinew_on_ranks(ranks, arguments, std::chrono::seconds(60));
 }
 
 TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)

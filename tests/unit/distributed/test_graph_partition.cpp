@@ -22,6 +22,7 @@
 
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
+#include "unit/distributed/mpirun.hpp"
 
 namespace sinew::distributed {
 namespace {
@@ -230,12 +231,9 @@ TEST(PetscPartition, TwoRanksUnderMpirunMatchTheSerialRun)
         testing::run_sinew({"run", cantilever.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
     ASSERT_EQ(serial.exit_code, 0) << serial.describe();
     auto mpirun = [&](const std::vector<std::string>& extra) {
-        std::vector<std::string> command = {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe",
-                                            "--bind-to", "none", "--mca", "btl", "self,vader", "--mca",
-                                            "mpi_yield_when_idle", "1", testing::sinew_cli().string(), "run",
-                                            (tmp / "petsc.json").string()};
-        command.insert(command.end(), extra.begin(), extra.end());
-        return testing::run_process(command, std::chrono::seconds(60));
+        std::vector<std::string> arguments = {"run", (tmp / "petsc.json").string()};
+        arguments.insert(arguments.end(), extra.begin(), extra.end());
+        return testing::run_sinew_on_ranks(2, arguments, std::chrono::seconds(60));
     };
     const testing::ProcessResult mpi = mpirun({"-o", (tmp / "mpi").string()});
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();

@@ -16,6 +16,7 @@
 
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
+#include "unit/distributed/mpirun.hpp"
 
 namespace sinew::distributed {
 namespace {
@@ -25,11 +26,7 @@ using ::testing::HasSubstr;
 
 testing::ProcessResult run_two_ranks(const std::vector<std::string>& arguments)
 {
-    std::vector<std::string> command = {SINEW_MPIEXEC, "-n", "2", "--allow-run-as-root", "--oversubscribe",
-                                        "--bind-to", "none", "--mca", "btl", "self,vader", "--mca",
-                                        "mpi_yield_when_idle", "1", testing::sinew_cli().string()};
-    command.insert(command.end(), arguments.begin(), arguments.end());
-    return testing::run_process(command, std::chrono::seconds(120));
+    return testing::run_sinew_on_ranks(2, arguments);
 }
 
 std::string file_text(const fs::path& path)
