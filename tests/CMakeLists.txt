@@ -34,6 +34,13 @@ if(TARGET sinew_distributed)
                SINEW_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 
+# The third-party headers nearly every test source includes take about 4.5 s to parse at -O3,
+# a third of a typical test source's compile: parse them once for the target.
+target_precompile_headers(sinew_tests PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Core> <Eigen/SparseCore>
+                          <nlohmann/json.hpp> <fmt/format.h> <filesystem> <map> <string> <vector>)
+# GCC 12 inlines std::string's copy into run_process.cpp's argument vectors and then reports a
+# false -Warray-bounds there when the headers come precompiled (GCC bug 105651's family).
+set_source_files_properties(support/run_process.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 
 include(GoogleTest)
 gtest_discover_tests(sinew_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS unit)
