@@ -673,7 +673,8 @@ TetMesh read_pvtu(const std::filesystem::path& path, const ReadOptions& options)
     // Points: by their vertex_id when the pieces have one (as `sinew run` writes them: the whole
     // mesh's numbering), else one per distinct position and point data, in piece order.
     const bool numbered = first.point_data.count("vertex_id") > 0;
-    std::vector<const MatX*> data_of_first;
+    Eigen::Index total_points = 0;  // a bound on the vertex numbers: every vertex is in a piece
+    for (const TetMesh& piece : pieces) total_points += piece.X.rows();
     std::vector<std::vector<Eigen::Index>> vertex_of(pieces.size());
     std::vector<std::pair<std::size_t, Eigen::Index>> origin;  // (piece, point) of each vertex
     std::map<std::string, Eigen::Index> by_key;
@@ -685,11 +686,18 @@ TetMesh read_pvtu(const std::filesystem::path& path, const ReadOptions& options)
             Eigen::Index index = 0;
             if (numbered) {
                 const double id = piece.point_data.at("vertex_id")(v, 0);
-                if (!(id >= 0 && id < 1e9 && id == std::floor(id)))
-                    throw InputError(files[p], 0, fmt::format("vertex_id {} of point {} is not an index", id, v));
+                if (!(id >= 0 && id < static_cast<double>(total_points) && id == std::floor(id)))
+                    throw InputError(files[p], 0, fmt::format("vertex_id {} of point {} is not one of the pieces' "
+                                                              "{} points' 0 … {}", id, v, total_points, total_points - 1));
                 index = static_cast<Eigen::Index>(id);
-                if (index >= static_cast<Eigen::Index>(origin.size())) origin.resize(static_cast<std::size_t>(index) + 1, {pieces.size(), 0});
-                if (origin[static_cast<std::size_t>(index)].first == pieces.size()) origin[static_cast<std::size_t>(index)] = {p, v};
+                const auto at = static_cast<std::size_t>(index);
+                if (at >= origin.size()) origin.resize(at + 1, {pieces.size(), 0});
+                if (origin[at].first == pieces.size()) {
+                    origin[at] = {p, v};
+                } else if (pieces[origin[at].first].X.row(origin[at].second) != piece.X.row(v)) {
+                    throw InputError(files[p], 0, fmt::format("vertex_id {} is also in {}, at another position", index,
+                                                              files[origin[at].first].string()));
+                }
             } else {
                 const auto [it, inserted] = by_key.try_emplace(point_key(data, piece, v), static_cast<Eigen::Index>(origin.size()));
                 if (inserted) origin.emplace_back(p, v);

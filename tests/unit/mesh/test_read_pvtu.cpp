@@ -195,6 +195,15 @@ TEST(ReadPvtu, BadParallelFilesAreRefusedNamingTheFileAndTheProblem)
                   fs::copy_options::overwrite_existing);
     EXPECT_THAT(error_of(dir / "mixed" / "frame_00003.pvtu"), HasSubstr("holds other arrays than the first piece"));
 
+    // Pieces of two different frames: their shared vertices disagree.
+    WholeFrame moved = f;
+    moved.mesh.X.col(1).array() += 0.01;
+    write_pieces(dir / "moved", moved, parts);
+    write_pieces(dir / "spliced", f, parts);
+    fs::copy_file(dir / "moved" / "frame_00003" / "piece_0001.vtu", dir / "spliced" / "frame_00003" / "piece_0001.vtu",
+                  fs::copy_options::overwrite_existing);
+    EXPECT_THAT(error_of(dir / "spliced" / "frame_00003.pvtu"), HasSubstr("at another position"));
+
     // Not a parallel file; a piece without its Source.
     EXPECT_THAT(error_of(dir / "frame_00003" / "piece_0000.vtu"), HasSubstr("a .pvtu is a PUnstructuredGrid"));
     std::ofstream(dir / "no_source.pvtu") << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\">\n"
