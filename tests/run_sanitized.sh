@@ -28,7 +28,7 @@ for key, value in base["environment"].items():
 EOF
 )"
 
-echo "Sanitized suite: the asan preset's tests in one process (leaving out: ${excluded:-nothing})"
+echo "Sanitized suite: the asan preset's tests in one process, leaving out $(tr ':' '\n' <<< "$excluded" | grep -c .) that the preset excludes"
 (cd "$build/tests" && timeout 3600 ../bin/sinew_tests --gtest_filter="-${excluded}" --gtest_brief=1)
 echo "Sanitized suite: the tests that start MPI"
 ctest --preset asan-mpi -j "$jobs"

@@ -168,12 +168,6 @@ TEST(Checkpoint, DamagedOrForeignCheckpointsAreRejected)
 
 // ---- Through the command line, with a real signal --------------------------------------------
 
-std::string read_bytes(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-}
-
 TEST(CheckpointCli, SigintCheckpointsAndResumeReachesTheUninterruptedFinalFrame)
 {
     SINEW_REQUIRE_CLI();
@@ -197,7 +191,7 @@ TEST(CheckpointCli, SigintCheckpointsAndResumeReachesTheUninterruptedFinalFrame)
         run_sinew({"run", (dir / "scene.json").string(), "--resume", (dir / "b").string(), "-q"});
     ASSERT_EQ(resumed.exit_code, 0) << resumed.describe();
     for (const char* file : {"frame_00004.vtu", "frame_00002.vtu", "frames.pvd", "surface.pc2"})
-        EXPECT_TRUE(read_bytes(dir / "a" / file) == read_bytes(dir / "b" / file)) << file << " differs";
+        EXPECT_TRUE(read_text(dir / "a" / file) == read_text(dir / "b" / file)) << file << " differs";
 }
 
 }  // namespace

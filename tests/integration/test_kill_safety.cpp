@@ -54,7 +54,7 @@ std::string slurp(const fs::path& path)
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-std::vector<std::string> split(const std::string& line, char separator)
+std::vector<std::string> split_fields(const std::string& line, char separator)
 {
     std::vector<std::string> parts;
     std::stringstream in(line);
@@ -105,10 +105,10 @@ int check_every_file(const fs::path& dir)
                 ADD_FAILURE() << "stats.csv has no header";
                 continue;
             }
-            const std::size_t columns = split(header, ',').size();
+            const std::size_t columns = split_fields(header, ',').size();
             int expected_step = 1;
             for (std::string line; std::getline(in, line);) {
-                const std::vector<std::string> cells = split(line, ',');
+                const std::vector<std::string> cells = split_fields(line, ',');
                 EXPECT_EQ(cells.size(), columns) << "a short row: " << line;
                 if (!cells.empty()) {
                     EXPECT_EQ(cells[0], std::to_string(expected_step)) << line;

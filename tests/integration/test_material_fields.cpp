@@ -25,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 /// A 1 × 0.2 × 0.2 bar of 5 × 1 × 1 cubes (30 tets) with these material entries.
-std::string bar_scene(const std::string& materials)
+std::string fields_bar_scene(const std::string& materials)
 {
     return fmt::format(R"~({{
       "mesh": {{"box": {{"max": [1, 0.2, 0.2], "cells": [5, 1, 1]}}}},
@@ -36,10 +36,10 @@ std::string bar_scene(const std::string& materials)
 
 simulation::Model bar_model(const std::string& materials)
 {
-    return simulation::Model(testing::scene_from_text(bar_scene(materials)));
+    return simulation::Model(testing::scene_from_text(fields_bar_scene(materials)));
 }
 
-const VecX& field(const simulation::Model& model, const std::string& name)
+const VecX& cell_field(const simulation::Model& model, const std::string& name)
 {
     for (const simulation::ParameterField& f : model.parameter_fields())
         if (f.name == name) return f.values;
@@ -54,7 +54,7 @@ Vec3 centroid(const mesh::TetMesh& mesh, int e)
 }
 
 /// The message of the SceneError or InputError that building `materials` throws.
-std::string failure(const std::string& materials)
+std::string fields_failure(const std::string& materials)
 {
     try {
         (void)bar_model(materials);
@@ -69,8 +69,8 @@ TEST(MaterialFields, ExpressionOfTheCentroidGivesEachTetItsStiffness)
     const simulation::Model model = bar_model(
         R"~({"model": "neo_hookean", "youngs_modulus": "1e5 * (1 + 9 * (x > 0.6))", "poisson_ratio": 0.3,
             "density": "1000 + 500 * x"})~");
-    const VecX& mu = field(model, "parameter_mu");
-    const VecX& shear = field(model, "shear_modulus");
+    const VecX& mu = cell_field(model, "parameter_mu");
+    const VecX& shear = cell_field(model, "shear_modulus");
     const double soft = materials::lame_from_young_poisson(1e5, 0.3).mu;
     for (int e = 0; e < model.mesh().num_tets(); ++e) {
         const Vec3 c = centroid(model.mesh(), e);
@@ -87,9 +87,9 @@ TEST(MaterialFields, TissueModelsSideBySideKeepTheirOwnParameters)
         {"model": "holzapfel_gasser_ogden", "youngs_modulus": 3e4, "poisson_ratio": 0.45,
          "parameters": {"k1": 1e4, "k2": 2.0, "fibre_x": "-y", "fibre_y": "x", "fibre_z": 0},
          "select": {"half_space": {"point": [0.5, 0, 0], "normal": [-1, 0, 0]}}})~");
-    const VecX& c01 = field(model, "parameter_c01");
-    const VecX& k1 = field(model, "parameter_k1");
-    const VecX& fibre_y = field(model, "parameter_fibre_y");
+    const VecX& c01 = cell_field(model, "parameter_c01");
+    const VecX& k1 = cell_field(model, "parameter_k1");
+    const VecX& fibre_y = cell_field(model, "parameter_fibre_y");
     int mooney = 0, fibred = 0;
     for (int e = 0; e < model.mesh().num_tets(); ++e) {
         const Vec3 c = centroid(model.mesh(), e);
@@ -102,7 +102,7 @@ TEST(MaterialFields, TissueModelsSideBySideKeepTheirOwnParameters)
             ++mooney;
             EXPECT_NEAR(c01[e], 1e3 * (1 + c.y()), 1e-9);
             EXPECT_TRUE(std::isnan(k1[e]));
-            EXPECT_NEAR(field(model, "shear_modulus")[e], 2 * (2e3 + c01[e]), 1e-9);
+            EXPECT_NEAR(cell_field(model, "shear_modulus")[e], 2 * (2e3 + c01[e]), 1e-9);
         }
     }
     EXPECT_GT(mooney, 0);
@@ -120,7 +120,7 @@ TEST(MaterialFields, CsvFileGivesOneRowPerTet)
     const simulation::Model model = bar_model(fmt::format(
         R"~({{"model": "stable_neo_hookean", "parameter_file": "{}"}})~", (dir / "p.csv").string()));
     for (int e = 0; e < 30; ++e)
-        EXPECT_NEAR(field(model, "shear_modulus")[e], materials::lame_from_young_poisson(1e4 * (e + 1), 0.4).mu,
+        EXPECT_NEAR(cell_field(model, "shear_modulus")[e], materials::lame_from_young_poisson(1e4 * (e + 1), 0.4).mu,
                     1e-9 * 1e4 * (e + 1));
 }
 
@@ -141,9 +141,9 @@ TEST(MaterialFields, CellArraysOfAVtuMeshAndParameterFileAreUsedByName)
     }})~", (dir / "body.vtu").string(), (dir / "body.vtu").string()));
     const simulation::Model model(scene);
     for (int e = 0; e < 30; ++e) {
-        EXPECT_NEAR(field(model, "parameter_mu")[e], materials::lame_from_young_poisson(stiffness[e], 0.3).mu,
+        EXPECT_NEAR(cell_field(model, "parameter_mu")[e], materials::lame_from_young_poisson(stiffness[e], 0.3).mu,
                     1e-9 * stiffness[e]);
-        EXPECT_EQ(field(model, "parameter_k1")[e], k1[e]);
+        EXPECT_EQ(cell_field(model, "parameter_k1")[e], k1[e]);
     }
 }
 
@@ -212,7 +212,7 @@ TEST(MaterialFields, BadInputNamesTheJsonPathOrTheFileAndLine)
          {"absent.csv", "cannot open"}},
     };
     for (const Case& c : cases) {
-        const std::string message = failure(c.materials);
+        const std::string message = fields_failure(c.materials);
         for (const std::string& part : c.expected)
             EXPECT_NE(message.find(part), std::string::npos) << "expected '" << part << "' in: " << message
                                                              << "\nfor " << c.materials;

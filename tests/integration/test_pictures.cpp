@@ -35,12 +35,6 @@ fs::path short_run(const fs::path& dir)
     return dir / "run";
 }
 
-std::string read_bytes(const fs::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 /// Skips the test when `r` failed for want of OpenGL, quoting the message.
 #define SKIP_WITHOUT_GL(r)                                                                \
     if ((r).exit_code == 1 && (r).err.find(NO_GL) != std::string::npos)                   \
@@ -77,7 +71,7 @@ TEST(Pictures, RenderWritesOneFrameOfTheBodyPerRunFrameAndAVideo)
         EXPECT_GT(body, 500) << png;
     }
     if (!video) GTEST_SKIP() << "ffmpeg is not installed: the video was not tested";
-    const std::string mp4 = read_bytes(tmp / "cantilever.mp4");
+    const std::string mp4 = read_text(tmp / "cantilever.mp4");
     ASSERT_GT(mp4.size(), 1000u);
     EXPECT_EQ(mp4.substr(4, 4), "ftyp") << "an MP4 starts with its ftyp box";
     EXPECT_THAT(r.err, HasSubstr("cantilever.mp4"));
@@ -96,7 +90,7 @@ TEST(Pictures, RenderingARunTwiceGivesTheSameBytes)
     }
     for (int i = 0; i < 3; ++i) {
         const std::string name = fmt::format("frame_{:05d}.png", i);
-        EXPECT_TRUE(read_bytes(tmp / "a" / name) == read_bytes(tmp / "b" / name)) << name << " differs";
+        EXPECT_TRUE(read_text(tmp / "a" / name) == read_text(tmp / "b" / name)) << name << " differs";
     }
 }
 

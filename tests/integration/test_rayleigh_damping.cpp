@@ -116,7 +116,7 @@ std::unique_ptr<simulation::Simulation> cantilever(const std::string& model, dou
     }})", model, integrator, mass, alpha, beta));
 }
 
-void perturb(VecX& x, unsigned seed, double amplitude)
+void perturb_positions(VecX& x, unsigned seed, double amplitude)
 {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-amplitude, amplitude);
@@ -138,7 +138,7 @@ TEST(RayleighDamping, EachStepDissipatesTheDampingWorkPlusBackwardEulersOwn)
             return 0.5 * v.dot(model.mass().multiply(v)) + model.elastic().value(q);
         };
         VecX u = VecX::Zero(X.size());
-        perturb(u, 5, 0.005);
+        perturb_positions(u, 5, 0.005);
         for (int i = 0; i < u.size(); ++i)
             if (model.dofs().is_fixed(i)) u[i] = 0;
         sim->state().q = X + u;
@@ -176,7 +176,7 @@ TEST(RayleighDamping, EveryImplicitSchemeLosesEnergyFasterWithIt)
                        model.elastic().value(sim->state().q);
             };
             VecX u = VecX::Zero(sim->state().q.size());
-            perturb(u, 7, 0.005);
+            perturb_positions(u, 7, 0.005);
             for (int i = 0; i < u.size(); ++i)
                 if (model.dofs().is_fixed(i)) u[i] = 0;
             sim->state().q += u;
@@ -204,17 +204,17 @@ TEST(RayleighDamping, StepObjectiveGradientAndHessianMatchFiniteDifferences)
         const auto& system = sim->model().system();
         ASSERT_NE(system.damping, nullptr);
         time_integration::State start = sim->state();
-        perturb(start.q, 1, 0.004);
+        perturb_positions(start.q, 1, 0.004);
         sim->model().prescribe(0.0, start.q);
         sim->model().begin_step(start, 0.01);  // K of the damping at the start of the step
         VecX v = VecX::Zero(start.q.size());
-        perturb(v, 2, 0.1);
+        perturb_positions(v, 2, 0.1);
         const std::vector<double> mass_values = time_integration::mass_hessian_values(system);
         time_integration::MechanicalSystem exact = system;
         exact.project_on_demand = true;
         time_integration::IncrementalPotential E(exact, start.q, v, 0.01, 1.0, start.q, mass_values);
         VecX v_free = system.dofs().restrict_to_free(v);
-        perturb(v_free, 3, 0.05);
+        perturb_positions(v_free, 3, 0.05);
         VecX g;
         E.gradient(v_free, g);
         const VecX g_fd = testing::fd_gradient([&](const VecX& y) { return E.value(y); }, v_free, 1e-7);

@@ -10,6 +10,13 @@
 
 namespace sinew::testing {
 
+/// How far a distributed test scene's positions may lie from the serial run's after 5 steps on
+/// two ranks: each step converges to a dimensionless residual of 1e-9 (the RMS position
+/// correction over the 1 m body) and the Newton directions agree with the serial ones to the
+/// KSP's relative tolerance 1e-10, so positions may differ by the larger, 1e-9 m, per step;
+/// 1e-8 m over 5 steps leaves a margin of two.
+inline constexpr double TWO_RANK_POSITION_TOLERANCE = 1e-8;
+
 /// `sinew ARGUMENTS…` on `ranks` ranks, with the mpiexec PETSc was found with: loopback only,
 /// as root in containers too, on however many cores there are, and waiting ranks yield their
 /// core (busy polling on a loaded machine made runs 10× slower).

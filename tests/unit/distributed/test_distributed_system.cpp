@@ -34,12 +34,6 @@ using ::testing::HasSubstr;
 
 fs::path cantilever() { return testing::test_data("distributed/cantilever.json"); }
 
-// The scene converges each step to a dimensionless residual of 1e-9 (the RMS position
-// correction over the 1 m body) and its Newton directions agree with the serial ones to the
-// KSP's relative tolerance 1e-10; positions may differ by the larger of the two, 1e-9 m per
-// step. 1e-8 m over 5 steps leaves a margin of two.
-constexpr double POSITION_TOLERANCE = 1e-8;
-
 double max_difference(const Points& a, const Points& b)
 {
     EXPECT_EQ(a.rows(), b.rows());
@@ -88,7 +82,7 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     const VecX& q = distributed.state().q;
     const VecX& q_serial = serial.state().q;
     EXPECT_GT((q_serial - serial.model().rest_positions()).cwiseAbs().maxCoeff(), 1e-3) << "the beam must move";
-    EXPECT_LT((q - q_serial).cwiseAbs().maxCoeff(), POSITION_TOLERANCE);
+    EXPECT_LT((q - q_serial).cwiseAbs().maxCoeff(), testing::TWO_RANK_POSITION_TOLERANCE);
     EXPECT_NEAR(distributed.model().elastic().value(q), serial.model().elastic().value(q_serial),
                 1e-6 * serial.model().elastic().value(q_serial));
     // The directions came from PETSc.
@@ -114,7 +108,7 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
         EXPECT_TRUE(fs::exists(tmp / "mpi" / name)) << name;
     const Points x_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu").X;
     const Points x_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu").X;
-    EXPECT_LT(max_difference(x_serial, x_mpi), POSITION_TOLERANCE);
+    EXPECT_LT(max_difference(x_serial, x_mpi), testing::TWO_RANK_POSITION_TOLERANCE);
     EXPECT_GT(max_difference(x_serial, mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X), 1e-3);
 
     // Same iterations per step and the same energies to the printed precision's tolerance.
@@ -173,7 +167,7 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
 
     const Points x_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu").X;
     const Points x_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu").X;
-    EXPECT_LT(max_difference(x_serial, x_mpi), POSITION_TOLERANCE);
+    EXPECT_LT(max_difference(x_serial, x_mpi), testing::TWO_RANK_POSITION_TOLERANCE);
     EXPECT_GT(max_difference(x_serial, mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X), 1e-3);
 
     const auto rows_serial = read_csv(tmp / "serial" / "stats.csv");
@@ -294,7 +288,7 @@ TEST(DistributedSystem, InterruptedAndOutOfTimeRunsResumeOnTwoRanksToTheSerialRe
     const testing::ProcessResult resumed = run_on_two_ranks({"run", scene.string(), "--resume", (tmp / "signal").string()});
     ASSERT_EQ(resumed.exit_code, 0) << resumed.describe();
     EXPECT_THAT(resumed.err, HasSubstr("resuming")) << resumed.describe();
-    EXPECT_LT(max_difference(x_serial, mesh::read_vtu(tmp / "signal" / "frame_00005.vtu").X), POSITION_TOLERANCE);
+    EXPECT_LT(max_difference(x_serial, mesh::read_vtu(tmp / "signal" / "frame_00005.vtu").X), testing::TWO_RANK_POSITION_TOLERANCE);
     EXPECT_EQ(read_csv(tmp / "signal" / "stats.csv").size(), 6u);
 
     nlohmann::json budgeted = nlohmann::json::parse(std::ifstream(scene));
@@ -309,7 +303,7 @@ TEST(DistributedSystem, InterruptedAndOutOfTimeRunsResumeOnTwoRanksToTheSerialRe
     }
     ASSERT_EQ(run.exit_code, 0) << run.describe();
     EXPECT_EQ(runs, 5) << "each run stops after its first step";
-    EXPECT_LT(max_difference(x_serial, mesh::read_vtu(out / "frame_00005.vtu").X), POSITION_TOLERANCE);
+    EXPECT_LT(max_difference(x_serial, mesh::read_vtu(out / "frame_00005.vtu").X), testing::TWO_RANK_POSITION_TOLERANCE);
 }
 
 TEST(DistributedSystem, PetscOptionsReachKspAndAreRefusedOnTheSerialPath)

@@ -29,9 +29,6 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-// As in DistributedSystem.TwoRanksUnderMpirunMatchTheSerialRun: 1e-9 m per step over 5 steps,
-// with a margin of two.
-constexpr double POSITION_TOLERANCE = 1e-8;
 
 using testing::read_text;
 
@@ -129,13 +126,13 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
                            serial_frame.point_data.at("displacement").row(serial_frame.T(e, a)))
                               .cwiseAbs()
                               .maxCoeff(),
-                          POSITION_TOLERANCE);
+                          testing::TWO_RANK_POSITION_TOLERANCE);
             }
         }
         EXPECT_EQ(elements, partition.elements[static_cast<std::size_t>(r)]);
     }
     EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), rest.num_tets()) << "every element in exactly one piece";
-    EXPECT_LT(worst, POSITION_TOLERANCE);
+    EXPECT_LT(worst, testing::TWO_RANK_POSITION_TOLERANCE);
     EXPECT_GT((serial_frame.X - mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X).cwiseAbs().maxCoeff(), 1e-3)
         << "the beam must move";
 
@@ -144,7 +141,7 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
     const mesh::TetMesh joined = mesh::read_pvtu(out / "frame_00005.pvtu");
     EXPECT_TRUE(joined.T == serial_frame.T);
     ASSERT_EQ(joined.X.rows(), serial_frame.X.rows());
-    EXPECT_LT((joined.X - serial_frame.X).cwiseAbs().maxCoeff(), POSITION_TOLERANCE);
+    EXPECT_LT((joined.X - serial_frame.X).cwiseAbs().maxCoeff(), testing::TWO_RANK_POSITION_TOLERANCE);
     for (const char* name : {"displacement", "velocity"}) {
         ASSERT_TRUE(joined.point_data.count(name)) << name;
         EXPECT_LT((joined.point_data.at(name) - serial_frame.point_data.at(name)).cwiseAbs().maxCoeff(), 1e-6) << name;

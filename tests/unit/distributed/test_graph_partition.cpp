@@ -23,6 +23,7 @@
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
 #include "unit/distributed/mpirun.hpp"
+#include "unit/distributed/partition_case.hpp"
 
 namespace sinew::distributed {
 namespace {
@@ -39,23 +40,8 @@ const Session& session()
     return s;
 }
 
-/// A 6 × 3 × 2-cell box (216 tets) with the x = 0 face fixed and one vertex fixed in y only.
-struct Case {
-    mesh::TetMesh mesh;
-    fem::DofMap dofs;
-};
-
-Case box_case()
-{
-    Case c{mesh::box_mesh(Vec3(0, 0, 0), Vec3(3, 1, 0.5), Vec3i(6, 3, 2)), {}};
-    std::vector<bool> fixed(static_cast<std::size_t>(3 * c.mesh.num_vertices()), false);
-    for (int v = 0; v < c.mesh.num_vertices(); ++v)
-        if (c.mesh.X(v, 0) == 0)
-            for (int a = 0; a < 3; ++a) fixed[static_cast<std::size_t>(3 * v + a)] = true;
-    fixed[static_cast<std::size_t>(3 * (c.mesh.num_vertices() - 1) + 1)] = true;
-    c.dofs = fem::DofMap(fixed);
-    return c;
-}
+using testing::box_case;
+using Case = testing::PartitionCase;
 
 int shared_vertices(const Tets& T, int e, int f)
 {

@@ -37,7 +37,7 @@ std::string file_text(const fs::path& path)
     return text.str();
 }
 
-std::vector<std::vector<std::string>> read_csv(const fs::path& path)
+std::vector<std::vector<std::string>> read_csv_rows(const fs::path& path)
 {
     std::ifstream in(path);
     std::vector<std::vector<std::string>> rows;
@@ -71,8 +71,8 @@ TEST(MpiEnsemble, SweepOnTwoRanksMatchesTheSerialSweep)
     EXPECT_THAT(mpi.err, HasSubstr("run_001 on rank 1")) << mpi.describe();
     EXPECT_THAT(mpi.err, HasSubstr("4 runs on 2 ranks")) << mpi.describe();
 
-    const auto rows_serial = read_csv(tmp / "serial" / "sweep.csv");
-    const auto rows_mpi = read_csv(tmp / "mpi" / "sweep.csv");
+    const auto rows_serial = read_csv_rows(tmp / "serial" / "sweep.csv");
+    const auto rows_mpi = read_csv_rows(tmp / "mpi" / "sweep.csv");
     ASSERT_EQ(rows_serial.size(), 5u);
     ASSERT_EQ(rows_mpi.size(), rows_serial.size());
     const std::vector<std::string>& header = rows_serial[0];
@@ -97,8 +97,8 @@ TEST(MpiEnsemble, SweepOnTwoRanksMatchesTheSerialSweep)
         ASSERT_EQ(a.rows(), b.rows());
         EXPECT_EQ((a - b).cwiseAbs().maxCoeff(), 0.0) << run;
         // Its stats, step by step, but for the timings.
-        const auto stats_serial = read_csv(tmp / "serial" / run / "stats.csv");
-        const auto stats_mpi = read_csv(tmp / "mpi" / run / "stats.csv");
+        const auto stats_serial = read_csv_rows(tmp / "serial" / run / "stats.csv");
+        const auto stats_mpi = read_csv_rows(tmp / "mpi" / run / "stats.csv");
         ASSERT_EQ(stats_serial.size(), 3u);
         ASSERT_EQ(stats_mpi.size(), 3u);
         for (std::size_t column = 0; column < stats_serial[0].size(); ++column) {
