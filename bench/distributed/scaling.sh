@@ -4,14 +4,15 @@
 # costs of the median run. "serial" is the serial path (CHOLMOD, one thread); 1 rank is the
 # distributed path on one rank (the scene with "linear_solver": "petsc"). Usage:
 #   bench/distributed/scaling.sh [repeats]      (from the repository root, after a build with
-#                                                PETSc; RANKS="1 2" picks the configurations)
+#                                                PETSc; RANKS="1 2" picks the configurations,
+#                                                SCENES="box_20k_damped" the scenes)
 set -euo pipefail
 repeats="${1:-3}"
 sinew="${SINEW:-build/bin/sinew}"
 mpirun=(mpirun --allow-run-as-root --oversubscribe --bind-to none --mca btl self,vader --mca mpi_yield_when_idle 1)
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
-for scene in box_10k box_20k box_80k; do
+for scene in ${SCENES:-box_10k box_20k box_80k}; do
   # One rank takes the distributed path only when the scene asks for PETSc.
   python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j.setdefault('solver', {})['linear_solver'] = 'petsc'; json.dump(j, open(sys.argv[2], 'w'))" \
     "bench/distributed/$scene.json" "$out/$scene.petsc.json"

@@ -206,7 +206,8 @@ TEST(RayleighDamping, StepObjectiveGradientAndHessianMatchFiniteDifferences)
         time_integration::State start = sim->state();
         perturb_positions(start.q, 1, 0.004);
         sim->model().prescribe(0.0, start.q);
-        sim->model().begin_step(start, 0.01);  // K of the damping at the start of the step
+        sim->model().begin_step(start, 0.01);
+        system.damping->begin_step(start.q);  // K of the damping at the start of the step
         VecX v = VecX::Zero(start.q.size());
         perturb_positions(v, 2, 0.1);
         const std::vector<double> mass_values = time_integration::mass_hessian_values(system);
@@ -239,6 +240,29 @@ TEST(RayleighDamping, StepObjectiveGradientAndHessianMatchFiniteDifferences)
         time_integration::IncrementalPotential E_undamped(undamped, start.q, v, 0.01, 1.0, start.q, mass_values);
         EXPECT_GT(E.value(v_free) - E_undamped.value(v_free), 0.0) << model;
     }
+}
+
+TEST(RayleighDamping, ItsStiffnessIsMadeAtTheFirstStepAndNotBefore)
+{
+    // K is built lazily (a damping that is never stepped costs no memory): evaluating the
+    // stiffness part first is an error that says so, not an empty-matrix product.
+    auto sim = cantilever("neo_hookean", 0.0, 5e-3);
+    time_integration::Damping& damping = *sim->model().system().damping;
+    const VecX v = VecX::Constant(sim->state().q.size(), 0.1);
+    try {
+        (void)damping.value(v, 0.01);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("before the first begin_step"), std::string::npos) << e.what();
+    }
+    // The stepper begins each step: then D(v) = ½ s β vᵀKv > 0 for a v that strains the body.
+    ASSERT_TRUE(sim->step().ok());
+    VecX bend = VecX::Zero(v.size());
+    for (Eigen::Index i = 1; i < bend.size(); i += 3) bend[i] = sim->model().mesh().X(i / 3, 0);
+    EXPECT_GT(damping.value(bend, 0.01), 0.0);
+    // Without β nothing is deferred: the mass part needs no K.
+    auto mass_only = cantilever("neo_hookean", 2.0, 0.0);
+    EXPECT_GT(mass_only->model().system().damping->value(v, 0.01), 0.0);
 }
 
 TEST(RayleighDamping, ExplicitAndQuasiStaticSchemesRefuseIt)

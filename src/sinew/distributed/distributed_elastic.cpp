@@ -13,7 +13,7 @@ DistributedElastic::DistributedElastic(const Session& session, const energies::E
                                        const Tets& T, const ElementPartition& partition,
                                        const DofOwnership& ownership, const fem::DofMap& dofs,
                                        DistributedHessian& hessian)
-    : m_session(session), m_ownership(ownership), m_hessian(hessian)
+    : m_session(session), m_vertex_sum(session, ownership), m_hessian(hessian)
 {
     const std::vector<int>& mine = partition.elements[static_cast<std::size_t>(session.rank())];
     const int n = static_cast<int>(mine.size());
@@ -50,7 +50,6 @@ DistributedElastic::DistributedElastic(const Session& session, const energies::E
     m_local = std::make_unique<energies::ElasticEnergy>(X, m_local_T, std::move(rest), std::move(blocks));
     m_local_pattern = std::make_unique<fem::HessianPattern>(m_local_T, nv, dofs);
     m_local_H = m_local_pattern->make_matrix();
-    for (const std::vector<int>& vertices : ownership.vertices) m_counts.push_back(3 * static_cast<int>(vertices.size()));
 }
 
 double DistributedElastic::value(const VecX& x) const
@@ -61,28 +60,13 @@ double DistributedElastic::value(const VecX& x) const
     return m_session.sum(local);
 }
 
-void DistributedElastic::add_reduced(const VecX& local, VecX& gradient) const
-{
-    const std::vector<int>& mine = m_ownership.vertices[static_cast<std::size_t>(m_session.rank())];
-    std::vector<double> packed;
-    packed.reserve(3 * mine.size());
-    for (int v : mine)
-        for (int c = 0; c < 3; ++c) packed.push_back(local[3 * v + c]);
-    const std::vector<double> all = m_session.gather_all(packed, m_counts);
-    // Rank by rank, so the sum has the same order (and bits) everywhere.
-    std::size_t at = 0;
-    for (const std::vector<int>& vertices : m_ownership.vertices)
-        for (int v : vertices)
-            for (int c = 0; c < 3; ++c) gradient[3 * v + c] += all[at++];
-}
-
 void DistributedElastic::add_gradient(const VecX& x, double weight, VecX& gradient) const
 {
     const auto start = Clock::now();
     VecX local = VecX::Zero(gradient.size());
     m_local->add_gradient(x, weight, local);
     m_element_seconds += seconds_since(start);
-    add_reduced(local, gradient);
+    m_vertex_sum.add(local, gradient);
 }
 
 void DistributedElastic::add_gradient_hessian(const VecX& x, double weight, VecX& gradient,
@@ -95,8 +79,9 @@ void DistributedElastic::add_gradient_hessian(const VecX& x, double weight, VecX
     std::fill(local_values.begin(), local_values.end(), 0.0);
     m_local->add_gradient_hessian(x, weight, local, *m_local_pattern, local_values, projection);
     m_element_seconds += seconds_since(start);
-    add_reduced(local, gradient);
-    m_hessian.set_element_part(m_local_H);
+    m_vertex_sum.add(local, gradient);
+    m_hessian.clear_element_part();
+    m_hessian.add_element_part(m_local_H);
 }
 
 }  // namespace sinew::distributed

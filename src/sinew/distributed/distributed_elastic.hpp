@@ -11,6 +11,7 @@
 #include <sinew/distributed/distributed_hessian.hpp>
 #include <sinew/distributed/partition.hpp>
 #include <sinew/distributed/session.hpp>
+#include <sinew/distributed/vertex_sum.hpp>
 #include <sinew/energies/elastic_energy.hpp>
 
 namespace sinew::distributed {
@@ -31,26 +32,30 @@ public:
     double value(const VecX& x) const override;
     /// gradient += weight·∇V_el(x), the whole gradient on every rank. Collective.
     void add_gradient(const VecX& x, double weight, VecX& gradient) const override;
-    /// As add_gradient; the weighted Hessian of the rank's elements goes to the distributed
-    /// matrix (DistributedHessian::set_element_part); `values` is left as it is. Collective.
+    /// As add_gradient; the weighted Hessian of the rank's elements becomes the distributed
+    /// matrix's element part (DistributedHessian::clear_element_part, add_element_part), which
+    /// other element-wise terms evaluated after it (the damping's stiffness part) add to;
+    /// `values` is left as it is. Collective.
     void add_gradient_hessian(const VecX& x, double weight, VecX& gradient, const fem::HessianPattern& pattern,
                               std::span<double> values, materials::PsdProjection projection) const override;
 
     int num_local_elements() const { return static_cast<int>(m_local_T.rows()); }
+    /// The rank's elements (rows of the whole mesh's T, whole-mesh vertex numbers).
+    const Tets& local_tets() const { return m_local_T; }
+    /// The elastic energy of the rank's elements alone (no communication).
+    const energies::ElasticEnergy& local_energy() const { return *m_local; }
+    /// The free-DOF Hessian pattern of the rank's elements (whole-mesh free numbering).
+    const fem::HessianPattern& local_pattern() const { return *m_local_pattern; }
     /// Seconds spent in this rank's element loops (energy, gradient, Hessian).
     double element_seconds() const { return m_element_seconds; }
 
 private:
-    /// gradient += Σ over ranks of each rank's `local` (3#V, non-zero on its vertices only).
-    void add_reduced(const VecX& local, VecX& gradient) const;
-
     const Session& m_session;
-    const DofOwnership& m_ownership;
+    VertexSum m_vertex_sum;
     DistributedHessian& m_hessian;
     Tets m_local_T;
     std::unique_ptr<energies::ElasticEnergy> m_local;
     std::unique_ptr<fem::HessianPattern> m_local_pattern;
-    std::vector<int> m_counts;  // 3·(vertices of each rank)
     mutable optimization::SparseMatrix m_local_H;
     mutable double m_element_seconds = 0;
 };

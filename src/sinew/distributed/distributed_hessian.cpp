@@ -118,11 +118,22 @@ DistributedHessian::~DistributedHessian()
     MatDestroy(&m_elements);
 }
 
-void DistributedHessian::set_element_part(const optimization::SparseMatrix& local)
+void DistributedHessian::clear_element_part()
+{
+    // PETSc zeroes only an assembled matrix; the last evaluation's entries are still pending
+    // when no solve followed it (the Newton iteration that met the stopping test).
+    if (!m_elements_assembled) {
+        check(MatAssemblyBegin(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+        check(MatAssemblyEnd(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    }
+    check(MatZeroEntries(m_elements), "MatZeroEntries");
+    m_elements_assembled = false;
+}
+
+void DistributedHessian::add_element_part(const optimization::SparseMatrix& local)
 {
     const auto start = Clock::now();
     const std::vector<int>& G = m_ownership.global_index;
-    check(MatZeroEntries(m_elements), "MatZeroEntries");
     std::vector<PetscInt> rows;
     std::vector<PetscScalar> values;
     for (Eigen::Index j = 0; j < local.outerSize(); ++j) {
@@ -145,13 +156,20 @@ void DistributedHessian::set_element_part(const optimization::SparseMatrix& loca
         if (n_lower > 0)
             check(MatSetValues(m_elements, 1, &gj, n_lower, rows.data(), values.data(), ADD_VALUES), "MatSetValues");
     }
-    check(MatAssemblyBegin(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
-    check(MatAssemblyEnd(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    m_elements_assembled = false;
     m_statistics.element_assembly_seconds += seconds_since(start);
 }
 
 bool DistributedHessian::prepare(const optimization::SparseMatrix& A)
 {
+    if (!m_elements_assembled) {
+        // Every rank's element entries of rows owned elsewhere travel here.
+        const auto assembly_start = Clock::now();
+        if (MatAssemblyBegin(m_elements, MAT_FINAL_ASSEMBLY) != 0 || MatAssemblyEnd(m_elements, MAT_FINAL_ASSEMBLY) != 0)
+            return false;
+        m_elements_assembled = true;
+        m_statistics.element_assembly_seconds += seconds_since(assembly_start);
+    }
     const auto start = Clock::now();
     const std::vector<int>& G = m_ownership.global_index;
     if (MatCopy(m_elements, m_H, SAME_NONZERO_PATTERN) != 0) return false;

@@ -3,9 +3,9 @@
 /// The Newton system H d = −g as a PETSc MPIAIJ matrix over the ranks, and its solution by KSP
 /// (conjugate gradients with GAMG by default; every choice can be changed by PETSc options).
 ///
-/// H is the sum of two parts. The element part (the elastic Hessian) comes from each rank's
-/// own elements: set_element_part() adds them with ADD_VALUES, PETSc moving the entries of
-/// rows owned elsewhere at assembly. The replicated part (the mass matrix, spring handles: the
+/// H is the sum of two parts. The element part (the elastic Hessian, the damping's stiffness
+/// part) comes from each rank's own elements: add_element_part() adds them with ADD_VALUES,
+/// PETSc moving the entries of rows owned elsewhere at assembly. The replicated part (the mass matrix, spring handles: the
 /// `values` every rank assembled alike into the serial pattern) is added by the owner of each
 /// column only, so it counts once. The matrix is preallocated once from the serial Hessian
 /// pattern (both triangles), so no assembly allocates.
@@ -31,7 +31,7 @@ struct SolveStatistics {
     long ksp_iterations = 0;
     double setup_seconds = 0;  ///< matrix copies, replicated part, assembly
     double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup)
-    double element_assembly_seconds = 0;  ///< set_element_part (insertion and communication)
+    double element_assembly_seconds = 0;  ///< add_element_part and its assembly (insertion and communication)
 };
 
 class DistributedHessian {
@@ -46,9 +46,13 @@ public:
     DistributedHessian(const DistributedHessian&) = delete;
     DistributedHessian& operator=(const DistributedHessian&) = delete;
 
-    /// Element part ← Σ over ranks of each rank's `local` (upper triangle, CSC over all free
-    /// DOFs in serial numbering, entries of its own elements only). Collective.
-    void set_element_part(const optimization::SparseMatrix& local);
+    /// Element part ← 0, at the start of a Hessian evaluation. Collective.
+    void clear_element_part();
+    /// Element part += Σ over ranks of each rank's `local` (upper triangle, CSC over all free
+    /// DOFs in serial numbering, entries of its own elements only). Several terms may add
+    /// theirs (the elastic energy, the damping's stiffness part); entries of rows another rank
+    /// owns travel at prepare(). Not collective.
+    void add_element_part(const optimization::SparseMatrix& local);
     /// H ← element part + the owned columns of the replicated matrix A (upper triangle, serial
     /// numbering, the same on every rank), ready to solve. Collective. False when PETSc fails.
     bool prepare(const optimization::SparseMatrix& A);
@@ -66,6 +70,7 @@ private:
     PetscInt m_begin = 0;  // owned rows [m_begin, m_end) in the distributed numbering
     PetscInt m_end = 0;
     Mat m_elements = nullptr;  // element part
+    bool m_elements_assembled = true;  // false between add_element_part and prepare
     Mat m_H = nullptr;         // element part + replicated part
     KSP m_ksp = nullptr;
     Vec m_b = nullptr;

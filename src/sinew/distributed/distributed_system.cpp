@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/distributed/distributed_damping.hpp>
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
 #include <sinew/distributed/graph_partition.hpp>
@@ -51,8 +52,9 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
     if (!is_explicit && integrator != "backward_euler" && integrator != "bdf2" && integrator != "newmark" &&
         integrator != "implicit_midpoint" && integrator != "quasi_static")
         throw SceneError("/time/integrator", where + "has no integrator named " + integrator);
-    // Contact, friction, springs and Rayleigh damping need nothing here: they are replicated
-    // terms (DistributedSystem), their Hessians inside the serial pattern.
+    // Contact, friction, springs and Rayleigh damping need nothing here: replicated terms
+    // (DistributedSystem) with their Hessians inside the serial pattern, and damping's
+    // stiffness part spread like the elastic energy.
 
     // time.max_wall_seconds needs nothing either: the ranks agree after each step whether any
     // is past it (RunOptions::any_process).
@@ -95,10 +97,14 @@ DistributedSystem::DistributedSystem(const Session& session, const simulation::M
             m_potential.add(std::make_unique<ReplicatedTerm>(*term));
     }
     m_system.potential = &m_potential;
-    // m_system.damping stays the model's RayleighDamping: replicated like the mass. Its K is
-    // the serial elastic energy's whole-body Hessian, clamped, evaluated by every rank once per
-    // step (Model::begin_step); its value and gradient (K v) and its Hessian part (through the
-    // serial `values`) are then the same on every rank, as for the mass.
+    // Damping's αM is replicated like the mass; its βK is the ranks' elements' (no rank
+    // assembles the whole body's K, which the model's own damping would do every step).
+    if (const time_integration::RayleighDamping* damping = model.damping()) {
+        m_damping = std::make_unique<DistributedDamping>(session, damping->alpha(), damping->beta(), model.mass(),
+                                                         mesh.T, *model.system().pattern, *m_elastic, m_ownership,
+                                                         *m_hessian);
+        m_system.damping = m_damping.get();
+    }
     optimization::register_linear_solver(
         "petsc", [hessian = m_hessian.get()] { return std::make_unique<PetscLinearSolver>(*hessian); });
 }
@@ -118,7 +124,8 @@ std::string DistributedSystem::rank_report() const
                              s.setup_seconds,
                              s.solve_seconds,
                              static_cast<double>(s.solves),
-                             static_cast<double>(s.ksp_iterations)};
+                             static_cast<double>(s.ksp_iterations),
+                             m_damping != nullptr ? m_damping->stiffness_seconds() : 0.0};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -127,8 +134,10 @@ std::string DistributedSystem::rank_report() const
         const double* v = all.data() + static_cast<std::ptrdiff_t>(r) * fields;
         report += fmt::format("rank {}: {:.0f} elements, {:.0f} owned DOFs, {:.0f} ghost DOFs; element loops {:.3f} s, "
                               "matrix assembly {:.3f} s, operator setup {:.3f} s, KSP {:.3f} s ({:.0f} solves, "
-                              "{:.1f} iterations each)\n",
+                              "{:.1f} iterations each)",
                               r, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[7] > 0 ? v[8] / v[7] : 0.0);
+        if (m_damping != nullptr) report += fmt::format("; damping K {:.3f} s", v[9]);
+        report += '\n';
     }
     return report;
 }

@@ -3,7 +3,8 @@
 /// A Model's body spread over the ranks of a Session: the element partition, DOF ownership, the
 /// distributed Hessian and a MechanicalSystem whose potential has the rank's elastic elements
 /// (summed over the ranks) and the model's other terms replicated (gravity, nodal forces,
-/// springs, contact, friction; the mass and Rayleigh damping too). A Simulation stepping this
+/// springs, contact, friction; the mass too), and Rayleigh damping whose stiffness part is
+/// spread over the ranks like the elastic energy (DistributedDamping). A Simulation stepping this
 /// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
 /// stopping test unchanged: every quantity they see is the whole body's, the same on every
 /// rank, and the Newton direction comes from PETSc ("petsc" linear solver).
@@ -26,6 +27,7 @@
 
 namespace sinew::distributed {
 
+class DistributedDamping;
 class DistributedElastic;
 class DistributedHessian;
 
@@ -66,6 +68,7 @@ private:
     std::unique_ptr<DistributedHessian> m_hessian;
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;
+    std::unique_ptr<DistributedDamping> m_damping;
     time_integration::MechanicalSystem m_system;
 };
 

@@ -188,7 +188,6 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
     if (scene.damping.mass > 0 || scene.damping.stiffness > 0) {
         m_damping = std::make_unique<time_integration::RayleighDamping>(scene.damping.mass, scene.damping.stiffness, *m_mass,
                                                                         *m_elastic, m_mesh.T, nv, *m_pattern);
-        m_damping->update_stiffness(m_rest);
     }
     if (scene.gravity.norm() > 0)
         m_gravity = &m_potential.add(std::make_unique<energies::Gravity>(m_mass->vertex_masses(), scene.gravity));
@@ -281,7 +280,6 @@ void Model::build_contact(const scene::Scene& scene)
 
 void Model::begin_step(const time_integration::State& state, double h)
 {
-    if (m_damping) m_damping->update_stiffness(state.q);  // K of the damping is K(qₙ)
     const double t_end = state.t + h;
     for (ScriptedSpring& spring : m_scripted_springs) {
         if (spring.handle < 0) continue;

@@ -81,6 +81,8 @@ public:
     const Triangles& boundary() const { return m_boundary; }
     const VecX& rest_positions() const { return m_rest; }
     const energies::ElasticEnergy& elastic() const { return *m_elastic; }
+    /// The scene's Rayleigh damping (null without one).
+    const time_integration::RayleighDamping* damping() const { return m_damping.get(); }
     energies::SpringHandles& handles() { return *m_handles; }
     energies::NodalForces& nodal_forces() { return *m_forces; }
     const energies::Potential& potential() const { return m_potential; }

@@ -19,6 +19,7 @@
 #include <sinew/output/vtu_writer.hpp>
 #include <sinew/simulation/checkpoint.hpp>
 #include <sinew/simulation/frame_fields.hpp>
+#include <sinew/time_integration/damping.hpp>
 
 namespace sinew::simulation {
 namespace {
@@ -122,6 +123,7 @@ time_integration::StepReport Simulation::advance(double h, int depth)
     m_model->begin_step(m_state, h);
     const time_integration::MechanicalSystem& system =
         m_system_override != nullptr ? *m_system_override : m_model->system();
+    if (system.damping != nullptr) system.damping->begin_step(m_state.q);  // damping's K is K(qₙ)
     time_integration::StepReport report = m_integrator->step(system, m_state, h);
     const auto& settings = m_scene.time;
     const bool too_many_iterations =

@@ -11,7 +11,7 @@
 
 namespace sinew::time_integration {
 
-class RayleighDamping;
+class Damping;
 
 /// Non-owning view of a discretized body. Every pointer must outlive the integrator's use.
 struct MechanicalSystem {
@@ -49,8 +49,9 @@ struct MechanicalSystem {
     /// them during the step (the vertices in their path ride along with them), so the solve
     /// can start from a feasible point; null or a no-op without moving obstacles.
     std::function<void(VecX& q)> make_feasible_start;
-    /// Rayleigh damping, a dissipation term of the implicit step objectives (null: none).
-    const RayleighDamping* damping = nullptr;
+    /// Damping, a dissipation term of the implicit step objectives (null: none). Whoever steps
+    /// the system calls its begin_step(qₙ) at the start of every step (Simulation::advance).
+    Damping* damping = nullptr;
 
     const fem::DofMap& dofs() const { return pattern->dofs(); }
     /// ω² = E_ref / (ρ̄ L²): the squared angular frequency scale of the body (1/s²).

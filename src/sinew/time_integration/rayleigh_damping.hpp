@@ -10,23 +10,26 @@
 /// through C's coupling). Its stationarity condition is the scheme's momentum balance with the
 /// force f_d added, e.g. for Backward Euler M (v − vₙ) = −h ∇V(qₙ + h v) − h C v.
 ///
+/// K and its whole-body pattern are made at the first begin_step() with β > 0, so a damping
+/// that is never stepped (the model's own, where the distributed path steps its own damping)
+/// costs no memory.
+///
 /// Example:
 ///     RayleighDamping damping(0.5, 1e-3, mass, elastic, T, num_vertices, pattern);
-///     damping.update_stiffness(state.q);       // at the start of each step
-///     system.damping = &damping;                // the step objectives add D(v)
+///     system.damping = &damping;   // the stepper calls begin_step(qₙ); the step objectives add D(v)
 
-#include <span>
+#include <memory>
 
 #include <Eigen/SparseCore>
 
-#include <sinew/common/types.hpp>
 #include <sinew/energies/potential_term.hpp>
 #include <sinew/fem/hessian_pattern.hpp>
 #include <sinew/fem/mass_matrix.hpp>
+#include <sinew/time_integration/damping.hpp>
 
 namespace sinew::time_integration {
 
-class RayleighDamping {
+class RayleighDamping final : public Damping {
 public:
     /// @param alpha         mass-proportional coefficient α ≥ 0 (1/s)
     /// @param beta          stiffness-proportional coefficient β ≥ 0 (s)
@@ -43,25 +46,27 @@ public:
 
     /// Sets K = ∇²V_el(q), element-wise PSD-projected (clamped) so that D is convex.
     /// @param q  3#V positions at the start of the step
-    void update_stiffness(const VecX& q);
+    void begin_step(const VecX& q) override;
 
-    /// D(v) = ½ s vᵀ C v for 3#V velocities v.
-    double value(const VecX& v, double s) const;
-    /// g += s C v (3#V).
-    void add_gradient(const VecX& v, double s, VecX& g) const;
-    /// Adds s C restricted to the free DOFs into `values`, the nonzeros of the free pattern's
-    /// make_matrix().
-    void add_hessian(double s, std::span<double> values) const;
+    /// Evaluating D with β > 0 before the first begin_step() throws Error.
+    double value(const VecX& v, double s) const override;
+    void add_gradient(const VecX& v, double s, VecX& g) const override;
+    void add_hessian(double s, std::span<double> values) const override;
 
 private:
+    /// K v (3#V); throws before the first begin_step().
+    VecX stiffness_times(const VecX& v) const;
+
     double m_alpha;
     double m_beta;
     const fem::Mass& m_mass;
     const energies::PotentialTerm& m_stiffness;
-    fem::HessianPattern m_full_pattern;  // every DOF free: K over the whole body
-    Eigen::SparseMatrix<double> m_K;     // upper triangle, m_full_pattern's layout
+    const Tets& m_T;
+    int m_num_vertices;
     const fem::HessianPattern& m_free_pattern;
-    std::vector<Eigen::Index> m_free_to_full_entry;  // free-pattern nonzero → m_K nonzero
+    std::unique_ptr<fem::HessianPattern> m_full_pattern;  // every DOF free: K over the whole body
+    Eigen::SparseMatrix<double> m_K;                      // upper triangle, m_full_pattern's layout
+    std::vector<Eigen::Index> m_free_to_full_entry;       // free-pattern nonzero → m_K nonzero
 };
 
 }  // namespace sinew::time_integration
