@@ -19,6 +19,15 @@ int launched_ranks()
     return 1;
 }
 
+Schedule ensemble_schedule()
+{
+    const char* value = std::getenv("SINEW_ENSEMBLE_SCHEDULE");
+    const std::string text = value == nullptr ? "" : value;
+    if (text.empty() || text == "dynamic") return Schedule::DYNAMIC;
+    if (text == "round_robin") return Schedule::ROUND_ROBIN;
+    fail("SINEW_ENSEMBLE_SCHEDULE: must be dynamic or round_robin, got '{}'", text);
+}
+
 struct EnsembleLaunch::Impl {
     Ensemble serial;
 #ifdef SINEW_HAVE_PETSC
@@ -33,9 +42,10 @@ EnsembleLaunch::EnsembleLaunch(const std::string& command) : m_impl(std::make_un
     if (ranks <= 1) return;
 #ifdef SINEW_HAVE_PETSC
     (void)command;  // named only in the refusal of a build without PETSc
+    const Schedule schedule = ensemble_schedule();  // before MPI starts: a bad value stops every rank alike
     // No PETSc solver runs here: the session only brings up MPI (and PETSc's options, unused).
     m_impl->session = std::make_unique<distributed::Session>("", "");
-    m_impl->mpi = std::make_unique<distributed::MpiEnsemble>(*m_impl->session);
+    m_impl->mpi = std::make_unique<distributed::MpiEnsemble>(*m_impl->session, schedule);
 #else
     fail("this sinew was built without PETSc and MPI, so `sinew {}` cannot spread its work over {} ranks: "
          "configure with -DSINEW_WITH_PETSC=ON (Debian: petsc-dev openmpi-bin; docs/distributed.md), or run it "

@@ -15,6 +15,11 @@ namespace sinew::app {
 /// (OMPI_COMM_WORLD_SIZE, PMI_SIZE, PMIX_SIZE) without touching MPI; 1 without a launcher.
 int launched_ranks();
 
+/// The schedule of an MPI launch's tasks: SINEW_ENSEMBLE_SCHEDULE=round_robin fixes task k on
+/// rank k mod N (reproducible, for comparisons); unset or `dynamic`, a free rank takes the next
+/// task. Another value is an error naming the variable.
+Schedule ensemble_schedule();
+
 class EnsembleLaunch {
 public:
     /// Starts MPI when launched_ranks() > 1; `command` names the subcommand in the error a

@@ -19,7 +19,7 @@ int sweep_command(const SweepArguments& a)
     if (a.quiet) set_log_level(LogLevel::WARNING);
     std::vector<simulation::SweepAxis> axes;
     for (const std::string& argument : a.set) axes.push_back(simulation::parse_sweep_axis(argument));
-    // Under mpirun each rank runs its share of the runs (round robin) and writes their folders.
+    // Under mpirun each rank runs its share of the runs (a free rank takes the next run) and writes their folders.
     const EnsembleLaunch launch("sweep");
     const Ensemble& ensemble = launch.ensemble();
     simulation::SweepOptions options;

@@ -1,8 +1,12 @@
 #pragma once
 /// @file
 /// The ensemble of an `mpirun -n N` launch (docs/distributed.md, "Ensemble mode"): the ranks of
-/// a distributed Session, each running its round-robin share of independent serial tasks, their
-/// results shared with MPI_Allgatherv (every rank receives every task's doubles bit for bit).
+/// a distributed Session run independent serial tasks and share their results with
+/// MPI_Allgatherv (every rank receives every task's doubles bit for bit, and the rank that ran
+/// it). By default the tasks are scheduled dynamically: a rank that is free takes the lowest
+/// task not yet taken, from a counter on rank 0 that every rank (rank 0 too) increments with
+/// MPI_Fetch_and_op, so ranks that drew slow tasks take fewer. Schedule::ROUND_ROBIN gives task
+/// k to rank k mod N instead, fixed beforehand.
 ///
 /// Example:
 ///     distributed::Session session("", "");
@@ -16,16 +20,24 @@ namespace sinew::distributed {
 
 class MpiEnsemble : public Ensemble {
 public:
-    /// @param session  the running PETSc/MPI session; must outlive this object
-    explicit MpiEnsemble(const Session& session) : m_session(session) {}
+    /// @param session   the running PETSc/MPI session; must outlive this object
+    /// @param schedule  how tasks are handed out (the same on every rank)
+    explicit MpiEnsemble(const Session& session, Schedule schedule = Schedule::DYNAMIC)
+        : m_session(session), m_schedule(schedule)
+    {
+    }
 
     int rank() const override { return m_session.rank(); }
     int size() const override { return m_session.size(); }
-    void share(std::span<double> buffers, std::span<const int> sizes) const override;
+    Schedule schedule() const { return m_schedule; }
+    std::unique_ptr<TaskQueue> queue(int num_tasks) const override;
+    std::vector<int> sum(std::span<const int> values) const override;
+    void share(std::span<double> buffers, std::span<const int> sizes, std::span<const int> ranks) const override;
     std::string broadcast(const std::string& text, int root) const override;
 
 private:
     const Session& m_session;
+    Schedule m_schedule;
 };
 
 }  // namespace sinew::distributed

@@ -528,14 +528,17 @@ ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, co
         rows += layout.rows;
     }
 
-    // Each rank solves its measurements in order and stops at its first failure (as the
-    // serial loop does); the solves are counted, and warm starts recorded, once the results
-    // are shared, on every rank in measurement order.
+    // Each rank solves the measurements it takes (in increasing order, whichever rank takes
+    // which) and, after its first failure, marks the rest it takes as not run, as the serial
+    // loop stops there. A rank's not-run measurements thus follow its failed one, so the first
+    // unsolved one in measurement order is a failure, the serial loop's. The solves are
+    // counted, and warm starts recorded, once the results are shared, on every rank in
+    // measurement order.
     const Ensemble serial;
     const Ensemble& ensemble = m_ensemble != nullptr ? *m_ensemble : serial;
     std::exception_ptr local_failure;
     std::string local_message;
-    const std::vector<double> shared = run_tasks(ensemble, sizes, [&](int t, std::span<double> buffer) {
+    const TaskResults shared = run_tasks(ensemble, sizes, [&](int t, std::span<double> buffer) {
         const ResultLayout& layout = layouts[static_cast<std::size_t>(t)];
         if (local_failure) {
             buffer[ResultLayout::STATUS] = NOT_RUN;
@@ -573,15 +576,16 @@ ProbeEvaluation ProbeProblem::evaluate(const VecX& theta, bool with_jacobian, co
     int row = 0;
     for (int t = 0; t < num_tasks; ++t) {
         const ResultLayout& layout = layouts[static_cast<std::size_t>(t)];
-        const double* buffer = shared.data() + task_offset(sizes, t);
+        const double* buffer = shared.buffers.data() + task_offset(sizes, t);
         const int i = out.measurements[static_cast<std::size_t>(t)];
         m_simulations += static_cast<int>(buffer[ResultLayout::SOLVES]);
         const int status = static_cast<int>(buffer[ResultLayout::STATUS]);
         if (status != SOLVED) {
             // The first failure in measurement order is the serial loop's: its rank throws the
             // exception itself, the others its message.
-            const std::string message = ensemble.broadcast(local_message, ensemble.owner(t));
-            if (ensemble.runs(t)) std::rethrow_exception(local_failure);
+            const int ran_on = shared.ranks[static_cast<std::size_t>(t)];
+            const std::string message = ensemble.broadcast(local_message, ran_on);
+            if (ran_on == ensemble.rank()) std::rethrow_exception(local_failure);
             if (status == FAILED) throw Error(message);
             throw std::runtime_error(message);
         }

@@ -134,8 +134,8 @@ public:
     /// Equilibrium solves done so far (by all ranks of the ensemble together).
     int simulations() const { return m_simulations; }
 
-    /// Spreads evaluate()'s equilibrium solves over the ranks of `ensemble` (round robin over
-    /// the measurements evaluated, each rank solving its share serially); null: this process
+    /// Spreads evaluate()'s equilibrium solves over the ranks of `ensemble` (each rank
+    /// solves serially the measurements it takes from the ensemble's queue); null: this process
     /// solves them all. The ensemble must outlive its use here.
     void use_ensemble(const Ensemble* ensemble) { m_ensemble = ensemble; }
 

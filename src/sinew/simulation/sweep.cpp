@@ -211,7 +211,7 @@ std::vector<SweepRunResult> run_sweep(const fs::path& scene_path, const std::vec
     const std::vector<int> sizes(static_cast<std::size_t>(count), FIELDS);
     std::vector<std::string> messages(static_cast<std::size_t>(count));
     int finished_here = 0;
-    const std::vector<double> shared = run_tasks(ensemble, sizes, [&](int k, std::span<double> buffer) {
+    const TaskResults shared = run_tasks(ensemble, sizes, [&](int k, std::span<double> buffer) {
         const auto start = std::chrono::steady_clock::now();
         SweepRunResult result;
         result.run = k;
@@ -254,7 +254,7 @@ std::vector<SweepRunResult> run_sweep(const fs::path& scene_path, const std::vec
 
     std::vector<SweepRunResult> runs(static_cast<std::size_t>(count));
     for (int k = 0; k < count; ++k) {
-        const double* buffer = shared.data() + FIELDS * k;
+        const double* buffer = shared.buffers.data() + FIELDS * k;
         SweepRunResult& r = runs[static_cast<std::size_t>(k)];
         r.run = k;
         r.choice = combinations[static_cast<std::size_t>(k)];
@@ -263,7 +263,7 @@ std::vector<SweepRunResult> run_sweep(const fs::path& scene_path, const std::vec
         r.newton_iterations = static_cast<long>(buffer[2]);
         r.wall_seconds = buffer[3];
         r.final_energy = buffer[4];
-        r.rank = ensemble.owner(k);
+        r.rank = shared.ranks[static_cast<std::size_t>(k)];  // known only now: the schedule is dynamic
         // Only the runs that stopped early have a message worth sending.
         r.message = r.status == SweepStatus::OK ? std::string()
                                                 : ensemble.broadcast(messages[static_cast<std::size_t>(k)], r.rank);

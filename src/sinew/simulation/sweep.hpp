@@ -2,7 +2,7 @@
 /// @file
 /// Parameter sweeps: one scene run once per combination of values of some of its keys, each
 /// run an independent serial simulation with its own output folder, spread over the ranks of an
-/// ensemble (round robin) when there are several (docs/distributed.md, "Ensemble mode").
+/// ensemble (a free rank takes the next run) when there are several (docs/distributed.md, "Ensemble mode").
 ///
 /// Example:
 ///     std::vector<SweepAxis> axes = {parse_sweep_axis("/materials/0/youngs_modulus=1e5,2e5"),
@@ -83,8 +83,9 @@ struct SweepOptions {
 };
 
 /// Runs every combination of the axes on the scene file `scene` (relative paths resolve
-/// against its folder), this rank's share of them serially (run k on rank k mod size), and
-/// returns every run's result on every rank (in run order). Every combination is validated
+/// against its folder), the runs this rank takes serially (from the ensemble's queue: a free
+/// rank takes the next run, or run k on rank k mod size under round robin), and returns every
+/// run's result, with the rank that ran it, on every rank (in run order). Every combination is validated
 /// before any runs: a bad value throws SceneError naming the pointer, with the --set values of
 /// the run. A run that fails is recorded as such; the others go on. Collective.
 std::vector<SweepRunResult> run_sweep(const std::filesystem::path& scene, const std::vector<SweepAxis>& axes,

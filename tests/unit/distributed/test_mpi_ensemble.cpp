@@ -5,7 +5,11 @@
 
 #include <sinew/distributed/mpi_ensemble.hpp>
 
+#include <algorithm>
+#include <cstdlib>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 
 #include <gmock/gmock.h>
@@ -53,9 +57,21 @@ std::vector<std::vector<std::string>> read_csv_rows(const fs::path& path)
     return rows;
 }
 
+// SINEW_ENSEMBLE_SCHEDULE for the ranks a test launches (they inherit this process's
+// environment), unset again afterwards.
+class ScopedSchedule {
+public:
+    explicit ScopedSchedule(const char* schedule) { ::setenv("SINEW_ENSEMBLE_SCHEDULE", schedule, 1); }
+    ~ScopedSchedule() { ::unsetenv("SINEW_ENSEMBLE_SCHEDULE"); }
+    ScopedSchedule(const ScopedSchedule&) = delete;
+    ScopedSchedule& operator=(const ScopedSchedule&) = delete;
+};
+
+// Under the round-robin schedule, reproducible: runs 0 and 2 on rank 0, 1 and 3 on rank 1.
 TEST(MpiEnsemble, SweepOnTwoRanksMatchesTheSerialSweep)
 {
     SINEW_REQUIRE_CLI();
+    const ScopedSchedule round_robin("round_robin");
     const fs::path tmp = testing::temp_dir("ensemble_sweep");
     const std::vector<std::string> sweep = {"sweep", testing::test_data("distributed/cantilever.json").string(),
                                             "--set", "/materials/0/youngs_modulus=1e6,3e6", "--set",
@@ -107,6 +123,68 @@ TEST(MpiEnsemble, SweepOnTwoRanksMatchesTheSerialSweep)
             for (std::size_t k = 1; k < 3; ++k) EXPECT_EQ(stats_mpi[k][column], stats_serial[k][column]) << run << " " << name;
         }
     }
+}
+
+// The dynamic schedule (the default) with runs of very unequal cost: run_000 simulates 40
+// steps, about six times as long as the six others' 1 or 2 steps together (1.7 s against
+// 0.3 s alone), so it ends last even on a loaded machine. Every run ran exactly once, on the rank sweep.csv names,
+// with the serial sweep's results; both ranks took runs, and the rank that drew the long one
+// took fewer (round robin would give it 4 of the 7: runs 0, 2, 4 and 6).
+TEST(MpiEnsemble, DynamicScheduleGivesTheLongRunsRankFewerRuns)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("ensemble_dynamic");
+    const std::vector<std::string> sweep = {"sweep",   testing::test_data("distributed/cantilever.json").string(),
+                                            "--set",   "/time/duration=0.8,0.02,0.04,0.02,0.04,0.02,0.04",
+                                            "--threads", "1"};
+    std::vector<std::string> serial_arguments = sweep;
+    serial_arguments.insert(serial_arguments.end(), {"-o", (tmp / "serial").string()});
+    const testing::ProcessResult serial = testing::run_sinew(serial_arguments, std::chrono::seconds(120));
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    std::vector<std::string> mpi_arguments = sweep;
+    mpi_arguments.insert(mpi_arguments.end(), {"-o", (tmp / "mpi").string()});
+    const testing::ProcessResult mpi = run_two_ranks(mpi_arguments);
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+
+    // Each rank logs each run it finished: "run_003 on rank 1 (2 done here): ...".
+    std::map<std::string, std::vector<std::string>> logged;  // run → ranks that logged it
+    const std::regex line(R"((run_\d+) on rank (\d+) \()");
+    for (auto it = std::sregex_iterator(mpi.err.begin(), mpi.err.end(), line); it != std::sregex_iterator(); ++it)
+        logged[(*it)[1].str()].push_back((*it)[2].str());
+
+    const auto rows_serial = read_csv_rows(tmp / "serial" / "sweep.csv");
+    const auto rows_mpi = read_csv_rows(tmp / "mpi" / "sweep.csv");
+    ASSERT_EQ(rows_serial.size(), 8u);
+    ASSERT_EQ(rows_mpi.size(), rows_serial.size());
+    const std::vector<std::string>& header = rows_serial[0];
+    ASSERT_EQ(rows_mpi[0], header);
+    std::map<std::string, int> runs_on;  // rank → runs it ran
+    std::string long_rank;
+    for (std::size_t k = 1; k < rows_serial.size(); ++k) {
+        ASSERT_EQ(rows_mpi[k].size(), header.size()) << k;
+        const std::string& run = rows_mpi[k][0];
+        for (std::size_t column = 0; column < header.size(); ++column) {
+            if (header[column] == "wall_seconds") continue;
+            if (header[column] == "rank") {
+                const std::string& rank = rows_mpi[k][column];
+                EXPECT_EQ(logged[run], std::vector<std::string>{rank}) << run << " ran once, on the rank sweep.csv names";
+                ++runs_on[rank];
+                if (k == 1) long_rank = rank;
+                continue;
+            }
+            EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << header[column] << ", " << run;
+        }
+    }
+    EXPECT_EQ(rows_serial[1][std::find(header.begin(), header.end(), "steps") - header.begin()], "40");
+    EXPECT_EQ(logged.size(), 7u) << mpi.err;
+    ASSERT_EQ(runs_on.size(), 2u) << "both ranks took runs";
+    const std::string other_rank = long_rank == "0" ? "1" : "0";
+    EXPECT_LT(runs_on[long_rank], runs_on[other_rank]) << "rank " << long_rank << " ran the 40 steps of run_000";
+    // The long run's frames are the serial ones.
+    const Points a = mesh::read_vtu(tmp / "serial" / "run_000" / "frame_00040.vtu").X;
+    const Points b = mesh::read_vtu(tmp / "mpi" / "run_000" / "frame_00040.vtu").X;
+    ASSERT_EQ(a.rows(), b.rows());
+    EXPECT_EQ((a - b).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // The fit of examples/08_tissue_fit, shortened (3 probes, 20 markers), per region with the
