@@ -112,9 +112,6 @@ int run_command(const RunArguments& arguments)
              "set solver.linear_solver to \"petsc\" (docs/distributed.md)");
     std::unique_ptr<distributed::Session> session;
     if (distributed) {
-        if (arguments.render || scene.output.render)
-            fail("rendering during a run is not supported on the distributed path: render the run's folder "
-                 "afterwards with `sinew render`");
         session = std::make_unique<distributed::Session>(scene.petsc_options, arguments.petsc_options);
         if (session->rank() != 0) set_log_level(LogLevel::WARNING);
         try {
@@ -143,118 +140,136 @@ int run_command(const RunArguments& arguments)
 #else
     const bool writes = true;
 #endif
-    std::optional<std::filesystem::path> output = arguments.output;
-    if (arguments.resume) {
-        if (!output) output = *arguments.resume;
-        simulation.resume(*arguments.resume / "checkpoint.bin", *output);
-        info("resuming {} at step {} (t = {} s) from {}", arguments.scene.string(), simulation.steps_taken(),
-             simulation.state().t, (*arguments.resume / "checkpoint.bin").string());
-    }
-    const simulation::Model& model = simulation.model();
-    info("{}: {} vertices, {} tets, {} free DOFs; {} steps of {} s with {}", arguments.scene.string(),
-         model.mesh().num_vertices(), model.mesh().num_tets(), model.dofs().num_free(), simulation.num_steps(),
-         scene.time.dt, scene.time.integrator);
+    // From here on the ranks step together, and an error may strike one of them alone (a frame
+    // rank 0 cannot write, a picture it cannot draw): that rank would unwind into PETSc's
+    // finalization while the others wait in the step's next reduction, and the job would hang.
+    // So on several ranks an error ends the whole job (Session::end_job) once it is printed.
+    const auto step_and_report = [&]() -> int {
+        std::optional<std::filesystem::path> output = arguments.output;
+        if (arguments.resume) {
+            if (!output) output = *arguments.resume;
+            simulation.resume(*arguments.resume / "checkpoint.bin", *output);
+            info("resuming {} at step {} (t = {} s) from {}", arguments.scene.string(), simulation.steps_taken(),
+                 simulation.state().t, (*arguments.resume / "checkpoint.bin").string());
+        }
+        const simulation::Model& model = simulation.model();
+        info("{}: {} vertices, {} tets, {} free DOFs; {} steps of {} s with {}", arguments.scene.string(),
+             model.mesh().num_vertices(), model.mesh().num_tets(), model.dofs().num_free(), simulation.num_steps(),
+             scene.time.dt, scene.time.integrator);
 
-    // A live progress line only on a terminal; logs and pipes stay plain.
-    const bool live = !arguments.quiet && writes && ::isatty(STDERR_FILENO);
-    simulation::RunOptions options;
-    options.output_directory = output;
-    options.max_steps = arguments.max_steps;
-    // Other ranks step along and write nothing; rank 0 has the whole state.
-    options.write_outputs = writes;
-    options.write_frame_piece = true;  // output.distributed_frames = "pieces": every rank its own
-    // SIGINT (Ctrl-C) and SIGTERM stop the run at the next step boundary, after a checkpoint.
-    // Under mpirun every rank gets the signal (mpirun sends SIGTERM to all), perhaps during
-    // different steps: the ranks agree after each step (any_process), so all stop after the same one.
-    g_stop_signal = 0;
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
-    int steps_here = 0;
-    options.should_stop = [&] {
-        if (arguments.interrupt_after_steps && ++steps_here == *arguments.interrupt_after_steps) std::raise(SIGINT);
-        return g_stop_signal != 0;
+        // A live progress line only on a terminal; logs and pipes stay plain.
+        const bool live = !arguments.quiet && writes && ::isatty(STDERR_FILENO);
+        simulation::RunOptions options;
+        options.output_directory = output;
+        options.max_steps = arguments.max_steps;
+        // Other ranks step along and write nothing; rank 0 has the whole state.
+        options.write_outputs = writes;
+        options.write_frame_piece = true;  // output.distributed_frames = "pieces": every rank its own
+        // SIGINT (Ctrl-C) and SIGTERM stop the run at the next step boundary, after a checkpoint.
+        // Under mpirun every rank gets the signal (mpirun sends SIGTERM to all), perhaps during
+        // different steps: the ranks agree after each step (any_process), so all stop after the same one.
+        g_stop_signal = 0;
+        std::signal(SIGINT, request_stop);
+        std::signal(SIGTERM, request_stop);
+        int steps_here = 0;
+        options.should_stop = [&] {
+            if (arguments.interrupt_after_steps && ++steps_here == *arguments.interrupt_after_steps) std::raise(SIGINT);
+            return g_stop_signal != 0;
+        };
+    #ifdef SINEW_HAVE_PETSC
+        if (session) options.any_process = [&session = *session](bool local) { return session.any_rank(local); };
+    #endif
+        if (live)
+            options.on_frame = [](const simulation::Progress& p) {
+                const double rate = p.elapsed_seconds > 0 ? p.step / p.elapsed_seconds : 0;
+                const double eta = rate > 0 ? (p.num_steps - p.step) / rate : 0;
+                std::fprintf(stderr, "\r  frame %d/%d  step %d/%d  %.1f steps/s  ETA %s   ", p.frame, p.num_frames,
+                             p.step, p.num_steps, rate, clock_time(eta).c_str());
+                std::fflush(stderr);
+            };
+        // Pictures as the run goes: the renderer starts before the run, so a machine without
+        // OpenGL fails at once, not after the simulation.
+        std::unique_ptr<RunPictures> pictures;
+        if (arguments.render || scene.output.render) {
+            if (!scene.output.vtu)
+                throw SceneError("/output/vtu", "rendering draws the .vtu frames: output.vtu must be true",
+                                 arguments.scene.string());
+            // Rank 0 holds the whole state and draws each frame once it is on disk: its own
+            // frame_NNNNN.vtu, or the .pvtu of every rank's pieces (written after all of them).
+            if (writes) {
+                const double frame_dt = scene.time.frame_dt > 0 ? scene.time.frame_dt : scene.time.dt;
+                pictures = std::make_unique<RunPictures>(scene.output.render.value_or(scene::OutputSettings::Render{}),
+                                                         output.value_or(scene.output.directory), frame_dt,
+                                                         scene.output.distributed_frames == "pieces");
+                options.on_frame = [&, progress = options.on_frame](const simulation::Progress& p) {
+                    pictures->frame_written(simulation.frames_written() - 1);
+                    if (progress) progress(p);
+                };
+            }
+        }
+        const simulation::RunSummary summary = simulation.run(options);
+        if (live) std::fprintf(stderr, "\n");
+    #ifdef SINEW_HAVE_PETSC
+        if (body) {
+            const std::string report = body->rank_report();
+            info("distributed over {} rank{}:\n{}", session->size(), session->size() == 1 ? "" : "s", report);
+        }
+    #endif
+        std::signal(SIGINT, SIG_DFL);
+        std::signal(SIGTERM, SIG_DFL);
+        if (summary.interrupted) {
+            // A rank that saw no signal itself stopped with the one that did.
+            const int signal = g_stop_signal != 0 ? static_cast<int>(g_stop_signal) : SIGTERM;
+            if (!writes) return EXIT_SIGNAL_BASE + signal;  // rank 0 says it, once
+            std::fprintf(stderr,
+                         "interrupted by %s at step %d (t = %.6g s): checkpoint written to %s\n"
+                         "continue with: %ssinew run %s --resume %s\n",
+                         g_stop_signal == 0 ? "a signal to another rank" : signal == SIGTERM ? "SIGTERM" : "SIGINT",
+                         simulation.steps_taken(), simulation.state().t, summary.checkpoint.c_str(),
+                         relaunch_prefix(ranks).c_str(), arguments.scene.c_str(), summary.output_directory.c_str());
+            return EXIT_SIGNAL_BASE + signal;
+        }
+
+        const auto resume_hint = [&] {
+            if (!summary.checkpoint.empty())
+                std::fprintf(stderr, "the last good state (step %d, t = %.6g s) is in %s\n", simulation.steps_taken(),
+                             simulation.state().t, summary.checkpoint.c_str());
+        };
+        if (summary.diverged) {
+            if (!writes) return EXIT_DIVERGED;  // rank 0 says it, once
+            std::fprintf(stderr, "error: %s\n", summary.message.c_str());
+            if (summary.failure) std::fprintf(stderr, "%s", simulation::describe(*summary.failure).c_str());
+            std::fprintf(stderr, "frames up to the last good state are in %s\n", summary.output_directory.c_str());
+            resume_hint();
+            return EXIT_DIVERGED;
+        }
+        if (summary.out_of_time) {
+            if (!writes) return EXIT_OUT_OF_TIME;
+            std::fprintf(stderr, "stopped at the wall-time budget (time.max_wall_seconds = %g s) after step %d\n",
+                         scene.time.max_wall_seconds, simulation.steps_taken());
+            resume_hint();
+            std::fprintf(stderr, "continue with: %ssinew run %s --resume %s\n", relaunch_prefix(ranks).c_str(),
+                         arguments.scene.c_str(), summary.output_directory.c_str());
+            return EXIT_OUT_OF_TIME;
+        }
+        info("{} steps in {:.2f} s ({:.1f} steps/s), {:.2f} iterations per step (max {}), {} backtracks{}",
+             summary.steps, summary.wall_seconds, summary.steps_per_second, summary.mean_iterations,
+             summary.max_iterations, summary.total_backtracks,
+             summary.not_converged_steps > 0 ? fmt::format(", {} steps not converged", summary.not_converged_steps) : "");
+        info("results: {} ({} frames; open frames.pvd in ParaView)", summary.output_directory.string(), summary.frames);
+        if (pictures) pictures->finish();
+        return 0;
     };
 #ifdef SINEW_HAVE_PETSC
-    if (session) options.any_process = [&session = *session](bool local) { return session.any_rank(local); };
-#endif
-    if (live)
-        options.on_frame = [](const simulation::Progress& p) {
-            const double rate = p.elapsed_seconds > 0 ? p.step / p.elapsed_seconds : 0;
-            const double eta = rate > 0 ? (p.num_steps - p.step) / rate : 0;
-            std::fprintf(stderr, "\r  frame %d/%d  step %d/%d  %.1f steps/s  ETA %s   ", p.frame, p.num_frames,
-                         p.step, p.num_steps, rate, clock_time(eta).c_str());
-            std::fflush(stderr);
-        };
-    // Pictures as the run goes: the renderer starts before the run, so a machine without
-    // OpenGL fails at once, not after the simulation.
-    std::unique_ptr<RunPictures> pictures;
-    if (arguments.render || scene.output.render) {
-        if (!scene.output.vtu)
-            throw SceneError("/output/vtu", "rendering draws the .vtu frames: output.vtu must be true",
-                             arguments.scene.string());
-        if (scene.output.distributed_frames == "pieces")
-            throw SceneError("/output/distributed_frames", "rendering draws whole .vtu frames: use \"gather\"",
-                             arguments.scene.string());
-        const double frame_dt = scene.time.frame_dt > 0 ? scene.time.frame_dt : scene.time.dt;
-        pictures = std::make_unique<RunPictures>(scene.output.render.value_or(scene::OutputSettings::Render{}),
-                                                 output.value_or(scene.output.directory), frame_dt);
-        options.on_frame = [&, progress = options.on_frame](const simulation::Progress& p) {
-            pictures->frame_written(simulation.frames_written() - 1);
-            if (progress) progress(p);
-        };
-    }
-    const simulation::RunSummary summary = simulation.run(options);
-    if (live) std::fprintf(stderr, "\n");
-#ifdef SINEW_HAVE_PETSC
-    if (body) {
-        const std::string report = body->rank_report();
-        info("distributed over {} rank{}:\n{}", session->size(), session->size() == 1 ? "" : "s", report);
+    if (session && session->size() > 1) {
+        try {
+            return step_and_report();
+        } catch (const std::exception& e) {
+            session->end_job(e.what(), EXIT_BAD_INPUT);
+        }
     }
 #endif
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    if (summary.interrupted) {
-        // A rank that saw no signal itself stopped with the one that did.
-        const int signal = g_stop_signal != 0 ? static_cast<int>(g_stop_signal) : SIGTERM;
-        if (!writes) return EXIT_SIGNAL_BASE + signal;  // rank 0 says it, once
-        std::fprintf(stderr,
-                     "interrupted by %s at step %d (t = %.6g s): checkpoint written to %s\n"
-                     "continue with: %ssinew run %s --resume %s\n",
-                     g_stop_signal == 0 ? "a signal to another rank" : signal == SIGTERM ? "SIGTERM" : "SIGINT",
-                     simulation.steps_taken(), simulation.state().t, summary.checkpoint.c_str(),
-                     relaunch_prefix(ranks).c_str(), arguments.scene.c_str(), summary.output_directory.c_str());
-        return EXIT_SIGNAL_BASE + signal;
-    }
-
-    const auto resume_hint = [&] {
-        if (!summary.checkpoint.empty())
-            std::fprintf(stderr, "the last good state (step %d, t = %.6g s) is in %s\n", simulation.steps_taken(),
-                         simulation.state().t, summary.checkpoint.c_str());
-    };
-    if (summary.diverged) {
-        if (!writes) return EXIT_DIVERGED;  // rank 0 says it, once
-        std::fprintf(stderr, "error: %s\n", summary.message.c_str());
-        if (summary.failure) std::fprintf(stderr, "%s", simulation::describe(*summary.failure).c_str());
-        std::fprintf(stderr, "frames up to the last good state are in %s\n", summary.output_directory.c_str());
-        resume_hint();
-        return EXIT_DIVERGED;
-    }
-    if (summary.out_of_time) {
-        if (!writes) return EXIT_OUT_OF_TIME;
-        std::fprintf(stderr, "stopped at the wall-time budget (time.max_wall_seconds = %g s) after step %d\n",
-                     scene.time.max_wall_seconds, simulation.steps_taken());
-        resume_hint();
-        std::fprintf(stderr, "continue with: %ssinew run %s --resume %s\n", relaunch_prefix(ranks).c_str(),
-                     arguments.scene.c_str(), summary.output_directory.c_str());
-        return EXIT_OUT_OF_TIME;
-    }
-    info("{} steps in {:.2f} s ({:.1f} steps/s), {:.2f} iterations per step (max {}), {} backtracks{}",
-         summary.steps, summary.wall_seconds, summary.steps_per_second, summary.mean_iterations,
-         summary.max_iterations, summary.total_backtracks,
-         summary.not_converged_steps > 0 ? fmt::format(", {} steps not converged", summary.not_converged_steps) : "");
-    info("results: {} ({} frames; open frames.pvd in ParaView)", summary.output_directory.string(), summary.frames);
-    if (pictures) pictures->finish();
-    return 0;
+    return step_and_report();
 }
 
 int validate_command(const std::filesystem::path& scene_path, bool print)

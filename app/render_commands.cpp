@@ -108,8 +108,8 @@ int plot_command(const PlotArguments& arguments)
 }
 
 RunPictures::RunPictures(const scene::OutputSettings::Render& settings, std::filesystem::path output_directory,
-                         double frame_dt)
-    : m_settings(settings), m_output(std::move(output_directory)), m_frame_dt(frame_dt)
+                         double frame_dt, bool pieces)
+    : m_settings(settings), m_output(std::move(output_directory)), m_frame_dt(frame_dt), m_pieces(pieces)
 {
     render::RenderOptions options;
     options.field = settings.field;
@@ -123,7 +123,7 @@ RunPictures::~RunPictures() = default;
 void RunPictures::frame_written(int index)
 {
     if (m_first < 0) m_first = index;
-    m_renderer->render(m_output / fmt::format("frame_{:05d}.vtu", index));
+    m_renderer->render(m_output / fmt::format("frame_{:05d}.{}", index, m_pieces ? "pvtu" : "vtu"));
 }
 
 void RunPictures::finish()

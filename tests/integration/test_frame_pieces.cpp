@@ -166,7 +166,8 @@ TEST(FramePieces, RefusedNamingTheKeyWhereNoVtuFramesAreWhole)
     };
     EXPECT_EQ(refused(json::object()), "accepted");
     EXPECT_EQ(refused({{"output", {{"vtu", false}}}}), "/output/distributed_frames");
-    EXPECT_EQ(refused({{"output", {{"render", json::object()}}}}), "/output/distributed_frames");
+    // Pictures during the run draw the joined .pvtu frames (rank 0 renders them as they appear).
+    EXPECT_EQ(refused({{"output", {{"render", json::object()}}}}), "accepted");
     EXPECT_EQ(refused({{"output", {{"distributed_frames", "scatter"}}}}), "/output/distributed_frames");
 }
 

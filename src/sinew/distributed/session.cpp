@@ -1,5 +1,7 @@
 #include <sinew/distributed/session.hpp>
 
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
 
 #include <petscsys.h>
@@ -59,5 +61,14 @@ bool Session::any_rank(bool local) const
 }
 
 void Session::barrier() const { MPI_Barrier(PETSC_COMM_WORLD); }
+
+void Session::end_job(const std::string& message, int exit_status) const
+{
+    std::fprintf(stderr, "error: %s\n(on rank %d of %d: ending every rank of the job)\n", message.c_str(), m_rank,
+                 m_size);
+    std::fflush(stderr);
+    MPI_Abort(PETSC_COMM_WORLD, exit_status);
+    std::abort();  // MPI_Abort does not return; should it, this process must still end
+}
 
 }  // namespace sinew::distributed

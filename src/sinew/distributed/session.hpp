@@ -43,6 +43,10 @@ public:
     bool any_rank(bool local) const;
     /// Blocks until every rank arrives.
     void barrier() const;
+    /// Ends every rank of the job after an error on this one, which the others, waiting in a
+    /// collective for it, would never learn of: prints "error: `message`" naming this rank,
+    /// then MPI_Abort, so the job's exit status is `exit_status`.
+    [[noreturn]] void end_job(const std::string& message, int exit_status) const;
 
 private:
     int m_rank = 0;

@@ -396,10 +396,6 @@ Scene convert(const json& j, const std::filesystem::path& source)
     if (scene.output.distributed_frames == "pieces" && !scene.output.vtu)
         throw SceneError("/output/distributed_frames", "\"pieces\" splits the .vtu frames, and output.vtu is false: "
                                                        "set output.vtu to true or leave distributed_frames out");
-    if (scene.output.distributed_frames == "pieces" && scene.output.render)
-        throw SceneError("/output/distributed_frames", "\"pieces\" writes no whole frame_NNNNN.vtu for the pictures "
-                                                       "output.render draws: use \"gather\" or render afterwards from "
-                                                       "a gathered run");
     const json& fit = j["fit"];
     scene.fit.parameters = fit["parameters"].get<std::string>();
     scene.fit.elements_of = fit["elements_of"].get<std::vector<int>>();

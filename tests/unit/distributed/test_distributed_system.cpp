@@ -306,6 +306,26 @@ TEST(DistributedSystem, InterruptedAndOutOfTimeRunsResumeOnTwoRanksToTheSerialRe
     EXPECT_LT(max_difference(x_serial, mesh::read_vtu(out / "frame_00005.vtu").X), testing::TWO_RANK_POSITION_TOLERANCE);
 }
 
+TEST(DistributedSystem, AnErrorOnOneRankEndsEveryRankInsteadOfHanging)
+{
+    // Rank 0 alone writes the gathered frames: a directory where frame 2 must go fails its
+    // write while rank 1 goes on into step 3's reductions. The job must end with the error,
+    // not wait for rank 0 forever.
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_rank_error");
+    const fs::path out = tmp / "run";
+    fs::create_directories(out / "frame_00002.vtu");
+    const testing::ProcessResult run =
+        testing::run_sinew_on_ranks(2, {"run", testing::test_data("distributed/cantilever.json").string(), "-o",
+                                        out.string(), "-q"},
+                                    std::chrono::seconds(60));
+    ASSERT_FALSE(run.timed_out) << run.describe();
+    EXPECT_NE(run.exit_code, 0) << run.describe();
+    EXPECT_THAT(run.err, HasSubstr("frame_00002.vtu")) << run.describe();
+    EXPECT_THAT(run.err, HasSubstr("on rank 0 of 2: ending every rank of the job")) << run.describe();
+    EXPECT_TRUE(fs::exists(out / "frame_00001.vtu")) << "the frames before the error stay";
+}
+
 TEST(DistributedSystem, PetscOptionsReachKspAndAreRefusedOnTheSerialPath)
 {
     SINEW_REQUIRE_CLI();

@@ -170,5 +170,41 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
     EXPECT_LT(differing, a.rgb.size() / 1000) << "channels that differ by more than 8 of 255";
 }
 
+TEST(FramePieces, TwoRanksRenderTheJoinedFramesAsTheRunGoes)
+{
+    // Pictures during a distributed run: rank 0 draws each frame once every rank's piece and
+    // the .pvtu are on disk, the same picture the serial run draws of its whole frame.
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_live_render");
+    nlohmann::json scene_json = scene::read_json_file(testing::test_data("distributed/cantilever.json"));
+    scene_json["output"]["render"] = {{"width", 160}, {"height", 90}};
+    std::ofstream(tmp / "gather.json") << scene_json.dump(2);
+    scene_json["output"]["distributed_frames"] = "pieces";
+    std::ofstream(tmp / "pieces.json") << scene_json.dump(2);
+
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", (tmp / "gather.json").string(), "-o", (tmp / "serial").string(), "--threads", "1"},
+                           std::chrono::seconds(120));
+    if (serial.exit_code != 0 && serial.err.find("no OpenGL available") != std::string::npos)
+        GTEST_SKIP() << "no headless OpenGL on this machine: " << serial.err;
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    for (const char* layout : {"gather", "pieces"}) {
+        const fs::path out = tmp / layout;
+        const testing::ProcessResult mpi =
+            mpirun(2, {"run", (tmp / (std::string(layout) + ".json")).string(), "-o", out.string()});
+        ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+        EXPECT_THAT(mpi.err, HasSubstr("rendered 6 frames")) << mpi.describe();
+        for (int frame : {0, 5}) {
+            const std::string name = fmt::format("frame_{:05d}.png", frame);
+            const render::Image a = render::read_png(tmp / "serial" / "frames" / name);
+            const render::Image b = render::read_png(out / "frames" / name);
+            ASSERT_EQ(a.rgb.size(), b.rgb.size()) << layout << " " << name;
+            std::size_t differing = 0;
+            for (std::size_t i = 0; i < a.rgb.size(); ++i) differing += std::abs(int(a.rgb[i]) - int(b.rgb[i])) > 8;
+            EXPECT_LT(differing, a.rgb.size() / 1000) << layout << " " << name << ": channels that differ by more than 8";
+        }
+    }
+}
+
 }  // namespace
 }  // namespace sinew::distributed
