@@ -176,9 +176,9 @@ int run_command(const RunArguments& arguments)
             if (arguments.interrupt_after_steps && ++steps_here == *arguments.interrupt_after_steps) std::raise(SIGINT);
             return g_stop_signal != 0;
         };
-    #ifdef SINEW_HAVE_PETSC
+#ifdef SINEW_HAVE_PETSC
         if (session) options.any_process = [&session = *session](bool local) { return session.any_rank(local); };
-    #endif
+#endif
         if (live)
             options.on_frame = [](const simulation::Progress& p) {
                 const double rate = p.elapsed_seconds > 0 ? p.step / p.elapsed_seconds : 0;
@@ -209,12 +209,12 @@ int run_command(const RunArguments& arguments)
         }
         const simulation::RunSummary summary = simulation.run(options);
         if (live) std::fprintf(stderr, "\n");
-    #ifdef SINEW_HAVE_PETSC
+#ifdef SINEW_HAVE_PETSC
         if (body) {
             const std::string report = body->rank_report();
             info("distributed over {} rank{}:\n{}", session->size(), session->size() == 1 ? "" : "s", report);
         }
-    #endif
+#endif
         std::signal(SIGINT, SIG_DFL);
         std::signal(SIGTERM, SIG_DFL);
         if (summary.interrupted) {
