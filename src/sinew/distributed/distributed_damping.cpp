@@ -1,6 +1,5 @@
 #include <sinew/distributed/distributed_damping.hpp>
 
-#include <algorithm>
 #include <chrono>
 
 #include <sinew/distributed/petsc_support.hpp>
@@ -8,14 +7,13 @@
 namespace sinew::distributed {
 
 DistributedDamping::DistributedDamping(const Session& session, double alpha, double beta, const fem::Mass& mass,
-                                       const Tets& T, const fem::HessianPattern& pattern,
-                                       const DistributedElastic& elastic, const DofOwnership& ownership,
-                                       DistributedHessian& hessian)
-    : m_session(session), m_vertex_sum(session, ownership), m_hessian(hessian),
-      m_mass_part(alpha, 0.0, mass, elastic, T, pattern.dofs().num_full() / 3, pattern),
-      m_stiffness_part(0.0, beta, mass, elastic.local_energy(), elastic.local_tets(), pattern.dofs().num_full() / 3,
-                       elastic.local_pattern()),
-      m_num_dofs(pattern.dofs().num_full()), m_local_H(elastic.local_pattern().make_matrix())
+                                       const DistributedElastic& elastic, const DofOwnership& ownership)
+    : m_session(session), m_vertex_sum(session, ownership),
+      m_mass_part(alpha, 0.0, mass, elastic.local_energy(), elastic.local_tets(),
+                  elastic.local_pattern().dofs().num_full() / 3, elastic.local_pattern()),
+      m_stiffness_part(0.0, beta, mass, elastic.local_energy(), elastic.local_tets(),
+                       elastic.local_pattern().dofs().num_full() / 3, elastic.local_pattern()),
+      m_num_dofs(elastic.local_pattern().dofs().num_full())
 {
 }
 
@@ -45,11 +43,7 @@ void DistributedDamping::add_gradient(const VecX& v, double s, VecX& g) const
 void DistributedDamping::add_hessian(double s, std::span<double> values) const
 {
     m_mass_part.add_hessian(s, values);
-    if (m_stiffness_part.beta() == 0) return;
-    std::span<double> local(m_local_H.valuePtr(), static_cast<std::size_t>(m_local_H.nonZeros()));
-    std::fill(local.begin(), local.end(), 0.0);
-    m_stiffness_part.add_hessian(s, local);
-    m_hessian.add_element_part(m_local_H);
+    m_stiffness_part.add_hessian(s, values);
 }
 
 }  // namespace sinew::distributed

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include <sinew/common/error.hpp>
 #include <sinew/distributed/petsc_support.hpp>
 
 namespace sinew::distributed {
@@ -10,22 +11,18 @@ using detail::seconds_since;
 using Clock = std::chrono::steady_clock;
 
 DistributedElastic::DistributedElastic(const Session& session, const energies::ElasticEnergy& body, const Points& X,
-                                       const Tets& T, const ElementPartition& partition,
-                                       const DofOwnership& ownership, const fem::DofMap& dofs,
-                                       DistributedHessian& hessian)
-    : m_session(session), m_vertex_sum(session, ownership), m_hessian(hessian)
+                                       const fem::HessianPattern& pattern, const DofOwnership& ownership)
+    : m_session(session), m_vertex_sum(session, ownership), m_pattern(pattern)
 {
-    const std::vector<int>& mine = partition.elements[static_cast<std::size_t>(session.rank())];
-    const int n = static_cast<int>(mine.size());
-    m_local_T.resize(n, 4);
-    std::vector<int> local_of(static_cast<std::size_t>(T.rows()), -1);
+    const int num_elements = static_cast<int>(body.rest_shape().volume.size());
+    const int n = static_cast<int>(pattern.tets().rows());
+    std::vector<int> local_of(static_cast<std::size_t>(num_elements), -1);
     fem::RestShape rest;
     rest.Dm_inv.resize(static_cast<std::size_t>(n));
     rest.volume.resize(n);
     for (int k = 0; k < n; ++k) {
-        const int e = mine[static_cast<std::size_t>(k)];
+        const int e = pattern.mesh_element(k);
         local_of[static_cast<std::size_t>(e)] = k;
-        m_local_T.row(k) = T.row(e);
         rest.Dm_inv[static_cast<std::size_t>(k)] = body.rest_shape().Dm_inv[static_cast<std::size_t>(e)];
         rest.volume[k] = body.rest_shape().volume[e];
     }
@@ -46,10 +43,7 @@ DistributedElastic::DistributedElastic(const Session& session, const energies::E
             local.parameters.row(static_cast<Eigen::Index>(i)) = block.parameters.row(rows[i]);
         blocks.push_back(std::move(local));
     }
-    const int nv = static_cast<int>(X.rows());
-    m_local = std::make_unique<energies::ElasticEnergy>(X, m_local_T, std::move(rest), std::move(blocks));
-    m_local_pattern = std::make_unique<fem::HessianPattern>(m_local_T, nv, dofs);
-    m_local_H = m_local_pattern->make_matrix();
+    m_local = std::make_unique<energies::ElasticEnergy>(X, pattern.tets(), std::move(rest), std::move(blocks));
 }
 
 double DistributedElastic::value(const VecX& x) const
@@ -70,18 +64,16 @@ void DistributedElastic::add_gradient(const VecX& x, double weight, VecX& gradie
 }
 
 void DistributedElastic::add_gradient_hessian(const VecX& x, double weight, VecX& gradient,
-                                              const fem::HessianPattern& /*pattern*/, std::span<double> /*values*/,
+                                              const fem::HessianPattern& pattern, std::span<double> values,
                                               materials::PsdProjection projection) const
 {
+    if (&pattern != &m_pattern)
+        fail("DistributedElastic: its Hessian goes into the rank's share pattern, not another one");
     const auto start = Clock::now();
     VecX local = VecX::Zero(gradient.size());
-    std::span<double> local_values(m_local_H.valuePtr(), static_cast<std::size_t>(m_local_H.nonZeros()));
-    std::fill(local_values.begin(), local_values.end(), 0.0);
-    m_local->add_gradient_hessian(x, weight, local, *m_local_pattern, local_values, projection);
+    m_local->add_gradient_hessian(x, weight, local, m_pattern, values, projection);
     m_element_seconds += seconds_since(start);
     m_vertex_sum.add(local, gradient);
-    m_hessian.clear_element_part();
-    m_hessian.add_element_part(m_local_H);
 }
 
 }  // namespace sinew::distributed

@@ -13,6 +13,40 @@ using detail::check;
 using detail::seconds_since;
 using Clock = std::chrono::steady_clock;
 
+namespace {
+
+/// Adds the upper-triangular CSC matrix `share` (serial free numbering) and its mirror below
+/// the diagonal into A (distributed numbering), a column and its mirrored row at a time.
+PetscErrorCode add_both_triangles(Mat A, const optimization::SparseMatrix& share, const std::vector<int>& G)
+{
+    std::vector<PetscInt> rows;
+    std::vector<PetscScalar> values;
+    for (Eigen::Index j = 0; j < share.outerSize(); ++j) {
+        const int begin = share.outerIndexPtr()[j];
+        const int end = share.outerIndexPtr()[j + 1];
+        if (begin == end) continue;
+        const PetscInt gj = G[static_cast<std::size_t>(j)];
+        rows.clear();
+        values.clear();
+        for (int p = begin; p < end; ++p) {
+            rows.push_back(G[static_cast<std::size_t>(share.innerIndexPtr()[p])]);
+            values.push_back(share.valuePtr()[p]);
+        }
+        // Column j's upper entries (i ≤ j), then the same entries as row j without the
+        // diagonal, which is stored last when present.
+        PetscErrorCode error =
+            MatSetValues(A, static_cast<PetscInt>(rows.size()), rows.data(), 1, &gj, values.data(), ADD_VALUES);
+        if (error != 0) return error;
+        PetscInt n_lower = static_cast<PetscInt>(rows.size());
+        if (share.innerIndexPtr()[end - 1] == j) --n_lower;
+        if (n_lower > 0 && (error = MatSetValues(A, 1, &gj, n_lower, rows.data(), values.data(), ADD_VALUES)) != 0)
+            return error;
+    }
+    return 0;
+}
+
+}  // namespace
+
 DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
                                        const DofOwnership& ownership, const VecX* rest_positions)
     : m_session(session), m_ownership(ownership)
@@ -22,24 +56,7 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
     m_end = ownership.ranges[static_cast<std::size_t>(rank + 1)];
     const PetscInt n_local = m_end - m_begin;
     const PetscInt n = ownership.ranges.back();
-    const std::vector<int>& G = ownership.global_index;
 
-    // Preallocation: the serial pattern's entries of the owned rows, both triangles, split into
-    // the diagonal block (owned columns) and the rest.
-    const optimization::SparseMatrix structure = pattern.make_matrix();
-    std::vector<PetscInt> d_nnz(static_cast<std::size_t>(n_local), 0), o_nnz(static_cast<std::size_t>(n_local), 0);
-    auto count = [&](PetscInt row, PetscInt column) {
-        if (row < m_begin || row >= m_end) return;
-        const bool diagonal_block = column >= m_begin && column < m_end;
-        ++(diagonal_block ? d_nnz : o_nnz)[static_cast<std::size_t>(row - m_begin)];
-    };
-    for (Eigen::Index j = 0; j < structure.outerSize(); ++j)
-        for (int p = structure.outerIndexPtr()[j]; p < structure.outerIndexPtr()[j + 1]; ++p) {
-            const PetscInt gi = G[static_cast<std::size_t>(structure.innerIndexPtr()[p])];
-            const PetscInt gj = G[static_cast<std::size_t>(j)];
-            count(gi, gj);
-            if (gi != gj) count(gj, gi);
-        }
     // Vertices entirely free or entirely fixed: the free DOFs come in whole vertex triplets
     // (the distributed numbering keeps a vertex's DOFs together), so the matrix gets block
     // size 3 and GAMG the rigid-body modes as its near null space, which it needs to coarsen
@@ -50,27 +67,25 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
         const int free_count = (dofs.free_index(i) >= 0) + (dofs.free_index(i + 1) >= 0) + (dofs.free_index(i + 2) >= 0);
         whole_vertices = free_count == 0 || free_count == 3;
     }
-    check(MatCreate(PETSC_COMM_WORLD, &m_elements), "MatCreate");
-    check(MatSetSizes(m_elements, n_local, n_local, n, n), "MatSetSizes");
-    check(MatSetType(m_elements, MATAIJ), "MatSetType");
-    if (whole_vertices) check(MatSetBlockSize(m_elements, 3), "MatSetBlockSize");
-    check(MatSeqAIJSetPreallocation(m_elements, 0, d_nnz.data()), "MatSeqAIJSetPreallocation");
-    check(MatMPIAIJSetPreallocation(m_elements, 0, d_nnz.data(), 0, o_nnz.data()), "MatMPIAIJSetPreallocation");
-    check(MatSetOption(m_elements, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
-    // Lay out the whole pattern once (zeros in every owned column's entries), so the element
-    // part and H share one nonzero structure whatever a rank's elements touch.
-    for (PetscInt g = m_begin; g < m_end; ++g) {
-        const Eigen::Index j = ownership.free_of_global[static_cast<std::size_t>(g)];
-        for (int p = structure.outerIndexPtr()[j]; p < structure.outerIndexPtr()[j + 1]; ++p) {
-            const PetscInt gi = G[static_cast<std::size_t>(structure.innerIndexPtr()[p])];
-            const PetscScalar zero = 0;
-            check(MatSetValues(m_elements, 1, &gi, 1, &g, &zero, ADD_VALUES), "MatSetValues");
-            if (gi != g) check(MatSetValues(m_elements, 1, &g, 1, &gi, &zero, ADD_VALUES), "MatSetValues");
-        }
-    }
-    check(MatAssemblyBegin(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
-    check(MatAssemblyEnd(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
-    check(MatDuplicate(m_elements, MAT_DO_NOT_COPY_VALUES, &m_H), "MatDuplicate");
+    // Preallocation from the shares: each rank lays its share's structure into a
+    // MATPREALLOCATOR, whose assembly sends the rows owned elsewhere to their owners; the owner
+    // then knows every column of its rows (the union over the ranks touching them), and H gets
+    // exactly that structure, zeros in place. No rank holds the whole body's pattern.
+    Mat preallocator = nullptr;
+    check(MatCreate(PETSC_COMM_WORLD, &preallocator), "MatCreate");
+    check(MatSetSizes(preallocator, n_local, n_local, n, n), "MatSetSizes");
+    check(MatSetType(preallocator, MATPREALLOCATOR), "MatSetType");
+    if (whole_vertices) check(MatSetBlockSize(preallocator, 3), "MatSetBlockSize");
+    check(MatSetUp(preallocator), "MatSetUp");
+    check(add_both_triangles(preallocator, pattern.make_matrix(), ownership.global_index), "MatSetValues");
+    check(MatAssemblyBegin(preallocator, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    check(MatAssemblyEnd(preallocator, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    check(MatCreate(PETSC_COMM_WORLD, &m_H), "MatCreate");
+    check(MatSetSizes(m_H, n_local, n_local, n, n), "MatSetSizes");
+    check(MatSetType(m_H, MATAIJ), "MatSetType");
+    if (whole_vertices) check(MatSetBlockSize(m_H, 3), "MatSetBlockSize");
+    check(MatPreallocatorPreallocate(preallocator, PETSC_TRUE, m_H), "MatPreallocatorPreallocate");
+    MatDestroy(&preallocator);
     check(MatSetOption(m_H, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
 
     check(MatCreateVecs(m_H, &m_x, &m_b), "MatCreateVecs");
@@ -115,79 +130,23 @@ DistributedHessian::~DistributedHessian()
     VecDestroy(&m_x);
     VecDestroy(&m_b);
     MatDestroy(&m_H);
-    MatDestroy(&m_elements);
 }
 
-void DistributedHessian::clear_element_part()
-{
-    // PETSc zeroes only an assembled matrix; the last evaluation's entries are still pending
-    // when no solve followed it (the Newton iteration that met the stopping test).
-    if (!m_elements_assembled) {
-        check(MatAssemblyBegin(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
-        check(MatAssemblyEnd(m_elements, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
-    }
-    check(MatZeroEntries(m_elements), "MatZeroEntries");
-    m_elements_assembled = false;
-}
-
-void DistributedHessian::add_element_part(const optimization::SparseMatrix& local)
+bool DistributedHessian::prepare(const optimization::SparseMatrix& share)
 {
     const auto start = Clock::now();
-    const std::vector<int>& G = m_ownership.global_index;
-    std::vector<PetscInt> rows;
-    std::vector<PetscScalar> values;
-    for (Eigen::Index j = 0; j < local.outerSize(); ++j) {
-        const int begin = local.outerIndexPtr()[j];
-        const int end = local.outerIndexPtr()[j + 1];
-        if (begin == end) continue;
-        const PetscInt gj = G[static_cast<std::size_t>(j)];
-        rows.clear();
-        values.clear();
-        for (int p = begin; p < end; ++p) {
-            rows.push_back(G[static_cast<std::size_t>(local.innerIndexPtr()[p])]);
-            values.push_back(local.valuePtr()[p]);
-        }
-        // Column j's upper entries (i ≤ j), then the same entries as row j (the lower
-        // triangle) without the diagonal, which is stored last when present.
-        check(MatSetValues(m_elements, static_cast<PetscInt>(rows.size()), rows.data(), 1, &gj, values.data(),
-                           ADD_VALUES), "MatSetValues");
-        PetscInt n_lower = static_cast<PetscInt>(rows.size());
-        if (local.innerIndexPtr()[end - 1] == j) --n_lower;
-        if (n_lower > 0)
-            check(MatSetValues(m_elements, 1, &gj, n_lower, rows.data(), values.data(), ADD_VALUES), "MatSetValues");
-    }
-    m_elements_assembled = false;
-    m_statistics.element_assembly_seconds += seconds_since(start);
-}
-
-bool DistributedHessian::prepare(const optimization::SparseMatrix& A)
-{
-    if (!m_elements_assembled) {
-        // Every rank's element entries of rows owned elsewhere travel here.
-        const auto assembly_start = Clock::now();
-        if (MatAssemblyBegin(m_elements, MAT_FINAL_ASSEMBLY) != 0 || MatAssemblyEnd(m_elements, MAT_FINAL_ASSEMBLY) != 0)
-            return false;
-        m_elements_assembled = true;
-        m_statistics.element_assembly_seconds += seconds_since(assembly_start);
-    }
-    const auto start = Clock::now();
-    const std::vector<int>& G = m_ownership.global_index;
-    if (MatCopy(m_elements, m_H, SAME_NONZERO_PATTERN) != 0) return false;
-    for (PetscInt g = m_begin; g < m_end; ++g) {
-        const Eigen::Index j = m_ownership.free_of_global[static_cast<std::size_t>(g)];
-        for (int p = A.outerIndexPtr()[j]; p < A.outerIndexPtr()[j + 1]; ++p) {
-            const PetscScalar value = A.valuePtr()[p];
-            if (value == 0) continue;
-            const PetscInt gi = G[static_cast<std::size_t>(A.innerIndexPtr()[p])];
-            if (MatSetValues(m_H, 1, &gi, 1, &g, &value, ADD_VALUES) != 0) return false;
-            if (gi != g && MatSetValues(m_H, 1, &g, 1, &gi, &value, ADD_VALUES) != 0) return false;
-        }
-    }
+    if (MatZeroEntries(m_H) != 0) return false;
+    m_statistics.setup_seconds += seconds_since(start);
+    // Every rank's share, the entries of rows owned elsewhere travelling at assembly.
+    const auto assembly_start = Clock::now();
+    if (add_both_triangles(m_H, share, m_ownership.global_index) != 0) return false;
     if (MatAssemblyBegin(m_H, MAT_FINAL_ASSEMBLY) != 0 || MatAssemblyEnd(m_H, MAT_FINAL_ASSEMBLY) != 0) return false;
+    m_statistics.element_assembly_seconds += seconds_since(assembly_start);
+    const auto setup_start = Clock::now();
     MatSetOption(m_H, MAT_SYMMETRIC, PETSC_TRUE);
     MatSetOption(m_H, MAT_SPD, PETSC_TRUE);
     if (KSPSetOperators(m_ksp, m_H, m_H) != 0) return false;
-    m_statistics.setup_seconds += seconds_since(start);
+    m_statistics.setup_seconds += seconds_since(setup_start);
     return true;
 }
 

@@ -3,12 +3,13 @@
 /// The Newton system H d = −g as a PETSc MPIAIJ matrix over the ranks, and its solution by KSP
 /// (conjugate gradients with GAMG by default; every choice can be changed by PETSc options).
 ///
-/// H is the sum of two parts. The element part (the elastic Hessian, the damping's stiffness
-/// part) comes from each rank's own elements: add_element_part() adds them with ADD_VALUES,
-/// PETSc moving the entries of rows owned elsewhere at assembly. The replicated part (the mass matrix, spring handles: the
-/// `values` every rank assembled alike into the serial pattern) is added by the owner of each
-/// column only, so it counts once. The matrix is preallocated once from the serial Hessian
-/// pattern (both triangles), so no assembly allocates.
+/// H is the sum of the ranks' shares. A rank's share is the matrix the serial step objective
+/// assembles on the rank's share pattern (hessian_share()): its elements' elastic, mass and
+/// damping blocks, and the diagonal blocks of the vertices it owns (springs, contact,
+/// friction). prepare() adds every rank's share with ADD_VALUES, PETSc moving the entries of
+/// rows owned elsewhere at assembly. The matrix is preallocated once, from the ranks' share
+/// patterns (PETSc's MATPREALLOCATOR gathers each owned row's columns from every rank that
+/// touches it), so no rank needs the whole body's pattern and no assembly allocates.
 
 #include <span>
 
@@ -29,15 +30,15 @@ inline constexpr int DEFAULT_KSP_MAX_ITERATIONS = 10000;
 struct SolveStatistics {
     int solves = 0;
     long ksp_iterations = 0;
-    double setup_seconds = 0;  ///< matrix copies, replicated part, assembly
+    double setup_seconds = 0;  ///< zeroing the matrix, KSPSetOperators
     double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup)
-    double element_assembly_seconds = 0;  ///< add_element_part and its assembly (insertion and communication)
+    double element_assembly_seconds = 0;  ///< the shares' insertion and assembly (with the ghost rows' communication)
 };
 
 class DistributedHessian {
 public:
     /// @param session  the run's PETSc session (outlives this)
-    /// @param pattern  the serial free-DOF Hessian pattern (every rank has it)
+    /// @param pattern  the rank's share pattern (hessian_share(); its DofMap is the whole body's)
     /// @param ownership  the free DOFs' owners and distributed numbering
     /// @param rest_positions  3#V rest positions, for GAMG's rigid-body modes (null: none)
     DistributedHessian(const Session& session, const fem::HessianPattern& pattern, const DofOwnership& ownership,
@@ -46,16 +47,10 @@ public:
     DistributedHessian(const DistributedHessian&) = delete;
     DistributedHessian& operator=(const DistributedHessian&) = delete;
 
-    /// Element part ← 0, at the start of a Hessian evaluation. Collective.
-    void clear_element_part();
-    /// Element part += Σ over ranks of each rank's `local` (upper triangle, CSC over all free
-    /// DOFs in serial numbering, entries of its own elements only). Several terms may add
-    /// theirs (the elastic energy, the damping's stiffness part); entries of rows another rank
-    /// owns travel at prepare(). Not collective.
-    void add_element_part(const optimization::SparseMatrix& local);
-    /// H ← element part + the owned columns of the replicated matrix A (upper triangle, serial
-    /// numbering, the same on every rank), ready to solve. Collective. False when PETSc fails.
-    bool prepare(const optimization::SparseMatrix& A);
+    /// H ← Σ over ranks of each rank's `share` (upper triangle, CSC over all free DOFs in serial
+    /// numbering, laid out by the rank's share pattern or a superset of it within the
+    /// preallocated structure), ready to solve. Collective. False when PETSc fails.
+    bool prepare(const optimization::SparseMatrix& share);
     /// d with H d = b (serial numbering; b the same on every rank); the same d on every rank.
     /// A KSP that stops at its iteration cap returns its last iterate (a descent direction of
     /// an SPD system); one that breaks down returns zero, which the minimizer replaces by −g.
@@ -69,9 +64,7 @@ private:
     const DofOwnership& m_ownership;
     PetscInt m_begin = 0;  // owned rows [m_begin, m_end) in the distributed numbering
     PetscInt m_end = 0;
-    Mat m_elements = nullptr;  // element part
-    bool m_elements_assembled = true;  // false between add_element_part and prepare
-    Mat m_H = nullptr;         // element part + replicated part
+    Mat m_H = nullptr;  // Σ of the ranks' shares
     KSP m_ksp = nullptr;
     Vec m_b = nullptr;
     Vec m_x = nullptr;

@@ -13,10 +13,10 @@ namespace {
 
 /// A term of the model's potential used as it is: every rank evaluates it on the whole body,
 /// alike (the same code on the same bit-identical positions, so the same bits). Its Hessian
-/// goes into the serial `values`, whose owned columns each rank adds to the distributed matrix
-/// (DistributedHessian::prepare), so it counts once. That needs its nonzeros inside the serial
-/// pattern, which holds for every such term: springs, contact and friction add 3×3 blocks on a
-/// vertex's own DOFs only (HessianPattern::add_vertex_block), wherever the active set moves.
+/// goes into the rank's share (the rank's share pattern), where every such term adds only
+/// 3×3 blocks on a vertex's own DOFs (springs, contact, friction: HessianPattern::
+/// add_vertex_block), which the share pattern keeps for the vertices the rank owns: each block,
+/// computed alike on every rank, counts once, wherever the active set moves.
 class ReplicatedTerm final : public energies::PotentialTerm {
 public:
     explicit ReplicatedTerm(const energies::PotentialTerm& term) : m_term(term) {}
@@ -53,8 +53,10 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
         integrator != "implicit_midpoint" && integrator != "quasi_static")
         throw SceneError("/time/integrator", where + "has no integrator named " + integrator);
     // Contact, friction, springs and Rayleigh damping need nothing here: replicated terms
-    // (DistributedSystem) with their Hessians inside the serial pattern, and damping's
+    // (DistributedSystem) whose Hessian blocks the vertices' owners add, and damping's
     // stiffness part spread like the elastic energy.
+    // No rank needs the whole body's Hessian pattern: each assembles its share.
+    scene.whole_body_hessian = false;
 
     // time.max_wall_seconds needs nothing either: the ranks agree after each step whether any
     // is past it (RunOptions::any_process).
@@ -87,22 +89,25 @@ DistributedSystem::DistributedSystem(const Session& session, const simulation::M
     m_partition = partitioner == "petsc" ? graph_partition(session, mesh.T, session.size())
                                          : partition_elements(mesh.X, mesh.T, session.size());
     m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, model.dofs());
-    m_hessian = std::make_unique<DistributedHessian>(session, *model.system().pattern, m_ownership,
-                                                     &model.rest_positions());
+    // The step objectives assemble the rank's share of the Hessian (its elements, the vertex
+    // blocks it owns) on this pattern; the distributed matrix sums the shares.
+    m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), model.dofs(),
+                                                      hessian_share(m_partition, m_ownership, session.rank()));
+    m_system.pattern = m_pattern.get();
+    m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, m_ownership, &model.rest_positions());
     for (const auto& term : model.potential().terms()) {
         if (term.get() == &model.elastic())
-            m_elastic = &m_potential.add(std::make_unique<DistributedElastic>(
-                session, model.elastic(), mesh.X, mesh.T, m_partition, m_ownership, model.dofs(), *m_hessian));
+            m_elastic = &m_potential.add(
+                std::make_unique<DistributedElastic>(session, model.elastic(), mesh.X, *m_pattern, m_ownership));
         else
             m_potential.add(std::make_unique<ReplicatedTerm>(*term));
     }
     m_system.potential = &m_potential;
-    // Damping's αM is replicated like the mass; its βK is the ranks' elements' (no rank
-    // assembles the whole body's K, which the model's own damping would do every step).
+    // Damping's value and gradient: αM replicated like the mass, βK the ranks' elements' (no
+    // rank assembles the whole body's K, which the model's own damping would do every step).
     if (const time_integration::RayleighDamping* damping = model.damping()) {
         m_damping = std::make_unique<DistributedDamping>(session, damping->alpha(), damping->beta(), model.mass(),
-                                                         mesh.T, *model.system().pattern, *m_elastic, m_ownership,
-                                                         *m_hessian);
+                                                         *m_elastic, m_ownership);
         m_system.damping = m_damping.get();
     }
     optimization::register_linear_solver(

@@ -6,8 +6,10 @@
 /// springs, contact, friction; the mass too), and Rayleigh damping whose stiffness part is
 /// spread over the ranks like the elastic energy (DistributedDamping). A Simulation stepping this
 /// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
-/// stopping test unchanged: every quantity they see is the whole body's, the same on every
-/// rank, and the Newton direction comes from PETSc ("petsc" linear solver).
+/// stopping test unchanged: every value and gradient they see is the whole body's, the same on
+/// every rank; the Hessian they assemble, on the system's pattern, is the rank's share (its
+/// elements, the vertex blocks it owns: hessian_share()), which PETSc sums over the ranks and
+/// solves with ("petsc" linear solver). No rank builds the whole body's Hessian pattern.
 ///
 /// Example (on every rank, docs/distributed.md):
 ///     distributed::Session session(scene.petsc_options, "");
@@ -65,6 +67,7 @@ private:
     const Session& m_session;
     ElementPartition m_partition;
     DofOwnership m_ownership;
+    std::unique_ptr<fem::HessianPattern> m_pattern;  // the rank's share (the system's pattern)
     std::unique_ptr<DistributedHessian> m_hessian;
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;

@@ -124,4 +124,14 @@ DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartiti
     return own;
 }
 
+fem::HessianShare hessian_share(const ElementPartition& partition, const DofOwnership& ownership, int rank)
+{
+    fem::HessianShare share;
+    share.elements = partition.elements.at(static_cast<std::size_t>(rank));
+    share.vertex_blocks.resize(ownership.owner_of_vertex.size());
+    for (std::size_t v = 0; v < ownership.owner_of_vertex.size(); ++v)
+        share.vertex_blocks[v] = ownership.owner_of_vertex[v] == rank;
+    return share;
+}
+
 }  // namespace sinew::distributed

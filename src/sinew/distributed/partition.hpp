@@ -9,6 +9,7 @@
 
 #include <sinew/common/types.hpp>
 #include <sinew/fem/dof_map.hpp>
+#include <sinew/fem/hessian_pattern.hpp>
 
 namespace sinew::distributed {
 
@@ -48,5 +49,10 @@ struct DofOwnership {
 /// @param dofs  the free/fixed DOFs
 DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartition& partition,
                            const fem::DofMap& dofs);
+
+/// Rank `rank`'s share of the Hessian: its elements, and the diagonal blocks of the vertices it
+/// owns (the blocks every rank computes alike, from springs, contact, friction or a lumped
+/// mass, so each counts once). The ranks' shares sum to the whole body's Hessian.
+fem::HessianShare hessian_share(const ElementPartition& partition, const DofOwnership& ownership, int rank);
 
 }  // namespace sinew::distributed

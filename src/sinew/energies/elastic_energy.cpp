@@ -138,6 +138,9 @@ void ElasticEnergy::add_gradient_hessian(const VecX& x, double weight, VecX& gra
                                          const fem::HessianPattern& pattern,
                                          std::span<double> values, PsdProjection projection) const
 {
+    // A pattern of other elements (a distributed rank's share) would scatter into wrong entries.
+    if (pattern.tets().rows() != m_T.rows())
+        fail("ElasticEnergy: the Hessian pattern has {} elements, the energy {}", pattern.tets().rows(), m_T.rows());
     for_each_chunk_by_color([&](const Chunk& chunk) {
         evaluate_chunk(chunk, x, STRESS | HESSIAN, projection,
                        [&](int e, double, const Mat3& P, const Mat9& H) {

@@ -4,6 +4,8 @@
 #include <array>
 #include <cassert>
 
+#include <sinew/common/error.hpp>
+
 namespace sinew::fem {
 namespace {
 
@@ -15,9 +17,41 @@ constexpr std::array<std::array<int, 2>, 10> LOCAL_PAIRS = {
 HessianPattern::HessianPattern(const Tets& T, int num_vertices, const DofMap& dofs)
     : m_T(T), m_dofs(dofs)
 {
-    // Vertices a ≤ b adjacent to b (b itself included), per vertex b, sorted.
+    build(num_vertices, nullptr);
+}
+
+HessianPattern::HessianPattern(const Tets& T, int num_vertices, const DofMap& dofs, HessianShare share)
+    : m_dofs(dofs), m_is_share(true), m_share_elements(std::move(share.elements)),
+      m_vertex_blocks(std::move(share.vertex_blocks))
+{
+    if (m_vertex_blocks.size() != static_cast<std::size_t>(num_vertices))
+        fail("HessianPattern: a share names vertex blocks for {} vertices, the mesh has {}", m_vertex_blocks.size(),
+             num_vertices);
+    m_T.resize(static_cast<Eigen::Index>(m_share_elements.size()), 4);
+    for (std::size_t k = 0; k < m_share_elements.size(); ++k) {
+        const int e = m_share_elements[k];
+        if (e < 0 || e >= T.rows()) fail("HessianPattern: a share names element {} of a mesh of {}", e, T.rows());
+        m_T.row(static_cast<Eigen::Index>(k)) = T.row(e);
+    }
+    build(num_vertices, &m_vertex_blocks);
+}
+
+void HessianPattern::build(int num_vertices, const std::vector<char>* extra_blocks)
+{
+    const Tets& T = m_T;
+    const DofMap& dofs = m_dofs;
+    // Vertices a ≤ b adjacent to b (b itself included), per vertex b, sorted. The whole mesh's
+    // pattern has every vertex's diagonal block; a share's those of its elements' vertices and
+    // of the vertices it adds blocks for.
     std::vector<std::vector<int>> lower_neighbors(num_vertices);
-    for (int v = 0; v < num_vertices; ++v) lower_neighbors[v].push_back(v);
+    if (extra_blocks == nullptr) {
+        for (int v = 0; v < num_vertices; ++v) lower_neighbors[v].push_back(v);
+    } else {
+        for (int v = 0; v < num_vertices; ++v)
+            if ((*extra_blocks)[static_cast<std::size_t>(v)]) lower_neighbors[v].push_back(v);
+        for (Eigen::Index e = 0; e < T.rows(); ++e)
+            for (int a = 0; a < 4; ++a) lower_neighbors[T(e, a)].push_back(T(e, a));
+    }
     for (Eigen::Index e = 0; e < T.rows(); ++e)
         for (int a = 0; a < 4; ++a)
             for (int b = 0; b < 4; ++b)
@@ -98,6 +132,7 @@ void HessianPattern::add_element(int e, const Mat12& K, std::span<double> values
 
 void HessianPattern::add_vertex_block(int v, const Mat3& K, std::span<double> values) const
 {
+    if (!m_vertex_blocks.empty() && !m_vertex_blocks[static_cast<std::size_t>(v)]) return;
     // The diagonal block of v closes each of v's columns: its rows are the column's last ones.
     const unsigned mask = m_dofs.free_mask(v);
     for (int k = 0; k < 3; ++k) {

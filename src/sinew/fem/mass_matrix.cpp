@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include <sinew/common/error.hpp>
 #include <sinew/fem/hessian_pattern.hpp>
 
 namespace sinew::fem {
@@ -72,9 +73,37 @@ void Mass::add_to_hessian(const HessianPattern& pattern, double scale, std::span
         return;
     }
     const Tets& T = pattern.tets();
+    if (pattern.is_whole() && T.rows() != m_element_mass.size())
+        fail("Mass::add_to_hessian: the pattern has {} elements, the mass {}", T.rows(), m_element_mass.size());
     for (Eigen::Index e = 0; e < T.rows(); ++e)
-        pattern.add_element(static_cast<int>(e), consistent_element_mass(scale * m_element_mass[e], 1.0),
+        pattern.add_element(static_cast<int>(e),
+                            consistent_element_mass(scale * m_element_mass[pattern.mesh_element(static_cast<int>(e))], 1.0),
                             values);
+}
+
+Eigen::SparseMatrix<double> Mass::free_matrix(const DofMap& dofs) const
+{
+    const int n = dofs.num_free();
+    std::vector<Eigen::Triplet<double>> entries;
+    if (m_lumping == MassLumping::LUMPED) {
+        entries.reserve(static_cast<std::size_t>(n));
+        for (int k = 0; k < n; ++k) entries.emplace_back(k, k, m_vertex_masses[dofs.full_index(k) / 3]);
+    } else {
+        entries.reserve(static_cast<std::size_t>(m_consistent.nonZeros()) * 3 / 2 + 3);
+        for (Eigen::Index b = 0; b < m_consistent.outerSize(); ++b)
+            for (Eigen::SparseMatrix<double>::InnerIterator it(m_consistent, b); it; ++it) {
+                const Eigen::Index a = it.row();
+                if (a > b) continue;  // the upper triangle: vertex a ≤ b, so each row DOF ≤ its column DOF
+                for (int c = 0; c < 3; ++c) {
+                    const int row = dofs.free_index(static_cast<int>(3 * a + c));
+                    const int column = dofs.free_index(static_cast<int>(3 * b + c));
+                    if (row >= 0 && column >= 0) entries.emplace_back(row, column, it.value());
+                }
+            }
+    }
+    Eigen::SparseMatrix<double> M(n, n);
+    M.setFromTriplets(entries.begin(), entries.end());
+    return M;
 }
 
 }  // namespace sinew::fem

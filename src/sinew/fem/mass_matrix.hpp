@@ -45,9 +45,14 @@ public:
     VecX multiply(const VecX& v) const;
     /// ½ vᵀ M v.
     double kinetic_energy(const VecX& v) const;
-    /// Adds scale·M restricted to the free DOFs into the Hessian values of `pattern`.
+    /// Adds scale·M restricted to the free DOFs into the Hessian values of `pattern`; for a
+    /// share's pattern, the share's part of M (its elements; with a lumped mass, the vertex
+    /// blocks it adds), so the shares sum to M.
     void add_to_hessian(const class HessianPattern& pattern, double scale,
                         std::span<double> values) const;
+    /// M restricted to the free DOFs (upper triangle), whole, whatever Hessian pattern the
+    /// body's solves use: for solving with the mass alone (accelerations).
+    Eigen::SparseMatrix<double> free_matrix(const class DofMap& dofs) const;
     /// The consistent scalar matrix (#V×#V); empty when lumped.
     const Eigen::SparseMatrix<double>& consistent_matrix() const { return m_consistent; }
 

@@ -241,6 +241,10 @@ struct Scene {
     time_integration::IntegratorOptions integrator_options;
     materials::PsdProjection projection = materials::PsdProjection::CLAMP;
     bool project_on_demand = true;
+    /// False: the model builds no Hessian pattern of the whole body, only its DOF map (the
+    /// distributed path, whose ranks assemble their shares of the Hessian; set by
+    /// distributed::prepare_scene, not read from the scene file).
+    bool whole_body_hessian = true;
     /// solver.petsc_options: PETSc options for the distributed path's KSP ("" for none).
     std::string petsc_options;
     /// solver.partitioner: how the distributed path spreads the elements over the ranks, "rcb"

@@ -182,7 +182,10 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
             for (int k = 0; k < 3; ++k) fixed[3 * v + k] = fixed[3 * v + k] || motion.axes[k];
         m_prescribed.push_back(std::move(group));
     }
-    m_pattern = std::make_unique<fem::HessianPattern>(m_mesh.T, nv, fem::DofMap(fixed));
+    // Without the whole body's Hessian (a distributed run) the pattern has no elements: it
+    // holds the DOF map, and stepping this model's own system fails, naming the pattern.
+    m_pattern = std::make_unique<fem::HessianPattern>(scene.whole_body_hessian ? m_mesh.T : Tets(), nv,
+                                                      fem::DofMap(fixed));
 
     m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(m_mesh.X, m_mesh.T, std::move(rest), std::move(blocks)));
     if (scene.damping.mass > 0 || scene.damping.stiffness > 0) {

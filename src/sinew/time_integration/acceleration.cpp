@@ -1,7 +1,6 @@
 #include <sinew/time_integration/acceleration.hpp>
 
 #include <sinew/common/error.hpp>
-#include <sinew/time_integration/implicit_solve.hpp>
 
 namespace sinew::time_integration {
 
@@ -20,9 +19,9 @@ VecX AccelerationSolver::acceleration(const MechanicalSystem& system, const VecX
         return a;
     }
     if (m_mass_pattern != system.pattern) {
-        optimization::SparseMatrix M = system.pattern->make_matrix();
-        const std::vector<double> values = mass_hessian_values(system);
-        std::copy(values.begin(), values.end(), M.valuePtr());
+        // From the mass itself, not the Hessian pattern: a distributed run's pattern holds only
+        // its rank's share, and every rank solves with the whole M_ff.
+        const optimization::SparseMatrix M = system.mass->free_matrix(dofs);
         m_mass_solver = optimization::make_linear_solver("cholmod");
         m_mass_solver->analyze_pattern(M);
         if (!m_mass_solver->factorize(M)) fail("the consistent mass matrix is not positive definite");

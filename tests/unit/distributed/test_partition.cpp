@@ -113,6 +113,30 @@ TEST(Partition, GhostsAreTheDofsOfOwnElementsOwnedElsewhere)
     EXPECT_GT(total_ghosts, 0);
 }
 
+// The ranks' Hessian shares: each rank its own elements, each vertex block with exactly one
+// rank, the vertex's owner, which has an element on it (so its share pattern holds the block).
+TEST(Partition, HessianSharesSplitTheElementsAndGiveEachVertexBlockToItsOwner)
+{
+    const Case c = box_case();
+    const int ranks = 3;
+    const ElementPartition p = partition_elements(c.mesh.X, c.mesh.T, ranks);
+    const DofOwnership own = dof_ownership(c.mesh.T, c.mesh.num_vertices(), p, c.dofs);
+    std::vector<int> blocks(static_cast<std::size_t>(c.mesh.num_vertices()), 0);
+    for (int r = 0; r < ranks; ++r) {
+        const fem::HessianShare share = hessian_share(p, own, r);
+        EXPECT_EQ(share.elements, p.elements[static_cast<std::size_t>(r)]);
+        ASSERT_EQ(share.vertex_blocks.size(), static_cast<std::size_t>(c.mesh.num_vertices()));
+        for (int v = 0; v < c.mesh.num_vertices(); ++v) {
+            if (!share.vertex_blocks[static_cast<std::size_t>(v)]) continue;
+            ++blocks[static_cast<std::size_t>(v)];
+            const std::vector<int>& mine = own.vertices[static_cast<std::size_t>(r)];
+            EXPECT_TRUE(std::binary_search(mine.begin(), mine.end(), v)) << "vertex " << v << ", rank " << r;
+        }
+    }
+    for (int v = 0; v < c.mesh.num_vertices(); ++v) EXPECT_EQ(blocks[static_cast<std::size_t>(v)], 1) << "vertex " << v;
+    EXPECT_THROW(hessian_share(p, own, ranks), std::out_of_range);
+}
+
 TEST(Partition, TwoPiecesOfABeamMeetInAFewCrossSections)
 {
     // A 40-cell beam cut in two is cut across its length: the pieces share a cross section or

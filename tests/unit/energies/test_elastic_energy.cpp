@@ -167,6 +167,25 @@ TEST(ElasticEnergy, EveryTetNeedsExactlyOneMaterial)
     EXPECT_THROW(ElasticEnergy(mesh.X, mesh.T, fem::rest_shape(mesh.X, mesh.T), blocks), Error);
 }
 
+// A Hessian pattern of other elements (a distributed rank's share, or the element-free pattern
+// of a model built without the whole body's Hessian) would scatter into wrong entries: refused.
+TEST(ElasticEnergy, AHessianPatternOfOtherElementsIsRefused)
+{
+    Body body = make_body("neo_hookean", 4);
+    const int n = static_cast<int>(body.mesh.X.rows());
+    const fem::DofMap dofs(std::vector<bool>(static_cast<std::size_t>(3 * n), false));
+    fem::HessianShare share{{0, 1}, std::vector<char>(static_cast<std::size_t>(n), 1)};
+    for (const fem::HessianPattern& pattern :
+         {fem::HessianPattern(body.mesh.T, n, dofs, share), fem::HessianPattern(Tets(), n, dofs)}) {
+        Eigen::SparseMatrix<double> H = pattern.make_matrix();
+        VecX g = VecX::Zero(3 * n);
+        EXPECT_THROW(body.elastic->add_gradient_hessian(flatten(body.mesh.X), 1.0, g, pattern,
+                                                        std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())),
+                                                        materials::PsdProjection::CLAMP),
+                     Error);
+    }
+}
+
 TEST(ExternalPotentials, GradientsAndHessiansMatchFiniteDifferences)
 {
     const auto mesh = testing::jittered_block(1, 1, 1, 0.1, 2);

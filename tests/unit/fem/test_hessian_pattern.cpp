@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include <sinew/common/error.hpp>
 #include <sinew/fem/assembly_order.hpp>
 #include <sinew/fem/mass_matrix.hpp>
 
@@ -96,6 +97,121 @@ TEST(AssemblyOrder, PartitionsOfAColourShareNoVertexAndEveryElementIsVisitedOnce
     for (std::size_t i = 1; i < order.elements.size(); ++i)
         jump += (centroid(order.elements[i]) - centroid(order.elements[i - 1])).norm();
     EXPECT_LT(jump / double(order.elements.size() - 1), 0.1);  // cell size 0.1
+}
+
+// A distributed run assembles the Hessian in shares, one per rank: its elements and the
+// vertex blocks of the vertices it owns. Whatever the partition, the shares' matrices (element
+// matrices, vertex blocks every share is handed, both masses) sum to the whole pattern's, and
+// each share's structure covers only its own elements' vertices.
+TEST(HessianPattern, SharesOfAPartitionSumToTheWholeMatrix)
+{
+    const auto mesh = testing::jittered_block(3, 2, 2, 0.1, 11);
+    const int n = static_cast<int>(mesh.X.rows());
+    const int num_tets = static_cast<int>(mesh.T.rows());
+    std::mt19937 rng(13);
+    std::vector<Mat12> K(static_cast<std::size_t>(num_tets));
+    for (auto& k : K) {
+        Mat12 A = Mat12::NullaryExpr([&] { return std::uniform_real_distribution<double>(-1, 1)(rng); });
+        k = A + A.transpose();
+    }
+    std::vector<Mat3> blocks(static_cast<std::size_t>(n));
+    for (auto& b : blocks) {
+        Mat3 A = Mat3::NullaryExpr([&] { return std::uniform_real_distribution<double>(-1, 1)(rng); });
+        b = A + A.transpose();
+    }
+    VecX volume = VecX::Constant(num_tets, 1e-3), density = VecX::LinSpaced(num_tets, 900, 1100);
+    std::vector<bool> fixed(static_cast<std::size_t>(3 * n), false);
+    for (int i = 0; i < 3 * n; i += 7) fixed[static_cast<std::size_t>(i)] = true;  // rollers
+    for (int k = 0; k < 3; ++k) fixed[static_cast<std::size_t>(3 * 5 + k)] = true;  // a whole vertex
+    const DofMap dofs(fixed);
+
+    for (MassLumping lumping : {MassLumping::LUMPED, MassLumping::CONSISTENT}) {
+        const Mass mass(mesh.T, n, volume, density, lumping);
+        auto assemble = [&](const HessianPattern& pattern) {
+            Eigen::SparseMatrix<double> H = pattern.make_matrix();
+            std::span<double> values(H.valuePtr(), static_cast<std::size_t>(H.nonZeros()));
+            for (Eigen::Index e = 0; e < pattern.tets().rows(); ++e)
+                pattern.add_element(static_cast<int>(e), K[static_cast<std::size_t>(pattern.mesh_element(static_cast<int>(e)))],
+                                    values);
+            for (int v = 0; v < n; ++v) pattern.add_vertex_block(v, blocks[static_cast<std::size_t>(v)], values);
+            mass.add_to_hessian(pattern, 2.5, values);
+            return H;
+        };
+        const HessianPattern whole(mesh.T, n, dofs);
+        EXPECT_TRUE(whole.is_whole());
+        const MatX expected = MatX(assemble(whole));
+
+        // Three shares of interleaved elements (so each share's elements are scattered and
+        // most vertices sit on an interface); a vertex's blocks go to the lowest share using it.
+        constexpr int shares = 3;
+        std::vector<int> owner(static_cast<std::size_t>(n), shares);
+        for (int e = 0; e < num_tets; ++e)
+            for (int a = 0; a < 4; ++a) owner[static_cast<std::size_t>(mesh.T(e, a))] =
+                std::min(owner[static_cast<std::size_t>(mesh.T(e, a))], e % shares);
+        MatX sum = MatX::Zero(dofs.num_free(), dofs.num_free());
+        for (int r = 0; r < shares; ++r) {
+            HessianShare share;
+            for (int e = r; e < num_tets; e += shares) share.elements.push_back(e);
+            share.vertex_blocks.resize(static_cast<std::size_t>(n));
+            for (int v = 0; v < n; ++v) share.vertex_blocks[static_cast<std::size_t>(v)] = owner[static_cast<std::size_t>(v)] == r;
+            const HessianPattern pattern(mesh.T, n, dofs, share);
+            EXPECT_FALSE(pattern.is_whole());
+            ASSERT_EQ(pattern.tets().rows(), static_cast<Eigen::Index>(share.elements.size()));
+            EXPECT_LT(pattern.num_nonzeros(), whole.num_nonzeros());
+            const Eigen::SparseMatrix<double> H = assemble(pattern);
+            // Its entries couple only vertices of its own elements.
+            std::set<int> used;
+            for (Eigen::Index e = 0; e < pattern.tets().rows(); ++e)
+                for (int a = 0; a < 4; ++a) used.insert(pattern.tets()(e, a));
+            for (Eigen::Index j = 0; j < H.outerSize(); ++j)
+                for (int p = H.outerIndexPtr()[j]; p < H.outerIndexPtr()[j + 1]; ++p) {
+                    EXPECT_TRUE(used.count(dofs.full_index(H.innerIndexPtr()[p]) / 3)) << "share " << r;
+                    EXPECT_TRUE(used.count(dofs.full_index(static_cast<int>(j)) / 3)) << "share " << r;
+                }
+            sum += MatX(H);
+        }
+        EXPECT_LT((sum - expected).norm(), 1e-12 * expected.norm()) << "lumping " << static_cast<int>(lumping);
+    }
+}
+
+TEST(HessianPattern, AShareNamingElementsOrVerticesTheMeshHasNotIsRefused)
+{
+    const auto mesh = testing::jittered_block(1, 1, 1, 0.0, 1);
+    const int n = static_cast<int>(mesh.X.rows());
+    const DofMap dofs(std::vector<bool>(static_cast<std::size_t>(3 * n), false));
+    EXPECT_THROW(HessianPattern(mesh.T, n, dofs, HessianShare{{0, 6}, std::vector<char>(static_cast<std::size_t>(n), 1)}),
+                 Error);
+    EXPECT_THROW(HessianPattern(mesh.T, n, dofs, HessianShare{{0}, std::vector<char>(3, 1)}), Error);
+    // A consistent mass refuses a whole pattern of another mesh's elements.
+    const Mass mass(mesh.T, n, VecX::Constant(mesh.T.rows(), 1e-3), VecX::Constant(mesh.T.rows(), 1e3),
+                    MassLumping::CONSISTENT);
+    const Tets fewer = mesh.T.topRows(2);
+    const HessianPattern other(fewer, n, dofs);
+    Eigen::SparseMatrix<double> H = other.make_matrix();
+    EXPECT_THROW(mass.add_to_hessian(other, 1.0, std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros()))),
+                 Error);
+}
+
+// The mass alone (for accelerations) is the mass the whole Hessian pattern holds.
+TEST(MassMatrix, FreeMatrixIsTheMassOfTheWholeHessianPattern)
+{
+    const auto mesh = testing::jittered_block(2, 2, 1, 0.1, 3);
+    const int n = static_cast<int>(mesh.X.rows());
+    std::vector<bool> fixed(static_cast<std::size_t>(3 * n), false);
+    for (int i = 0; i < 3 * n; i += 4) fixed[static_cast<std::size_t>(i)] = true;
+    const DofMap dofs(fixed);
+    const HessianPattern pattern(mesh.T, n, dofs);
+    const VecX volume = VecX::LinSpaced(mesh.T.rows(), 1e-3, 2e-3), density = VecX::Constant(mesh.T.rows(), 1e3);
+    for (MassLumping lumping : {MassLumping::LUMPED, MassLumping::CONSISTENT}) {
+        const Mass mass(mesh.T, n, volume, density, lumping);
+        Eigen::SparseMatrix<double> H = pattern.make_matrix();
+        mass.add_to_hessian(pattern, 1.0, std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())));
+        const Eigen::SparseMatrix<double> M = mass.free_matrix(dofs);
+        ASSERT_EQ(M.rows(), dofs.num_free());
+        const MatX expected = MatX(H);
+        EXPECT_LT((MatX(M) - expected).norm(), 1e-14 * expected.norm()) << "lumping " << static_cast<int>(lumping);
+        EXPECT_EQ(MatX(M).triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm(), 0.0);
+    }
 }
 
 TEST(MassMatrix, LumpedAndConsistentCarryTheSameMassAndMoments)
