@@ -33,6 +33,23 @@ testing::ProcessResult run_two_ranks(const std::vector<std::string>& arguments)
     return testing::run_sinew_on_ranks(2, arguments);
 }
 
+/// A command run serially into tmp/serial, then on two ranks into tmp/mpi.
+struct EnsembleRuns {
+    testing::ProcessResult serial;
+    testing::ProcessResult mpi;
+};
+
+EnsembleRuns run_serially_then_on_two_ranks(std::vector<std::string> arguments, const fs::path& tmp,
+                                            std::chrono::seconds serial_timeout)
+{
+    EnsembleRuns runs;
+    arguments.insert(arguments.end(), {"-o", (tmp / "serial").string()});
+    runs.serial = testing::run_sinew(arguments, serial_timeout);
+    arguments.back() = (tmp / "mpi").string();
+    runs.mpi = run_two_ranks(arguments);
+    return runs;
+}
+
 std::string file_text(const fs::path& path)
 {
     std::ifstream in(path);
@@ -76,13 +93,8 @@ TEST(MpiEnsemble, SweepOnTwoRanksMatchesTheSerialSweep)
     const std::vector<std::string> sweep = {"sweep", testing::test_data("distributed/cantilever.json").string(),
                                             "--set", "/materials/0/youngs_modulus=1e6,3e6", "--set",
                                             "/time/dt=0.01,0.02", "--steps", "2", "--threads", "1"};
-    std::vector<std::string> serial_arguments = sweep;
-    serial_arguments.insert(serial_arguments.end(), {"-o", (tmp / "serial").string()});
-    const testing::ProcessResult serial = testing::run_sinew(serial_arguments, std::chrono::seconds(60));
+    const auto [serial, mpi] = run_serially_then_on_two_ranks(sweep, tmp, std::chrono::seconds(60));
     ASSERT_EQ(serial.exit_code, 0) << serial.describe();
-    std::vector<std::string> mpi_arguments = sweep;
-    mpi_arguments.insert(mpi_arguments.end(), {"-o", (tmp / "mpi").string()});
-    const testing::ProcessResult mpi = run_two_ranks(mpi_arguments);
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
     EXPECT_THAT(mpi.err, HasSubstr("run_001 on rank 1")) << mpi.describe();
     EXPECT_THAT(mpi.err, HasSubstr("4 runs on 2 ranks")) << mpi.describe();
@@ -137,13 +149,8 @@ TEST(MpiEnsemble, DynamicScheduleGivesTheLongRunsRankFewerRuns)
     const std::vector<std::string> sweep = {"sweep",   testing::test_data("distributed/cantilever.json").string(),
                                             "--set",   "/time/duration=0.8,0.02,0.04,0.02,0.04,0.02,0.04",
                                             "--threads", "1"};
-    std::vector<std::string> serial_arguments = sweep;
-    serial_arguments.insert(serial_arguments.end(), {"-o", (tmp / "serial").string()});
-    const testing::ProcessResult serial = testing::run_sinew(serial_arguments, std::chrono::seconds(120));
+    const auto [serial, mpi] = run_serially_then_on_two_ranks(sweep, tmp, std::chrono::seconds(120));
     ASSERT_EQ(serial.exit_code, 0) << serial.describe();
-    std::vector<std::string> mpi_arguments = sweep;
-    mpi_arguments.insert(mpi_arguments.end(), {"-o", (tmp / "mpi").string()});
-    const testing::ProcessResult mpi = run_two_ranks(mpi_arguments);
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
 
     // Each rank logs each run it finished: "run_003 on rank 1 (2 done here): ...".
@@ -200,13 +207,8 @@ TEST(MpiEnsemble, FitOnTwoRanksGivesTheSerialFitBitForBit)
     ASSERT_EQ(capture.exit_code, 0) << capture.describe();
     const std::vector<std::string> fit = {"fit", (example / "guess.json").string(),
                                           (tmp / "capture" / "measurements.json").string(), "--max-iterations", "8"};
-    std::vector<std::string> serial_arguments = fit;
-    serial_arguments.insert(serial_arguments.end(), {"-o", (tmp / "serial").string()});
-    const testing::ProcessResult serial = testing::run_sinew(serial_arguments, std::chrono::seconds(120));
+    const auto [serial, mpi] = run_serially_then_on_two_ranks(fit, tmp, std::chrono::seconds(120));
     ASSERT_EQ(serial.exit_code, 0) << serial.describe();
-    std::vector<std::string> mpi_arguments = fit;
-    mpi_arguments.insert(mpi_arguments.end(), {"-o", (tmp / "mpi").string()});
-    const testing::ProcessResult mpi = run_two_ranks(mpi_arguments);
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
     EXPECT_THAT(mpi.out, HasSubstr("on 2 ranks")) << mpi.describe();
 
