@@ -13,6 +13,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sinew/common/parallel.hpp>
+
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
 #include "support/scene_fixture.hpp"
@@ -31,6 +33,10 @@ VecX run_with_threads(int threads)
       "time": {{"dt": 0.02, "duration": 1}},
       "threads": {}
     }})", threads));
+    // The scene's limit holds while the simulation lives (else "one thread" would be all).
+    if (threads == 1) {
+        EXPECT_EQ(max_threads(), 1u);
+    }
     for (int step = 0; step < 6; ++step) EXPECT_TRUE(sim->step().ok());
     return sim->state().q;
 }

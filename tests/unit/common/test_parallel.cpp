@@ -1,6 +1,10 @@
 #include <sinew/common/parallel.hpp>
 
 #include <cmath>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -28,6 +32,28 @@ TEST(DeterministicSum, SameBitsForAnyThreadCount)
     double serial = 0;
     for (std::size_t i = 0; i < n; ++i) serial += term(i);
     EXPECT_NEAR(one_thread, serial, 1e-12 * std::abs(serial) + 1e-12);
+}
+
+// The limit holds for the limit's lifetime, in loops too, and ends with it; 0 sets none.
+TEST(ThreadLimit, LimitsTheLoopsWhileItLives)
+{
+    const std::size_t all = max_threads();
+    {
+        const ThreadLimit none(0);
+        EXPECT_EQ(max_threads(), all);
+    }
+    {
+        const auto limit = std::make_unique<ThreadLimit>(1);  // as a Simulation holds it
+        EXPECT_EQ(max_threads(), 1u);
+        std::mutex mutex;
+        std::set<std::thread::id> threads;
+        parallel_for(200'000, [&](std::size_t) {
+            const std::lock_guard<std::mutex> lock(mutex);
+            threads.insert(std::this_thread::get_id());
+        });
+        EXPECT_EQ(threads.size(), 1u);
+    }
+    EXPECT_EQ(max_threads(), all);
 }
 
 TEST(ParallelFor, VisitsEveryIndexOnce)
