@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -56,8 +57,12 @@ int fit_command(const FitArguments& a)
     const Ensemble& ensemble = launch.ensemble();
     if (!launch.writes()) set_log_level(LogLevel::WARNING);
     scene::Scene scene = scene::load_scene(a.scene);
-    // One thread per rank unless the scene says otherwise (the results do not depend on it).
-    if (ensemble.size() > 1 && scene.threads == 0) scene.threads = 1;
+    // One thread per rank unless the command line or the scene says otherwise. Sinew's loops
+    // give the same bits for any thread count, but CHOLMOD's supernodal factorizations run on
+    // OpenBLAS, whose last bits change with its thread count: a serial fit gives a ranks' fit
+    // bit for bit when both run the same --threads.
+    if (a.threads) scene.threads = *a.threads;
+    else if (ensemble.size() > 1 && scene.threads == 0) scene.threads = 1;
     fitting::MeasurementSet set = fitting::read_measurements(a.measurements);
     // The command line overrides the scene's fit settings.
     std::string parameters = a.parameters.empty() ? scene.fit.parameters : a.parameters;
@@ -146,6 +151,9 @@ void add_fit_commands(CLI::App& app, FitCommands& c)
         ->check(CLI::PositiveNumber);
     c.fit->add_option("--max-iterations", fa.max_iterations, "Levenberg-Marquardt iterations")
         ->check(CLI::Range(1, 1000))->capture_default_str();
+    c.fit->add_option("--threads", fa.threads,
+                      "Threads per probe solve, Sinew's loops and OpenBLAS (0: all; default: the scene's, 1 under mpirun)")
+        ->check(CLI::Range(0, std::numeric_limits<int>::max()));
     c.fit->add_flag("--no-validation", fa.no_validation, "Skip the leave-one-measurement-out fits");
     c.fit->add_flag("--poisson-ratio", fa.poisson_ratio,
                     "Also fit one Poisson's ratio shared by the fitted materials (default: the scene's fit.poisson_ratio)");

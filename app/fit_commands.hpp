@@ -34,6 +34,7 @@ struct FitArguments {
     std::optional<double> prior;
     std::optional<int> max_parameters;
     int max_iterations = 30;
+    std::optional<int> threads;  ///< per probe solve; unset: the scene's, 1 under mpirun
     bool no_validation = false;
     bool poisson_ratio = false;
 };

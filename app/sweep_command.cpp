@@ -25,7 +25,8 @@ int sweep_command(const SweepArguments& a)
     simulation::SweepOptions options;
     options.output = a.output;
     options.max_steps = a.max_steps;
-    // One thread per rank unless told otherwise (a run's results do not depend on it).
+    // One thread per rank unless told otherwise (a run's last bits may depend on it, through
+    // OpenBLAS's thread count in CHOLMOD's factorizations).
     options.threads = a.threads ? a.threads : (ensemble.size() > 1 ? std::optional<int>(1) : std::nullopt);
     int total = 1;
     for (const simulation::SweepAxis& axis : axes) total *= static_cast<int>(axis.values.size());

@@ -1,5 +1,6 @@
 #include "bench_support.hpp"
 
+#include <sinew/common/blas_threads.hpp>
 #include <sinew/mesh/read_mesh.hpp>
 #include <sinew/scene/load_scene.hpp>
 #include <sinew/time_integration/backward_euler.hpp>

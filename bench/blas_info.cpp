@@ -7,6 +7,8 @@
 #include <climits>
 #include <cstdlib>
 
+#include <sinew/common/blas_threads.hpp>
+
 namespace sinew::bench {
 namespace {
 
@@ -37,7 +39,7 @@ BlasInfo blas_info()
         info.openblas_core = library_of(get_config);
         info.openblas_config = reinterpret_cast<char* (*)()>(get_config)();
     }
-    info.blas_threads = blas_threads();
+    info.blas_threads = sinew::blas_threads();
     if (void* omp = find_symbol("omp_get_max_threads"))
         info.openmp_threads = reinterpret_cast<int (*)()>(omp)();
     info.cholmod_version =
@@ -61,20 +63,6 @@ std::string describe(const BlasInfo& info)
     if (info.openmp_threads > 0)
         line += fmt::format("; OpenMP max threads {}", info.openmp_threads);
     return line;
-}
-
-bool set_blas_threads(int threads)
-{
-    void* set = find_symbol("openblas_set_num_threads");
-    if (set == nullptr) return false;
-    reinterpret_cast<void (*)(int)>(set)(threads);
-    return true;
-}
-
-int blas_threads()
-{
-    void* get = find_symbol("openblas_get_num_threads");
-    return get != nullptr ? reinterpret_cast<int (*)()>(get)() : -1;
 }
 
 }  // namespace sinew::bench

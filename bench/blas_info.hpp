@@ -25,11 +25,4 @@ BlasInfo blas_info();
 /// One line: library, configuration, threads.
 std::string describe(const BlasInfo& info);
 
-/// Sets OpenBLAS's thread count (openblas_set_num_threads) when OpenBLAS is loaded.
-/// @return false when the loaded BLAS offers no such control
-bool set_blas_threads(int threads);
-
-/// openblas_get_num_threads(), or −1 when the loaded BLAS is not OpenBLAS.
-int blas_threads();
-
 }  // namespace sinew::bench

@@ -11,7 +11,7 @@ add_library(sinew::sinew ALIAS sinew)
 target_include_directories(sinew PUBLIC "${PROJECT_SOURCE_DIR}/src")
 target_link_libraries(sinew
   PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
-  PRIVATE CHOLMOD::CHOLMOD sinew_warnings)
+  PRIVATE CHOLMOD::CHOLMOD ${CMAKE_DL_LIBS} sinew_warnings)
 target_compile_definitions(sinew PUBLIC SINEW_VERSION="${PROJECT_VERSION}")
 set_target_properties(sinew PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Mesh formats (see cmake/SinewDependencies.cmake).

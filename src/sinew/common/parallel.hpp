@@ -40,7 +40,7 @@ double deterministic_sum(std::size_t n, const Term& term)
         [](double a, double b) { return a + b; }, tbb::simple_partitioner());
 }
 
-/// Limits the threads Sinew's loops may use while the object lives (0 = all cores).
+/// Limits the threads of Sinew's loops and of OpenBLAS while the object lives (0 = all cores).
 class ThreadLimit {
 public:
     explicit ThreadLimit(std::size_t threads);

@@ -471,8 +471,10 @@ Spec build_scene_spec()
         .field("solver", solver_spec.default_value(json::object()))
         .field("output", output.default_value(json::object()))
         .field("fit", fit.default_value(json::object()))
-        .field("threads", Spec::integer("Threads for element loops (0: all cores). Results do not "
-                                        "depend on it.").default_value(0).minimum(0));
+        .field("threads", Spec::integer("Threads for element loops and OpenBLAS (0: all cores). Sinew's "
+                                        "loops give the same bits for any count; CHOLMOD's supernodal "
+                                        "factorizations may differ in the last bits with OpenBLAS's.")
+                              .default_value(0).minimum(0));
 }
 
 }  // namespace

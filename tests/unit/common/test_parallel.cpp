@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sinew/common/blas_threads.hpp>
+
 namespace sinew {
 namespace {
 
@@ -38,6 +40,7 @@ TEST(DeterministicSum, SameBitsForAnyThreadCount)
 TEST(ThreadLimit, LimitsTheLoopsWhileItLives)
 {
     const std::size_t all = max_threads();
+    const int blas_before = blas_threads();
     {
         const ThreadLimit none(0);
         EXPECT_EQ(max_threads(), all);
@@ -52,8 +55,13 @@ TEST(ThreadLimit, LimitsTheLoopsWhileItLives)
             threads.insert(std::this_thread::get_id());
         });
         EXPECT_EQ(threads.size(), 1u);
+        // CHOLMOD's BLAS too, where it is OpenBLAS (else blas_threads() is −1 throughout).
+        if (blas_before > 0) {
+            EXPECT_EQ(blas_threads(), 1);
+        }
     }
     EXPECT_EQ(max_threads(), all);
+    EXPECT_EQ(blas_threads(), blas_before);
 }
 
 TEST(ParallelFor, VisitsEveryIndexOnce)

@@ -206,7 +206,10 @@ TEST(MpiEnsemble, FitOnTwoRanksGivesTheSerialFitBitForBit)
                             "--noise", "0.01", "--measurements", "3", "--markers", "20", "--seed", "3"});
     ASSERT_EQ(capture.exit_code, 0) << capture.describe();
     const std::vector<std::string> fit = {"fit", (example / "guess.json").string(),
-                                          (tmp / "capture" / "measurements.json").string(), "--max-iterations", "8"};
+                                          (tmp / "capture" / "measurements.json").string(), "--max-iterations", "8",
+                                          // the ranks' one thread, OpenBLAS's included (its last bits
+                                          // depend on its thread count)
+                                          "--threads", "1"};
     const auto [serial, mpi] = run_serially_then_on_two_ranks(fit, tmp, std::chrono::seconds(120));
     ASSERT_EQ(serial.exit_code, 0) << serial.describe();
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
