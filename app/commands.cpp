@@ -135,6 +135,7 @@ int run_command(const RunArguments& arguments)
         body = std::make_unique<distributed::DistributedSystem>(*session, simulation.model(), scene.partitioner);
         simulation.use_system(&body->system());
         simulation.set_frame_piece(distributed::frame_piece(*session, *body));
+        simulation.set_element_exchange(body->element_exchange());
     }
     const bool writes = !session || session->rank() == 0;
 #else

@@ -3,11 +3,10 @@
 /// The elastic energy of a rank's own elements, as a term of the serial potential: value and
 /// gradient are summed over the ranks (every rank gets the whole, bit-identical), the Hessian
 /// is the rank's share (the rank's Hessian pattern, hessian_share()), which the distributed
-/// matrix sums over the ranks (DistributedHessian::prepare). The serial ElasticEnergy
-/// does the element work (material batches, kinematics, PSD projection) on the rank's
-/// elements, so every material works as in a serial run.
-
-#include <memory>
+/// matrix sums over the ranks (DistributedHessian::prepare). The serial ElasticEnergy of the
+/// rank's elements (the model's, once it keeps only those: Model::keep_elastic_elements) does
+/// the element work (material batches, kinematics, PSD projection), so every material works as
+/// in a serial run.
 
 #include <sinew/distributed/partition.hpp>
 #include <sinew/distributed/session.hpp>
@@ -18,13 +17,14 @@ namespace sinew::distributed {
 
 class DistributedElastic final : public energies::PotentialTerm {
 public:
-    /// @param session  the run's session;  @param body  the whole body's elastic energy
-    /// @param X  #V×3 rest positions
+    /// @param session  the run's session
+    /// @param own  the elastic energy of the rank's elements, in the order of the pattern's
     /// @param pattern  the rank's share of the Hessian pattern (its elements: hessian_share())
     /// @param ownership  from partition.hpp
-    /// All references must outlive the term.
-    DistributedElastic(const Session& session, const energies::ElasticEnergy& body, const Points& X,
-                       const fem::HessianPattern& pattern, const DofOwnership& ownership);
+    /// All references must outlive the term. Throws Error when `own` and `pattern` have
+    /// different numbers of elements.
+    DistributedElastic(const Session& session, const energies::ElasticEnergy& own, const fem::HessianPattern& pattern,
+                       const DofOwnership& ownership);
 
     std::string_view name() const override { return "elastic"; }
     /// Σ over ranks. Collective.
@@ -37,11 +37,10 @@ public:
     void add_gradient_hessian(const VecX& x, double weight, VecX& gradient, const fem::HessianPattern& pattern,
                               std::span<double> values, materials::PsdProjection projection) const override;
 
-    int num_local_elements() const { return static_cast<int>(m_pattern.tets().rows()); }
     /// The rank's elements (rows of the whole mesh's T, whole-mesh vertex numbers).
     const Tets& local_tets() const { return m_pattern.tets(); }
     /// The elastic energy of the rank's elements alone (no communication).
-    const energies::ElasticEnergy& local_energy() const { return *m_local; }
+    const energies::ElasticEnergy& local_energy() const { return m_local; }
     /// The rank's share of the free-DOF Hessian pattern (whole-mesh free numbering).
     const fem::HessianPattern& local_pattern() const { return m_pattern; }
     /// Seconds spent in this rank's element loops (energy, gradient, Hessian).
@@ -51,7 +50,7 @@ private:
     const Session& m_session;
     VertexSum m_vertex_sum;
     const fem::HessianPattern& m_pattern;
-    std::unique_ptr<energies::ElasticEnergy> m_local;
+    const energies::ElasticEnergy& m_local;
     mutable double m_element_seconds = 0;
 };
 

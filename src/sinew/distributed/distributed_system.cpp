@@ -7,6 +7,7 @@
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
 #include <sinew/distributed/graph_partition.hpp>
+#include <sinew/distributed/vertex_sum.hpp>
 
 namespace sinew::distributed {
 namespace {
@@ -79,8 +80,7 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
                                                            "Hessians: use clamp or abs");
 }
 
-DistributedSystem::DistributedSystem(const Session& session, const simulation::Model& model,
-                                     const std::string& partitioner)
+DistributedSystem::DistributedSystem(const Session& session, simulation::Model& model, const std::string& partitioner)
     : m_session(session), m_system(model.system())
 {
     const mesh::TetMesh& mesh = model.mesh();
@@ -89,16 +89,21 @@ DistributedSystem::DistributedSystem(const Session& session, const simulation::M
     m_partition = partitioner == "petsc" ? graph_partition(session, mesh.T, session.size())
                                          : partition_elements(mesh.X, mesh.T, session.size());
     m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, model.dofs());
+    m_vertex_sum = std::make_unique<VertexSum>(session, m_ownership);
     // The step objectives assemble the rank's share of the Hessian (its elements, the vertex
     // blocks it owns) on this pattern; the distributed matrix sums the shares.
     m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), model.dofs(),
                                                       hessian_share(m_partition, m_ownership, session.rank()));
     m_system.pattern = m_pattern.get();
     m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, m_ownership, &model.rest_positions());
+    // The rank holds its elements' rest shapes and material rows alone (in the share's
+    // order), not the whole body's: it needs no other.
+    model.keep_elastic_elements(m_partition.elements[static_cast<std::size_t>(session.rank())],
+                                [sum = m_vertex_sum.get()](const VecX& own, VecX& total) { sum->add(own, total); });
     for (const auto& term : model.potential().terms()) {
         if (term.get() == &model.elastic())
-            m_elastic = &m_potential.add(
-                std::make_unique<DistributedElastic>(session, model.elastic(), mesh.X, *m_pattern, m_ownership));
+            m_elastic =
+                &m_potential.add(std::make_unique<DistributedElastic>(session, model.elastic(), *m_pattern, m_ownership));
         else
             m_potential.add(std::make_unique<ReplicatedTerm>(*term));
     }
@@ -115,6 +120,33 @@ DistributedSystem::DistributedSystem(const Session& session, const simulation::M
 }
 
 DistributedSystem::~DistributedSystem() { optimization::register_linear_solver("petsc", nullptr); }
+
+simulation::ElementExchange DistributedSystem::element_exchange() const
+{
+    simulation::ElementExchange exchange;
+    const Session& session = m_session;
+    const ElementPartition& partition = m_partition;
+    exchange.gather_elements = [&session, &partition](std::span<const double> local, int components) {
+        std::vector<int> counts;
+        std::size_t total = 0;
+        for (const std::vector<int>& elements : partition.elements) {
+            counts.push_back(components * static_cast<int>(elements.size()));
+            total += elements.size();
+        }
+        const std::vector<double> by_rank = session.gather_to_first(local, counts);
+        if (session.rank() != 0) return std::vector<double>();
+        // Rank by rank, each element's values to its place in the mesh's order.
+        std::vector<double> whole(total * static_cast<std::size_t>(components));
+        std::size_t at = 0;
+        for (const std::vector<int>& elements : partition.elements)
+            for (int e : elements)
+                for (int c = 0; c < components; ++c)
+                    whole[static_cast<std::size_t>(e) * static_cast<std::size_t>(components) +
+                          static_cast<std::size_t>(c)] = by_rank[at++];
+        return whole;
+    };
+    return exchange;
+}
 
 std::string DistributedSystem::rank_report() const
 {

@@ -17,6 +17,7 @@
 ///     simulation::Simulation sim(scene);
 ///     distributed::DistributedSystem body(session, sim.model());
 ///     sim.use_system(&body.system());
+///     sim.set_element_exchange(body.element_exchange());
 ///     sim.run({.write_outputs = session.rank() == 0});
 
 #include <memory>
@@ -26,12 +27,14 @@
 #include <sinew/distributed/session.hpp>
 #include <sinew/scene/scene.hpp>
 #include <sinew/simulation/model.hpp>
+#include <sinew/simulation/simulation.hpp>
 
 namespace sinew::distributed {
 
 class DistributedDamping;
 class DistributedElastic;
 class DistributedHessian;
+class VertexSum;
 
 /// Checks that `scene` uses only what the distributed path supports (every integrator: the
 /// implicit backward_euler, bdf2, newmark, implicit_midpoint and quasi_static, and the explicit
@@ -45,11 +48,13 @@ void prepare_scene(scene::Scene& scene, int num_ranks);
 
 class DistributedSystem {
 public:
-    /// @param session, model  outlive this. Registers the "petsc" linear solver for the
-    /// lifetime of this object. Collective.
+    /// @param session, model  outlive this. The model then keeps the elastic energy of the
+    /// rank's elements alone (Model::keep_elastic_elements), and its simulation needs
+    /// element_exchange() for its frames. Registers the "petsc" linear solver for the lifetime
+    /// of this object. Collective.
     /// @param partitioner  solver.partitioner: "rcb" (partition_elements) or "petsc"
     ///        (graph_partition)
-    DistributedSystem(const Session& session, const simulation::Model& model, const std::string& partitioner = "rcb");
+    DistributedSystem(const Session& session, simulation::Model& model, const std::string& partitioner = "rcb");
     ~DistributedSystem();
     DistributedSystem(const DistributedSystem&) = delete;
     DistributedSystem& operator=(const DistributedSystem&) = delete;
@@ -58,6 +63,11 @@ public:
     const time_integration::MechanicalSystem& system() const { return m_system; }
     const ElementPartition& partition() const { return m_partition; }
     const DofOwnership& ownership() const { return m_ownership; }
+
+    /// How the ranks make a frame's element fields and a failure diagnosis whole
+    /// (Simulation::set_element_exchange): element values gathered on rank 0 in mesh order.
+    /// Valid while this object lives.
+    simulation::ElementExchange element_exchange() const;
 
     /// One line per rank (elements, owned and ghost DOFs, seconds in element loops, matrix
     /// assembly and KSP), gathered on every rank; for logs and the scaling study.
@@ -72,6 +82,7 @@ private:
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;
     std::unique_ptr<DistributedDamping> m_damping;
+    std::unique_ptr<VertexSum> m_vertex_sum;  // the model's sum over the ranks
     time_integration::MechanicalSystem m_system;
 };
 

@@ -52,6 +52,17 @@ std::vector<double> Session::gather_all(std::span<const double> values, const st
     return all;
 }
 
+std::vector<double> Session::gather_to_first(std::span<const double> values, const std::vector<int>& counts) const
+{
+    std::vector<int> displacements(counts.size(), 0);
+    for (std::size_t r = 1; r < counts.size(); ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
+    std::vector<double> all;
+    if (m_rank == 0) all.resize(static_cast<std::size_t>(std::accumulate(counts.begin(), counts.end(), 0)));
+    MPI_Gatherv(values.data(), static_cast<int>(values.size()), MPI_DOUBLE, all.data(), counts.data(),
+                displacements.data(), MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+    return all;
+}
+
 bool Session::any_rank(bool local) const
 {
     int mine = local ? 1 : 0;

@@ -39,6 +39,8 @@ public:
     /// Concatenation over ranks (in rank order) of each rank's `values`; counts[r] entries from
     /// rank r (the same counts on every rank).
     std::vector<double> gather_all(std::span<const double> values, const std::vector<int>& counts) const;
+    /// The same concatenation on rank 0 alone (elsewhere empty): what one rank writes. Collective.
+    std::vector<double> gather_to_first(std::span<const double> values, const std::vector<int>& counts) const;
     /// True on every rank when `local` is true on any (a stop one rank decided). Collective.
     bool any_rank(bool local) const;
     /// Blocks until every rank arrives.

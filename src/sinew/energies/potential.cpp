@@ -2,7 +2,19 @@
 
 #include <algorithm>
 
+#include <sinew/common/error.hpp>
+
 namespace sinew::energies {
+
+void Potential::replace_term(const PotentialTerm& old, std::unique_ptr<PotentialTerm> term)
+{
+    for (std::unique_ptr<PotentialTerm>& t : m_terms)
+        if (t.get() == &old) {
+            t = std::move(term);
+            return;
+        }
+    fail("Potential::replace: '{}' is not a term of this potential", old.name());
+}
 
 double Potential::value(const VecX& x) const
 {

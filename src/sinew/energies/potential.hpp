@@ -20,6 +20,16 @@ public:
         return ref;
     }
 
+    /// Puts `term` in the place of `old`, which it destroys; returns a reference to the new
+    /// term. Throws Error when `old` is not one of this potential's terms.
+    template <typename Term>
+    Term& replace(const PotentialTerm& old, std::unique_ptr<Term> term)
+    {
+        Term& ref = *term;
+        replace_term(old, std::move(term));
+        return ref;
+    }
+
     const std::vector<std::unique_ptr<PotentialTerm>>& terms() const { return m_terms; }
 
     /// V(x) (sum in term order, so the result is deterministic).
@@ -36,6 +46,8 @@ public:
     double max_step_size(const VecX& x, const VecX& dx) const;
 
 private:
+    void replace_term(const PotentialTerm& old, std::unique_ptr<PotentialTerm> term);
+
     std::vector<std::unique_ptr<PotentialTerm>> m_terms;
 };
 

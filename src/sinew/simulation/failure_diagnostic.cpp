@@ -7,6 +7,8 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include <sinew/common/error.hpp>
+
 namespace sinew::simulation {
 
 namespace {
@@ -25,20 +27,36 @@ double energy_key(double psi) { return std::isfinite(psi) ? psi : HUGE_VAL; }
 
 }  // namespace
 
+std::vector<double> volume_ratios(const std::vector<Mat3>& F)
+{
+    std::vector<double> J(F.size());
+    for (std::size_t e = 0; e < F.size(); ++e) J[e] = F[e].allFinite() ? F[e].determinant() : std::nan("");
+    return J;
+}
+
 FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, int count)
+{
+    if (!model.elastic_is_whole())
+        fail("diagnose_elements: the model keeps {} of the {} elements; give every element's J and psi",
+             model.elastic_elements().size(), model.mesh().num_tets());
+    const VecX psi = model.elastic().energy_densities(q);
+    const std::vector<double> J = volume_ratios(model.elastic().deformation_gradients(q));
+    return diagnose_elements(model, q, J, std::span<const double>(psi.data(), static_cast<std::size_t>(psi.size())),
+                             count);
+}
+
+FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span<const double> J,
+                                    std::span<const double> psi, int count)
 {
     FailureDiagnostic d;
     const mesh::TetMesh& mesh = model.mesh();
     const int nt = mesh.num_tets();
+    if (J.size() != static_cast<std::size_t>(nt) || psi.size() != static_cast<std::size_t>(nt))
+        fail("diagnose_elements: {} volume ratios and {} energy densities for {} elements", J.size(), psi.size(), nt);
     for (Eigen::Index i = 0; i < q.size(); i += 3)
         if (!q.segment<3>(i).allFinite()) ++d.non_finite_vertices;
-
-    const std::vector<Mat3> F = model.elastic().deformation_gradients(q);
-    const VecX psi = model.elastic().energy_densities(q);
-    std::vector<double> J(static_cast<std::size_t>(nt));
     for (int e = 0; e < nt; ++e) {
-        const bool finite = F[e].allFinite();
-        J[e] = finite ? F[e].determinant() : std::nan("");
+        const bool finite = !std::isnan(J[e]);
         if (finite && J[e] <= 0) ++d.inverted_elements;
         if (!finite || !std::isfinite(psi[e])) ++d.non_finite_elements;
     }

@@ -8,6 +8,7 @@
 ///     const FailureDiagnostic d = diagnose_elements(model, report.failed_positions);
 ///     std::fprintf(stderr, "%s", describe(d).c_str());   // also in summary.json: to_json(d)
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,8 +37,17 @@ struct FailureDiagnostic {
 };
 
 /// Diagnoses the elements of `model` at full positions `q` (3#V). Never throws on non-finite
-/// input: that is what it is for.
+/// input: that is what it is for. The model's elastic energy must have every element
+/// (Model::elastic_is_whole).
 FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, int count = 5);
+
+/// The same from every element's volume ratio J (NaN where F is not finite) and energy density
+/// ψ, in mesh order, however they were computed (a distributed run gathers them).
+FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span<const double> J,
+                                    std::span<const double> psi, int count = 5);
+
+/// J = det F per element, NaN where F is not finite (the first input of the diagnosis).
+std::vector<double> volume_ratios(const std::vector<Mat3>& F);
 
 nlohmann::json to_json(const FailureDiagnostic& diagnostic);
 

@@ -6,11 +6,8 @@
 
 namespace sinew::simulation {
 
-void add_stress_fields(const Model& model, const VecX& q, std::vector<output::Field>& point_fields,
-                       std::vector<output::Field>& cell_fields)
+void add_stress_fields(const std::vector<Mat3>& F, const std::vector<Mat3>& P, std::vector<output::Field>& cell_fields)
 {
-    const std::vector<Mat3> F = model.elastic().deformation_gradients(q);
-    const std::vector<Mat3> P = model.elastic().stresses(q);
     const std::size_t nt = F.size();
     output::Field cauchy{"cauchy_stress", 9, std::vector<double>(9 * nt)};
     output::Field von_mises{"von_mises", 1, std::vector<double>(nt)};
@@ -29,14 +26,17 @@ void add_stress_fields(const Model& model, const VecX& q, std::vector<output::Fi
                 strain.values[9 * e + 3 * i + j] = E(i, j);
             }
     }
-    VecX gradient = VecX::Zero(q.size());
-    model.elastic().add_gradient(q, 1.0, gradient);
-    output::Field force{"elastic_force", 3, std::vector<double>(static_cast<std::size_t>(q.size()))};
-    for (Eigen::Index i = 0; i < q.size(); ++i) force.values[static_cast<std::size_t>(i)] = -gradient[i];
     cell_fields.push_back(std::move(cauchy));
     cell_fields.push_back(std::move(von_mises));
     cell_fields.push_back(std::move(strain));
-    point_fields.push_back(std::move(force));
+}
+
+output::Field elastic_force_field(const VecX& elastic_gradient)
+{
+    output::Field force{"elastic_force", 3, std::vector<double>(static_cast<std::size_t>(elastic_gradient.size()))};
+    for (Eigen::Index i = 0; i < elastic_gradient.size(); ++i)
+        force.values[static_cast<std::size_t>(i)] = -elastic_gradient[i];
+    return force;
 }
 
 void add_parameter_fields(const Model& model, std::vector<output::Field>& cell_fields)

@@ -321,9 +321,12 @@ void Model::begin_step(const time_integration::State& state, double h)
         if (!pairs.empty() && !m_had_contact) {
             // First contact: the κ that best balances the other forces at the start of the
             // step, κ = −g_Bᵀg / ‖g_B‖² over the free DOFs (g_B the barrier gradient at κ = 1).
-            VecX g_other = VecX::Zero(state.q.size()), g_barrier = VecX::Zero(state.q.size());
+            // The elastic forces are the whole body's also where the model keeps some
+            // elements (every rank of a distributed run must choose the same κ).
+            VecX g_other = whole_elastic_gradient(state.q), g_barrier = VecX::Zero(state.q.size());
             for (const auto& term : m_potential.terms())
-                if (term.get() != m_contact && term.get() != m_friction) term->add_gradient(state.q, 1.0, g_other);
+                if (term.get() != m_contact && term.get() != m_friction && term.get() != m_elastic)
+                    term->add_gradient(state.q, 1.0, g_other);
             m_contact->add_gradient(state.q, 1.0 / kappa, g_barrier);
             const VecX a = dofs().restrict_to_free(g_barrier), b = dofs().restrict_to_free(g_other);
             if (a.squaredNorm() > 0) kappa = std::max(kappa, -a.dot(b) / a.squaredNorm());
@@ -369,6 +372,75 @@ void Model::make_feasible_start(VecX& q)
         }
         obstacle.set_pose(to);  // where the step's solve needs it
     }
+}
+
+VecX Model::whole_elastic_gradient(const VecX& q) const
+{
+    VecX gradient = VecX::Zero(q.size());
+    if (m_elastic_is_whole) {
+        m_elastic->add_gradient(q, 1.0, gradient);
+    } else {
+        VecX own = VecX::Zero(q.size());
+        m_elastic->add_gradient(q, 1.0, own);
+        m_sum_over_processes(own, gradient);
+    }
+    return gradient;
+}
+
+void Model::keep_elastic_elements(std::vector<int> elements, SumOverProcesses sum)
+{
+    if (!m_elastic_is_whole) fail("Model::keep_elastic_elements: the model keeps some elements already");
+    if (!sum) fail("Model::keep_elastic_elements: a model keeping some elements needs the sum over the processes");
+    const int nt = m_mesh.num_tets();
+    const int n = static_cast<int>(elements.size());
+    std::vector<int> kept_as(static_cast<std::size_t>(nt), -1);
+    for (int k = 0; k < n; ++k) {
+        const int e = elements[static_cast<std::size_t>(k)];
+        if (e < 0 || e >= nt) fail("Model::keep_elastic_elements: element {} is not one of the {} tets", e, nt);
+        if (kept_as[static_cast<std::size_t>(e)] >= 0)
+            fail("Model::keep_elastic_elements: element {} is given twice", e);
+        kept_as[static_cast<std::size_t>(e)] = k;
+    }
+    const energies::ElasticEnergy& whole = *m_elastic;
+    m_elastic_tets.resize(n, 4);
+    fem::RestShape rest;
+    rest.Dm_inv.resize(static_cast<std::size_t>(n));
+    rest.volume.resize(n);
+    for (int k = 0; k < n; ++k) {
+        const int e = elements[static_cast<std::size_t>(k)];
+        m_elastic_tets.row(k) = m_mesh.T.row(e);
+        rest.Dm_inv[static_cast<std::size_t>(k)] = whole.rest_shape().Dm_inv[static_cast<std::size_t>(e)];
+        rest.volume[k] = whole.rest_shape().volume[e];
+    }
+    // Each block keeps its kept elements' parameter rows, in the block's order.
+    std::vector<energies::MaterialBlock> blocks;
+    for (const energies::MaterialBlock& block : whole.blocks()) {
+        energies::MaterialBlock kept;
+        kept.material = block.material;
+        std::vector<Eigen::Index> rows;
+        for (std::size_t i = 0; i < block.elements.size(); ++i) {
+            const int k = kept_as[static_cast<std::size_t>(block.elements[i])];
+            if (k < 0) continue;
+            kept.elements.push_back(k);
+            rows.push_back(static_cast<Eigen::Index>(i));
+        }
+        if (rows.empty()) continue;
+        kept.parameters.resize(static_cast<Eigen::Index>(rows.size()), block.parameters.cols());
+        for (std::size_t i = 0; i < rows.size(); ++i)
+            kept.parameters.row(static_cast<Eigen::Index>(i)) = block.parameters.row(rows[i]);
+        blocks.push_back(std::move(kept));
+    }
+    m_elastic = &m_potential.replace(
+        whole, std::make_unique<energies::ElasticEnergy>(m_mesh.X, m_elastic_tets, std::move(rest), std::move(blocks)));
+    // The damping's K is the kept elements' too (the old one referred to the freed energy).
+    if (m_damping) {
+        m_damping = std::make_unique<time_integration::RayleighDamping>(
+            m_damping->alpha(), m_damping->beta(), *m_mass, *m_elastic, m_elastic_tets, m_mesh.num_vertices(), *m_pattern);
+        m_system.damping = m_damping.get();
+    }
+    m_elastic_elements = std::move(elements);
+    m_elastic_is_whole = false;
+    m_sum_over_processes = std::move(sum);
 }
 
 void Model::prescribe(double t, VecX& q) const

@@ -3,6 +3,7 @@
 /// A scene turned into a discretized body: the mesh on its rest shape, materials per element,
 /// mass, fixed and prescribed DOFs with their Hessian pattern, and the potential's terms.
 
+#include <functional>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -80,7 +81,29 @@ public:
     /// #F×3 boundary triangles, outward.
     const Triangles& boundary() const { return m_boundary; }
     const VecX& rest_positions() const { return m_rest; }
+    /// The elastic energy of the elements this process holds: every element, in mesh order,
+    /// unless keep_elastic_elements() chose some (a rank of a distributed run).
     const energies::ElasticEnergy& elastic() const { return *m_elastic; }
+    /// True while elastic() has every element, in mesh order.
+    bool elastic_is_whole() const { return m_elastic_is_whole; }
+    /// The mesh elements of elastic(), in its order (its element k is mesh element
+    /// elastic_elements()[k]); empty while elastic_is_whole().
+    const std::vector<int>& elastic_elements() const { return m_elastic_elements; }
+    /// How processes that each keep some elements make the whole body's 3#V vector from
+    /// their elements' contributions: total += the sum over the processes of their `own`, on
+    /// every process (collective).
+    using SumOverProcesses = std::function<void(const VecX& own, VecX& total)>;
+    /// Keeps the elastic energy of `elements` alone (distinct tet indices, in the order its
+    /// elements are to have) and frees the rest shapes and material rows of the others, so
+    /// that a rank of a distributed run holds only its own. The potential and the damping are
+    /// then this process's part of the body's; where the model needs the whole body's elastic
+    /// forces (the first contact's barrier stiffness, whole_elastic_gradient()) it sums them
+    /// with `sum`. Throws Error for an index out of range or repeated, a null `sum`, or when an
+    /// earlier call kept some already.
+    void keep_elastic_elements(std::vector<int> elements, SumOverProcesses sum);
+    /// ∇V_el(q) of the whole body (3#V), on every process: collective when the model keeps
+    /// some elements.
+    VecX whole_elastic_gradient(const VecX& q) const;
     /// The scene's Rayleigh damping (null without one).
     const time_integration::RayleighDamping* damping() const { return m_damping.get(); }
     energies::SpringHandles& handles() { return *m_handles; }
@@ -132,6 +155,10 @@ private:
     std::unique_ptr<fem::HessianPattern> m_pattern;
     energies::Potential m_potential;
     const energies::ElasticEnergy* m_elastic = nullptr;
+    bool m_elastic_is_whole = true;
+    std::vector<int> m_elastic_elements;  // keep_elastic_elements()
+    Tets m_elastic_tets;                  // their tets (the damping's K refers to them)
+    SumOverProcesses m_sum_over_processes;
     energies::Gravity* m_gravity = nullptr;
     energies::NodalForces* m_forces = nullptr;
     energies::SpringHandles* m_handles = nullptr;

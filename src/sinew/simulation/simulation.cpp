@@ -237,26 +237,67 @@ void Simulation::set_frame_piece(FramePiece piece)
     m_piece = std::move(piece);
 }
 
+FailureDiagnostic Simulation::diagnose(const VecX& q) const
+{
+    const Model& model = *m_model;
+    if (model.elastic_is_whole()) return diagnose_elements(model, q);
+    if (!m_exchange.gather_elements)
+        fail("Simulation: the model keeps {} of the {} elements, and no ElementExchange gathers their diagnosis",
+             model.elastic_elements().size(), model.mesh().num_tets());
+    const VecX psi = model.elastic().energy_densities(q);
+    const std::vector<double> J = m_exchange.gather_elements(volume_ratios(model.elastic().deformation_gradients(q)), 1);
+    const std::vector<double> all_psi =
+        m_exchange.gather_elements(std::span<const double>(psi.data(), static_cast<std::size_t>(psi.size())), 1);
+    // Only the writing process has them all; the others' diagnosis is empty (they write no
+    // summary).
+    if (J.empty() && model.mesh().num_tets() > 0) return {};
+    return diagnose_elements(model, q, J, all_psi);
+}
+
 void Simulation::write_frame(const std::filesystem::path& directory, int index, bool everything)
 {
     const Model& model = *m_model;
     const Points x = as_points(m_state.q);
     const bool pieces = m_scene.output.distributed_frames == "pieces";
-    if (m_scene.output.vtu && (everything || pieces)) {
+    // A model that keeps some elements only (a rank of a distributed run) computes their
+    // fields, and every process takes part in making the frame whole.
+    const bool kept = !model.elastic_is_whole();
+    if (kept && !m_exchange.gather_elements)
+        fail("Simulation: the model keeps {} of the {} elements, and no ElementExchange makes its frames whole",
+             model.elastic_elements().size(), model.mesh().num_tets());
+    if (kept && pieces && m_piece.elements != model.elastic_elements())
+        fail("Simulation: frame piece {} has other elements than the model keeps", m_piece.index);
+    if (m_scene.output.vtu && (everything || pieces || kept)) {
         const std::string name = fmt::format("frame_{:05d}.vtu", index);
         const VecX u = m_state.q - model.rest_positions();
-        const VecX psi = model.elastic().energy_densities(m_state.q);
-        const std::vector<Mat3> F = model.elastic().deformation_gradients(m_state.q);
+        // The model's elements' fields, in its elastic energy's order.
+        const energies::ElasticEnergy& elastic = model.elastic();
+        const VecX psi = elastic.energy_densities(m_state.q);
+        const std::vector<Mat3> F = elastic.deformation_gradients(m_state.q);
         std::vector<double> J(F.size());
         for (std::size_t e = 0; e < F.size(); ++e) J[e] = F[e].determinant();
+        std::vector<output::Field> cell_fields = {{"energy_density", 1, std::vector<double>(psi.data(), psi.data() + psi.size())},
+                                                  {"J", 1, J}};
+        add_stress_fields(F, elastic.stresses(m_state.q), cell_fields);
+        const VecX elastic_gradient = model.whole_elastic_gradient(m_state.q);
+        // In the frame's order: every element's (gathered from the processes when kept), or
+        // the piece's, which are those the model keeps when it keeps some.
+        if (kept && !pieces)
+            for (output::Field& f : cell_fields) f.values = m_exchange.gather_elements(f.values, f.components);
+        if (!kept && pieces)
+            for (output::Field& f : cell_fields) f.values = rows_of(f.values, f.components, m_piece.elements);
+        if (!everything && !pieces) return;  // this process's part in the gather is done
         const mesh::TetMesh& mesh = model.mesh();
         std::vector<output::Field> point_fields = {
             {"displacement", 3, std::vector<double>(u.data(), u.data() + u.size())},
-            {"velocity", 3, std::vector<double>(m_state.v.data(), m_state.v.data() + m_state.v.size())}};
-        std::vector<output::Field> cell_fields = {{"energy_density", 1, std::vector<double>(psi.data(), psi.data() + psi.size())},
-                                                  {"J", 1, J}};
-        add_stress_fields(model, m_state.q, point_fields, cell_fields);
-        add_parameter_fields(model, cell_fields);
+            {"velocity", 3, std::vector<double>(m_state.v.data(), m_state.v.data() + m_state.v.size())},
+            elastic_force_field(elastic_gradient)};
+        std::vector<output::Field> parameter_fields;
+        add_parameter_fields(model, parameter_fields);
+        for (output::Field& f : parameter_fields) {
+            if (pieces) f.values = rows_of(f.values, f.components, m_piece.elements);
+            cell_fields.push_back(std::move(f));
+        }
         std::vector<output::IntField> int_fields = {
             {"region", std::vector<int>(mesh.region.data(), mesh.region.data() + mesh.region.size())},
             {"material", std::vector<int>(model.material_of_element().data(),
@@ -277,7 +318,6 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
             // The whole mesh's vertex numbers, so the pieces join into the serial frame
             // (mesh::read_pvtu), as element_id does for the cells.
             point_fields.push_back({"vertex_id", 1, std::vector<double>(piece.vertices.begin(), piece.vertices.end())});
-            for (output::Field& f : cell_fields) f.values = rows_of(f.values, f.components, m_piece.elements);
             for (output::IntField& f : int_fields) {
                 std::vector<int> values;
                 values.reserve(m_piece.elements.size());
@@ -381,9 +421,8 @@ RunSummary Simulation::run(const RunOptions& options)
                                           m_state.t + m_scene.time.dt, report.message);
             // Where the solve gave up tells more than the last good state; without such
             // positions, the last good state is diagnosed.
-            summary.failure = diagnose_elements(*m_model, report.failed_positions.size() == m_state.q.size()
-                                                              ? report.failed_positions
-                                                              : m_state.q);
+            summary.failure =
+                diagnose(report.failed_positions.size() == m_state.q.size() ? report.failed_positions : m_state.q);
             if (options.write_outputs) checkpoint();
             break;
         }

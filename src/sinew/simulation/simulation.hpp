@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include <sinew/common/parallel.hpp>
 #include <sinew/output/point_cache.hpp>
@@ -44,6 +45,16 @@ struct FramePiece {
     /// .pvtu naming all pieces is: waits until all are written (a barrier across the ranks),
     /// so a .pvtu never names a missing piece. Null on one process.
     std::function<void()> wait_for_pieces;
+};
+
+/// How the processes of a distributed run gather what each computes on its own elements when
+/// the model keeps only those (Model::keep_elastic_elements): a whole frame's cell fields, a
+/// failed step's diagnosis. Every process calls it, so it may communicate.
+struct ElementExchange {
+    /// `local` holds `components` values per element of this process's Model::elastic_elements(),
+    /// in that order. Returns, on the process that writes the whole frame, every element's
+    /// values in mesh order; elsewhere, nothing.
+    std::function<std::vector<double>(std::span<const double> local, int components)> gather_elements;
 };
 
 struct RunOptions {
@@ -127,6 +138,10 @@ public:
     /// piece 0 of 1 with every element. `piece.elements` must be valid element indices.
     void set_frame_piece(FramePiece piece);
     const FramePiece& frame_piece() const { return m_piece; }
+    /// Needed, before run(), by a model that keeps some elements only: how its frames' element
+    /// fields and failure diagnoses are made whole. Its process's piece, if the scene writes
+    /// pieces, must be those elements.
+    void set_element_exchange(ElementExchange exchange) { m_exchange = std::move(exchange); }
 
     /// The stats collected so far, one row per step.
     const output::StatsTable& stats() const { return m_stats; }
@@ -150,8 +165,12 @@ public:
 
 private:
     void record_stats(const time_integration::StepReport& report);
-    /// everything false: only this process's frame piece (pieces scenes; nothing otherwise).
+    /// everything false: only this process's frame piece (pieces scenes), or its part in
+    /// gathering the whole frame's element fields (a model that keeps some elements only).
     void write_frame(const std::filesystem::path& directory, int index, bool everything);
+    /// The diagnosis of the elements at q, on the process writing the summary (collective
+    /// when the model keeps some elements only).
+    FailureDiagnostic diagnose(const VecX& q) const;
     /// One step of size h, split recursively while it fails (depth: splits so far).
     time_integration::StepReport advance(double h, int depth);
 
@@ -169,6 +188,7 @@ private:
     int m_frames_written = 0;                               // frames 0 … m_frames_written − 1 done
     std::unique_ptr<DisplayMesh> m_display;
     FramePiece m_piece;  // output.distributed_frames = "pieces"
+    ElementExchange m_exchange;  // a model that keeps some elements only
     output::PointCache m_surface_cache;  // output.pc2: the boundary surface per frame
     output::PointCache m_display_cache;  // and the display mesh
     std::vector<int> m_surface_vertices; // the boundary vertices, in surface_NNNNN.obj's order

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <sinew/mesh/tet_mesh.hpp>
+
 #include "support/run_process.hpp"
 
 namespace sinew::testing {
@@ -22,5 +24,11 @@ inline constexpr double TWO_RANK_POSITION_TOLERANCE = 1e-8;
 /// core (busy polling on a loaded machine made runs 10× slower).
 ProcessResult run_sinew_on_ranks(int ranks, const std::vector<std::string>& arguments,
                                  std::chrono::milliseconds timeout = std::chrono::seconds(120));
+
+/// Every scalar cell array and the elastic forces of a distributed run's frame (or joined
+/// pieces) equal the serial frame's, each to `relative` of its largest magnitude, where the
+/// positions agree to TWO_RANK_POSITION_TOLERANCE: what each rank computed on its own elements
+/// and the ranks gathered. Returns how many arrays were compared.
+int expect_same_element_fields(const mesh::TetMesh& serial, const mesh::TetMesh& distributed, double relative = 1e-5);
 
 }  // namespace sinew::testing

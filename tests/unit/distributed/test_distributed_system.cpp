@@ -106,10 +106,15 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
     // Rank 0 wrote what a serial run writes.
     for (const char* name : {"frames.pvd", "stats.csv", "summary.json", "frame_00000.vtu", "frame_00005.vtu"})
         EXPECT_TRUE(fs::exists(tmp / "mpi" / name)) << name;
-    const Points x_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu").X;
-    const Points x_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu").X;
-    EXPECT_LT(max_difference(x_serial, x_mpi), testing::TWO_RANK_POSITION_TOLERANCE);
-    EXPECT_GT(max_difference(x_serial, mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X), 1e-3);
+    const mesh::TetMesh frame_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu");
+    const mesh::TetMesh frame_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu");
+    EXPECT_LT(max_difference(frame_serial.X, frame_mpi.X), testing::TWO_RANK_POSITION_TOLERANCE);
+    EXPECT_GT(max_difference(frame_serial.X, mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X), 1e-3);
+    // Each rank computed the stresses, strains and energy densities of its own elements, and
+    // rank 0 gathered them into the frame (no rank holds the others' rest shapes).
+    for (const char* name : {"energy_density", "J", "von_mises", "density"})
+        EXPECT_TRUE(frame_mpi.cell_data.count(name)) << name;
+    EXPECT_GE(testing::expect_same_element_fields(frame_serial, frame_mpi), 6);
 
     // Same iterations per step and the same energies to the printed precision's tolerance.
     const auto rows_serial = read_csv(tmp / "serial" / "stats.csv");
@@ -268,6 +273,51 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(DistributedExample);
 // agree on stopping after every step), and `mpirun … --resume` carries on to the serial run's
 // end state. The budget of time.max_wall_seconds does the same; a budget of 1 µs stops every
 // run after its first step, so five resumed runs make the five steps.
+// A step that fails stops the run with a diagnosis of the worst elements; on two ranks each
+// rank diagnoses its own and rank 0 gathers them, so the summary names what the serial run's
+// does: a heavy pull on a soft beam that two Newton iterations cannot finish. The serial run
+// projects every element Hessian, as the distributed path does, so that the two unconverged
+// iterates diagnosed are the same (to the KSP's tolerance).
+TEST(DistributedSystem, AFailedStepOnTwoRanksIsDiagnosedAsTheSerialRunIs)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_failure");
+    std::ofstream(tmp / "scene.json") << R"({
+        "mesh": {"box": {"min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "cells": [4, 1, 1]}},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": 1e4, "poisson_ratio": 0.45, "density": 1000}],
+        "fixed": [{"select": {"side": "x_min"}}],
+        "time": {"dt": 0.05, "duration": 0.5, "max_splits": 1},
+        "solver": {"max_iterations": 2, "project_on_demand": false}
+    })";
+    const std::string scene = (tmp / "scene.json").string();
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", scene, "-o", (tmp / "serial").string(), "--quiet", "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 3) << serial.describe();
+    const testing::ProcessResult mpi = run_on_two_ranks({"run", scene, "-o", (tmp / "mpi").string(), "--quiet"});
+    ASSERT_EQ(mpi.exit_code, 3) << mpi.describe();
+    EXPECT_THAT(mpi.err, HasSubstr("smallest volume ratio J = det F:")) << mpi.describe();
+
+    const auto failure = [](const fs::path& summary) {
+        std::ifstream in(summary);
+        return nlohmann::json::parse(in).at("failure");
+    };
+    const nlohmann::json a = failure(tmp / "serial" / "summary.json");
+    const nlohmann::json b = failure(tmp / "mpi" / "summary.json");
+    for (const char* count : {"inverted_elements", "non_finite_elements", "non_finite_vertices"})
+        EXPECT_EQ(a.at(count), b.at(count)) << count;
+    // The same worst values (the box is symmetric, so ties between elements may order
+    // differently at the iterates' last digits; their J and ψ do not).
+    for (const char* list : {"smallest_volume_ratio", "largest_energy_density"}) {
+        ASSERT_EQ(a.at(list).size(), 5u) << list;
+        ASSERT_EQ(b.at(list).size(), a.at(list).size()) << list;
+        for (std::size_t i = 0; i < a.at(list).size(); ++i)
+            for (const char* value : {"volume_ratio", "energy_density"}) {
+                const double x = a.at(list)[i].at(value).get<double>();
+                EXPECT_NEAR(b.at(list)[i].at(value).get<double>(), x, 1e-6 * std::abs(x)) << list << "[" << i << "]." << value;
+            }
+    }
+}
+
 TEST(DistributedSystem, InterruptedAndOutOfTimeRunsResumeOnTwoRanksToTheSerialResult)
 {
     SINEW_REQUIRE_CLI();

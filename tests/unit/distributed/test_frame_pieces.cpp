@@ -146,6 +146,9 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
         ASSERT_TRUE(joined.point_data.count(name)) << name;
         EXPECT_LT((joined.point_data.at(name) - serial_frame.point_data.at(name)).cwiseAbs().maxCoeff(), 1e-6) << name;
     }
+    // Each rank computed its piece's element fields alone, and the elastic forces are the
+    // whole body's (summed over the ranks) on every piece's points.
+    EXPECT_GE(testing::expect_same_element_fields(serial_frame, joined), 6);
     const testing::ProcessResult convert =
         testing::run_sinew({"convert", (out / "frame_00005.pvtu").string(), (tmp / "joined.msh").string()});
     EXPECT_EQ(convert.exit_code, 0) << convert.describe();

@@ -1,0 +1,148 @@
+// A model that keeps some elements' elastic energy only (Model::keep_elastic_elements, what a
+// rank of a distributed run does): two models keeping complementary sets, in shuffled orders,
+// sum to the whole body's energy and gradient, and each kept element has the whole body's
+// rest shape, material and parameters (its ψ, F and P are the whole model's for that element).
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include <sinew/common/error.hpp>
+
+#include "support/paths.hpp"
+#include "support/scene_fixture.hpp"
+
+namespace sinew::testing {
+namespace {
+
+// Two materials, one with a parameter field that varies per element, and Rayleigh damping
+// (whose stiffness part the kept elements make).
+const char* kScene = R"~({
+    "mesh": {"box": {"min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "cells": [4, 2, 2]}},
+    "materials": [
+        {"model": "neo_hookean", "youngs_modulus": "1e5 * (1 + 3 * x / 0.4)", "poisson_ratio": 0.4},
+        {"select": {"box": {"min": [0.2, -1, -1], "max": [1, 1, 1]}}, "model": "stvk",
+         "youngs_modulus": 2e5, "poisson_ratio": 0.3}],
+    "damping": {"mass": 0.5, "stiffness": 0.01}
+})~";
+
+// One process: its own contributions are the whole.
+void add_own(const VecX& own, VecX& total) { total += own; }
+
+struct Split {
+    std::vector<int> first, second;  // complementary, each shuffled
+};
+
+Split split_elements(int num_tets)
+{
+    Split s;
+    for (int e = 0; e < num_tets; ++e) (e % 3 == 0 ? s.first : s.second).push_back(e);
+    std::mt19937 random(7);
+    std::shuffle(s.first.begin(), s.first.end(), random);
+    std::shuffle(s.second.begin(), s.second.end(), random);
+    return s;
+}
+
+VecX deformed(const simulation::Model& model)
+{
+    std::mt19937 random(3);
+    std::uniform_real_distribution<double> jitter(-2e-3, 2e-3);
+    VecX q = model.rest_positions();
+    for (Eigen::Index i = 0; i < q.size(); ++i) q[i] += jitter(random) + 0.05 * q[i] * (i % 3 == 0);
+    return q;
+}
+
+TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
+{
+    const scene::Scene scene = scene_from_text(kScene);
+    const simulation::Simulation whole_simulation(scene);
+    simulation::Simulation a_simulation(scene);
+    simulation::Simulation b_simulation(scene);
+    const simulation::Model& whole = whole_simulation.model();
+    simulation::Model& a = a_simulation.model();
+    simulation::Model& b = b_simulation.model();
+    const int nt = whole.mesh().num_tets();
+    ASSERT_GT(whole.elastic().num_blocks(), 1) << "both materials cover elements";
+    const Split split = split_elements(nt);
+    a.keep_elastic_elements(split.first, add_own);
+    b.keep_elastic_elements(split.second, add_own);
+    EXPECT_TRUE(whole.elastic_is_whole());
+    EXPECT_FALSE(a.elastic_is_whole());
+    EXPECT_EQ(a.elastic_elements(), split.first);
+    EXPECT_EQ(static_cast<std::size_t>(a.elastic().rest_shape().volume.size()), split.first.size());
+
+    const VecX q = deformed(whole);
+    const double W = whole.elastic().value(q);
+    EXPECT_NEAR(a.elastic().value(q) + b.elastic().value(q), W, 1e-12 * std::abs(W));
+    VecX g_whole = VecX::Zero(q.size());
+    VecX g_parts = VecX::Zero(q.size());
+    whole.elastic().add_gradient(q, 1.0, g_whole);
+    a.elastic().add_gradient(q, 1.0, g_parts);
+    b.elastic().add_gradient(q, 1.0, g_parts);
+    EXPECT_LT((g_parts - g_whole).cwiseAbs().maxCoeff(), 1e-10 * g_whole.cwiseAbs().maxCoeff());
+    // Where the model needs the whole body's elastic forces it sums over the processes; here
+    // a "sum" that adds the other model's part stands for the second process.
+    simulation::Simulation c_simulation(scene);
+    c_simulation.model().keep_elastic_elements(split.first, [&](const VecX& own, VecX& total) {
+        total += own;
+        b.elastic().add_gradient(q, 1.0, total);
+    });
+    EXPECT_LT((c_simulation.model().whole_elastic_gradient(q) - g_whole).cwiseAbs().maxCoeff(),
+              1e-10 * g_whole.cwiseAbs().maxCoeff());
+    EXPECT_EQ(whole.whole_elastic_gradient(q), g_whole);
+    // The model's potential is then its part of the body's: the other terms come once per model.
+    EXPECT_NEAR(a.potential().value(q) - a.elastic().value(q), whole.potential().value(q) - W, 1e-9 * std::abs(W));
+
+    // Element k of a kept model is mesh element elastic_elements()[k], with its own material
+    // and parameters (the field varies along x, so a mix-up of rows shows).
+    const VecX psi_whole = whole.elastic().energy_densities(q);
+    const std::vector<Mat3> P_whole = whole.elastic().stresses(q);
+    const std::vector<Mat3> F_whole = whole.elastic().deformation_gradients(q);
+    for (const simulation::Model* part : {&a, &b}) {
+        const VecX psi = part->elastic().energy_densities(q);
+        const std::vector<Mat3> P = part->elastic().stresses(q);
+        const std::vector<Mat3> F = part->elastic().deformation_gradients(q);
+        for (std::size_t k = 0; k < part->elastic_elements().size(); ++k) {
+            const int e = part->elastic_elements()[k];
+            EXPECT_EQ(psi[static_cast<Eigen::Index>(k)], psi_whole[e]) << "element " << e;
+            EXPECT_EQ(P[k], P_whole[static_cast<std::size_t>(e)]) << "element " << e;
+            EXPECT_EQ(F[k], F_whole[static_cast<std::size_t>(e)]) << "element " << e;
+            EXPECT_EQ(part->elastic().material(part->elastic().block_of_element()[static_cast<Eigen::Index>(k)]).name(),
+                      whole.elastic().material(whole.elastic().block_of_element()[e]).name());
+        }
+    }
+    // The damping was made anew on the kept energy, with the scene's coefficients.
+    ASSERT_NE(a.damping(), nullptr);
+    EXPECT_EQ(a.damping()->alpha(), 0.5);
+    EXPECT_EQ(a.damping()->beta(), 0.01);
+    EXPECT_EQ(a.system().damping, a.damping());
+}
+
+TEST(KeptElements, ElementsOutOfRangeRepeatedOrKeptTwiceAreRefused)
+{
+    const scene::Scene scene = scene_from_text(kScene);
+    simulation::Simulation simulation(scene);
+    simulation::Model& model = simulation.model();
+    const int nt = model.mesh().num_tets();
+    EXPECT_THROW(model.keep_elastic_elements({0, nt}, add_own), Error);
+    EXPECT_THROW(model.keep_elastic_elements({-1}, add_own), Error);
+    EXPECT_THROW(model.keep_elastic_elements({3, 1, 3}, add_own), Error);
+    EXPECT_THROW(model.keep_elastic_elements({1, 2}, nullptr), Error);
+    EXPECT_TRUE(model.elastic_is_whole()) << "a refused call changes nothing";
+    model.keep_elastic_elements({1, 2}, add_own);
+    EXPECT_THROW(model.keep_elastic_elements({1}, add_own), Error);
+    // Its frames and diagnoses need the processes' exchange, which a lone model lacks.
+    EXPECT_THROW(simulation::diagnose_elements(model, model.rest_positions()), Error);
+    scene::Scene writing = scene;
+    writing.output.directory = temp_dir("kept_elements_without_exchange");
+    simulation::Simulation lone(writing);
+    lone.model().keep_elastic_elements({0}, add_own);
+    simulation::RunOptions no_steps;
+    no_steps.max_steps = 0;
+    EXPECT_THROW(lone.run(no_steps), Error);
+}
+
+}  // namespace
+}  // namespace sinew::testing
