@@ -41,18 +41,21 @@ FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, int count
              model.elastic_elements().size(), model.mesh().num_tets());
     const VecX psi = model.elastic().energy_densities(q);
     const std::vector<double> J = volume_ratios(model.elastic().deformation_gradients(q));
+    const VecXi& material = model.material_of_element();
     return diagnose_elements(model, q, J, std::span<const double>(psi.data(), static_cast<std::size_t>(psi.size())),
-                             count);
+                             std::span<const int>(material.data(), static_cast<std::size_t>(material.size())), count);
 }
 
 FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span<const double> J,
-                                    std::span<const double> psi, int count)
+                                    std::span<const double> psi, std::span<const int> material, int count)
 {
     FailureDiagnostic d;
     const mesh::TetMesh& mesh = model.mesh();
     const int nt = mesh.num_tets();
-    if (J.size() != static_cast<std::size_t>(nt) || psi.size() != static_cast<std::size_t>(nt))
-        fail("diagnose_elements: {} volume ratios and {} energy densities for {} elements", J.size(), psi.size(), nt);
+    if (J.size() != static_cast<std::size_t>(nt) || psi.size() != static_cast<std::size_t>(nt) ||
+        material.size() != static_cast<std::size_t>(nt))
+        fail("diagnose_elements: {} volume ratios, {} energy densities and {} materials for {} elements", J.size(),
+             psi.size(), material.size(), nt);
     for (Eigen::Index i = 0; i < q.size(); i += 3)
         if (!q.segment<3>(i).allFinite()) ++d.non_finite_vertices;
     for (int e = 0; e < nt; ++e) {
@@ -65,7 +68,7 @@ FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span
     auto report = [&](int e) {
         ElementDiagnostic r;
         r.element = e;
-        r.material = model.material_of_element()[e];
+        r.material = material[static_cast<std::size_t>(e)];
         r.volume_ratio = J[e];
         r.energy_density = psi[e];
         r.rest_centroid = centroid(rest, mesh.T, e);

@@ -41,10 +41,11 @@ struct FailureDiagnostic {
 /// (Model::elastic_is_whole).
 FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, int count = 5);
 
-/// The same from every element's volume ratio J (NaN where F is not finite) and energy density
-/// ψ, in mesh order, however they were computed (a distributed run gathers them).
+/// The same from every element's volume ratio J (NaN where F is not finite), energy density ψ
+/// and material assignment, in mesh order, however they were had (a distributed run gathers
+/// them from its ranks).
 FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span<const double> J,
-                                    std::span<const double> psi, int count = 5);
+                                    std::span<const double> psi, std::span<const int> material, int count = 5);
 
 /// J = det F per element, NaN where F is not finite (the first input of the diagnosis).
 std::vector<double> volume_ratios(const std::vector<Mat3>& F);

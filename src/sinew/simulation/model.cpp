@@ -438,6 +438,21 @@ void Model::keep_elastic_elements(std::vector<int> elements, SumOverProcesses su
             m_damping->alpha(), m_damping->beta(), *m_mass, *m_elastic, m_elastic_tets, m_mesh.num_vertices(), *m_pattern);
         m_system.damping = m_damping.get();
     }
+    // The per-element output arrays follow the kept elements (the mass was made from the
+    // densities already).
+    VecXi material(n);
+    VecX density(n);
+    for (int k = 0; k < n; ++k) {
+        material[k] = m_material_of_element[elements[static_cast<std::size_t>(k)]];
+        density[k] = m_density[elements[static_cast<std::size_t>(k)]];
+    }
+    m_material_of_element = std::move(material);
+    m_density = std::move(density);
+    for (ParameterField& field : m_parameter_fields) {
+        VecX kept(n);
+        for (int k = 0; k < n; ++k) kept[k] = field.values[elements[static_cast<std::size_t>(k)]];
+        field.values = std::move(kept);
+    }
     m_elastic_elements = std::move(elements);
     m_elastic_is_whole = false;
     m_sum_over_processes = std::move(sum);

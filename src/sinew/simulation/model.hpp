@@ -94,8 +94,9 @@ public:
     /// every process (collective).
     using SumOverProcesses = std::function<void(const VecX& own, VecX& total)>;
     /// Keeps the elastic energy of `elements` alone (distinct tet indices, in the order its
-    /// elements are to have) and frees the rest shapes and material rows of the others, so
-    /// that a rank of a distributed run holds only its own. The potential and the damping are
+    /// elements are to have) and frees the rest shapes, material rows and per-element output
+    /// arrays (material, density, parameter fields) of the others, so that a rank of a
+    /// distributed run holds only its own. The potential and the damping are
     /// then this process's part of the body's; where the model needs the whole body's elastic
     /// forces (the first contact's barrier stiffness, whole_elastic_gradient()) it sums them
     /// with `sum`. Throws Error for an index out of range or repeated, a null `sum`, or when an
@@ -111,6 +112,8 @@ public:
     const energies::Potential& potential() const { return m_potential; }
     const fem::Mass& mass() const { return *m_mass; }
     const fem::DofMap& dofs() const { return m_pattern->dofs(); }
+    /// The next three have one value per tet in mesh order, or per kept element in
+    /// elastic_elements()'s order once the model keeps some (keep_elastic_elements).
     /// Material assignment index (into the scene's materials) of each tet.
     const VecXi& material_of_element() const { return m_material_of_element; }
     /// Each tet's mass density (kg/m³).

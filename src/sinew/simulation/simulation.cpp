@@ -85,6 +85,9 @@ std::vector<double> rows_of(const std::vector<double>& values, int components, c
     return out;
 }
 
+// Integer element arrays travel with the doubles (exact below 2⁵³).
+std::vector<double> as_doubles(const VecXi& values) { return std::vector<double>(values.begin(), values.end()); }
+
 std::string piece_file(const std::string& stem, int piece) { return fmt::format("{}/piece_{:04d}.vtu", stem, piece); }
 
 }  // namespace
@@ -248,10 +251,12 @@ FailureDiagnostic Simulation::diagnose(const VecX& q) const
     const std::vector<double> J = m_exchange.gather_elements(volume_ratios(model.elastic().deformation_gradients(q)), 1);
     const std::vector<double> all_psi =
         m_exchange.gather_elements(std::span<const double>(psi.data(), static_cast<std::size_t>(psi.size())), 1);
+    const std::vector<double> material = m_exchange.gather_elements(as_doubles(model.material_of_element()), 1);
     // Only the writing process has them all; the others' diagnosis is empty (they write no
     // summary).
     if (J.empty() && model.mesh().num_tets() > 0) return {};
-    return diagnose_elements(model, q, J, all_psi);
+    const std::vector<int> all_material(material.begin(), material.end());
+    return diagnose_elements(model, q, J, all_psi, all_material);
 }
 
 void Simulation::write_frame(const std::filesystem::path& directory, int index, bool everything)
@@ -279,6 +284,8 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         std::vector<output::Field> cell_fields = {{"energy_density", 1, std::vector<double>(psi.data(), psi.data() + psi.size())},
                                                   {"J", 1, J}};
         add_stress_fields(F, elastic.stresses(m_state.q), cell_fields);
+        add_parameter_fields(model, cell_fields);
+        cell_fields.push_back({"material", 1, as_doubles(model.material_of_element())});  // an int field, below
         const VecX elastic_gradient = model.whole_elastic_gradient(m_state.q);
         // In the frame's order: every element's (gathered from the processes when kept), or
         // the piece's, which are those the model keeps when it keeps some.
@@ -287,21 +294,22 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         if (!kept && pieces)
             for (output::Field& f : cell_fields) f.values = rows_of(f.values, f.components, m_piece.elements);
         if (!everything && !pieces) return;  // this process's part in the gather is done
+        const std::vector<double> material = std::move(cell_fields.back().values);
+        cell_fields.pop_back();
         const mesh::TetMesh& mesh = model.mesh();
         std::vector<output::Field> point_fields = {
             {"displacement", 3, std::vector<double>(u.data(), u.data() + u.size())},
             {"velocity", 3, std::vector<double>(m_state.v.data(), m_state.v.data() + m_state.v.size())},
             elastic_force_field(elastic_gradient)};
-        std::vector<output::Field> parameter_fields;
-        add_parameter_fields(model, parameter_fields);
-        for (output::Field& f : parameter_fields) {
-            if (pieces) f.values = rows_of(f.values, f.components, m_piece.elements);
-            cell_fields.push_back(std::move(f));
+        std::vector<int> region(mesh.region.data(), mesh.region.data() + mesh.region.size());
+        if (pieces) {
+            std::vector<int> own;
+            own.reserve(m_piece.elements.size());
+            for (int e : m_piece.elements) own.push_back(region[static_cast<std::size_t>(e)]);
+            region = std::move(own);
         }
-        std::vector<output::IntField> int_fields = {
-            {"region", std::vector<int>(mesh.region.data(), mesh.region.data() + mesh.region.size())},
-            {"material", std::vector<int>(model.material_of_element().data(),
-                                          model.material_of_element().data() + model.material_of_element().size())}};
+        std::vector<output::IntField> int_fields = {{"region", std::move(region)},
+                                                    {"material", std::vector<int>(material.begin(), material.end())}};
         if (!pieces) {
             output::write_vtu(directory / name, x, mesh.T, point_fields, cell_fields, int_fields);
             m_frames.emplace_back(m_state.t, name);
@@ -318,12 +326,6 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
             // The whole mesh's vertex numbers, so the pieces join into the serial frame
             // (mesh::read_pvtu), as element_id does for the cells.
             point_fields.push_back({"vertex_id", 1, std::vector<double>(piece.vertices.begin(), piece.vertices.end())});
-            for (output::IntField& f : int_fields) {
-                std::vector<int> values;
-                values.reserve(m_piece.elements.size());
-                for (int e : m_piece.elements) values.push_back(f.values[static_cast<std::size_t>(e)]);
-                f.values = std::move(values);
-            }
             int_fields.push_back({"element_id", m_piece.elements});
             int_fields.push_back({"rank", std::vector<int>(m_piece.elements.size(), m_piece.index)});
             output::write_vtu(directory / piece_file(stem, m_piece.index), x_piece, piece.T, point_fields,

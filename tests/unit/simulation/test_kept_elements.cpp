@@ -1,9 +1,11 @@
 // A model that keeps some elements' elastic energy only (Model::keep_elastic_elements, what a
 // rank of a distributed run does): two models keeping complementary sets, in shuffled orders,
 // sum to the whole body's energy and gradient, and each kept element has the whole body's
-// rest shape, material and parameters (its ψ, F and P are the whole model's for that element).
+// rest shape, material and parameters (its ψ, F and P are the whole model's for that element,
+// its material, density and parameter fields too).
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <random>
 
@@ -19,7 +21,7 @@ namespace {
 
 // Two materials, one with a parameter field that varies per element, and Rayleigh damping
 // (whose stiffness part the kept elements make).
-const char* kScene = R"~({
+const char* kTwoMaterialDampedBeam = R"~({
     "mesh": {"box": {"min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "cells": [4, 2, 2]}},
     "materials": [
         {"model": "neo_hookean", "youngs_modulus": "1e5 * (1 + 3 * x / 0.4)", "poisson_ratio": 0.4},
@@ -29,15 +31,15 @@ const char* kScene = R"~({
 })~";
 
 // One process: its own contributions are the whole.
-void add_own(const VecX& own, VecX& total) { total += own; }
+void add_this_process_part(const VecX& own, VecX& total) { total += own; }
 
-struct Split {
+struct ElementSplit {
     std::vector<int> first, second;  // complementary, each shuffled
 };
 
-Split split_elements(int num_tets)
+ElementSplit split_every_third(int num_tets)
 {
-    Split s;
+    ElementSplit s;
     for (int e = 0; e < num_tets; ++e) (e % 3 == 0 ? s.first : s.second).push_back(e);
     std::mt19937 random(7);
     std::shuffle(s.first.begin(), s.first.end(), random);
@@ -45,7 +47,7 @@ Split split_elements(int num_tets)
     return s;
 }
 
-VecX deformed(const simulation::Model& model)
+VecX jittered_stretch(const simulation::Model& model)
 {
     std::mt19937 random(3);
     std::uniform_real_distribution<double> jitter(-2e-3, 2e-3);
@@ -56,7 +58,7 @@ VecX deformed(const simulation::Model& model)
 
 TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
 {
-    const scene::Scene scene = scene_from_text(kScene);
+    const scene::Scene scene = scene_from_text(kTwoMaterialDampedBeam);
     const simulation::Simulation whole_simulation(scene);
     simulation::Simulation a_simulation(scene);
     simulation::Simulation b_simulation(scene);
@@ -65,15 +67,15 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
     simulation::Model& b = b_simulation.model();
     const int nt = whole.mesh().num_tets();
     ASSERT_GT(whole.elastic().num_blocks(), 1) << "both materials cover elements";
-    const Split split = split_elements(nt);
-    a.keep_elastic_elements(split.first, add_own);
-    b.keep_elastic_elements(split.second, add_own);
+    const ElementSplit split = split_every_third(nt);
+    a.keep_elastic_elements(split.first, add_this_process_part);
+    b.keep_elastic_elements(split.second, add_this_process_part);
     EXPECT_TRUE(whole.elastic_is_whole());
     EXPECT_FALSE(a.elastic_is_whole());
     EXPECT_EQ(a.elastic_elements(), split.first);
     EXPECT_EQ(static_cast<std::size_t>(a.elastic().rest_shape().volume.size()), split.first.size());
 
-    const VecX q = deformed(whole);
+    const VecX q = jittered_stretch(whole);
     const double W = whole.elastic().value(q);
     EXPECT_NEAR(a.elastic().value(q) + b.elastic().value(q), W, 1e-12 * std::abs(W));
     VecX g_whole = VecX::Zero(q.size());
@@ -111,7 +113,19 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
             EXPECT_EQ(F[k], F_whole[static_cast<std::size_t>(e)]) << "element " << e;
             EXPECT_EQ(part->elastic().material(part->elastic().block_of_element()[static_cast<Eigen::Index>(k)]).name(),
                       whole.elastic().material(whole.elastic().block_of_element()[e]).name());
+            // The per-element output arrays went along, in the same order.
+            const auto i = static_cast<Eigen::Index>(k);
+            EXPECT_EQ(part->material_of_element()[i], whole.material_of_element()[e]);
+            EXPECT_EQ(part->density()[i], whole.density()[e]);
+            ASSERT_EQ(part->parameter_fields().size(), whole.parameter_fields().size());
+            for (std::size_t f = 0; f < whole.parameter_fields().size(); ++f) {
+                const double expected = whole.parameter_fields()[f].values[e];
+                const double kept = part->parameter_fields()[f].values[i];
+                EXPECT_TRUE(kept == expected || (std::isnan(kept) && std::isnan(expected)))
+                    << whole.parameter_fields()[f].name << ", element " << e;
+            }
         }
+        EXPECT_EQ(part->density().size(), static_cast<Eigen::Index>(part->elastic_elements().size()));
     }
     // The damping was made anew on the kept energy, with the scene's coefficients.
     ASSERT_NE(a.damping(), nullptr);
@@ -122,23 +136,23 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
 
 TEST(KeptElements, ElementsOutOfRangeRepeatedOrKeptTwiceAreRefused)
 {
-    const scene::Scene scene = scene_from_text(kScene);
+    const scene::Scene scene = scene_from_text(kTwoMaterialDampedBeam);
     simulation::Simulation simulation(scene);
     simulation::Model& model = simulation.model();
     const int nt = model.mesh().num_tets();
-    EXPECT_THROW(model.keep_elastic_elements({0, nt}, add_own), Error);
-    EXPECT_THROW(model.keep_elastic_elements({-1}, add_own), Error);
-    EXPECT_THROW(model.keep_elastic_elements({3, 1, 3}, add_own), Error);
+    EXPECT_THROW(model.keep_elastic_elements({0, nt}, add_this_process_part), Error);
+    EXPECT_THROW(model.keep_elastic_elements({-1}, add_this_process_part), Error);
+    EXPECT_THROW(model.keep_elastic_elements({3, 1, 3}, add_this_process_part), Error);
     EXPECT_THROW(model.keep_elastic_elements({1, 2}, nullptr), Error);
     EXPECT_TRUE(model.elastic_is_whole()) << "a refused call changes nothing";
-    model.keep_elastic_elements({1, 2}, add_own);
-    EXPECT_THROW(model.keep_elastic_elements({1}, add_own), Error);
+    model.keep_elastic_elements({1, 2}, add_this_process_part);
+    EXPECT_THROW(model.keep_elastic_elements({1}, add_this_process_part), Error);
     // Its frames and diagnoses need the processes' exchange, which a lone model lacks.
     EXPECT_THROW(simulation::diagnose_elements(model, model.rest_positions()), Error);
     scene::Scene writing = scene;
     writing.output.directory = temp_dir("kept_elements_without_exchange");
     simulation::Simulation lone(writing);
-    lone.model().keep_elastic_elements({0}, add_own);
+    lone.model().keep_elastic_elements({0}, add_this_process_part);
     simulation::RunOptions no_steps;
     no_steps.max_steps = 0;
     EXPECT_THROW(lone.run(no_steps), Error);
