@@ -127,12 +127,23 @@ int run_command(const RunArguments& arguments)
              ranks > 1 ? fmt::format("across {} MPI ranks", ranks) : std::string("solver.linear_solver = \"petsc\""));
     if (!arguments.petsc_options.empty()) fail("--petsc-options needs a build with PETSc (-DSINEW_WITH_PETSC=ON)");
 #endif
+#ifdef SINEW_HAVE_PETSC
+    // On the distributed path each rank's model keeps its own elements only (BodySplit).
+    std::unique_ptr<distributed::BodySplit> split;
+    simulation::ChooseElements choose;
+    if (session) {
+        split = std::make_unique<distributed::BodySplit>(*session, scene.partitioner);
+        choose = split->choose();
+    }
+#else
+    const simulation::ChooseElements choose;
+#endif
     simulation::Simulation simulation =
-        naming_scene_file(arguments.scene, [&] { return simulation::Simulation(scene); });
+        naming_scene_file(arguments.scene, [&] { return simulation::Simulation(scene, choose); });
 #ifdef SINEW_HAVE_PETSC
     std::unique_ptr<distributed::DistributedSystem> body;
     if (session) {
-        body = std::make_unique<distributed::DistributedSystem>(*session, simulation.model(), scene.partitioner);
+        body = std::make_unique<distributed::DistributedSystem>(*session, simulation.model(), *split);
         simulation.use_system(&body->system());
         simulation.set_frame_piece(distributed::frame_piece(*session, *body));
         simulation.set_element_exchange(body->element_exchange());

@@ -7,8 +7,8 @@
 namespace sinew::distributed {
 
 DistributedDamping::DistributedDamping(const Session& session, double alpha, double beta, const fem::Mass& mass,
-                                       const DistributedElastic& elastic, const DofOwnership& ownership)
-    : m_session(session), m_vertex_sum(session, ownership),
+                                       const DistributedElastic& elastic, const VertexSum& vertex_sum)
+    : m_session(session), m_vertex_sum(vertex_sum),
       m_mass_part(alpha, 0.0, mass, elastic.local_energy(), elastic.local_tets(),
                   elastic.local_pattern().dofs().num_full() / 3, elastic.local_pattern()),
       m_stiffness_part(0.0, beta, mass, elastic.local_energy(), elastic.local_tets(),

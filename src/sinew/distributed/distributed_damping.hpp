@@ -22,9 +22,10 @@ public:
     /// @param mass  the body's mass
     /// @param elastic  the rank's elastic term: its elements, their energy and its share
     ///        pattern (the `values`' layout) give K and αM's share
+    /// @param vertex_sum  the split's sum over the ranks (BodySplit::vertex_sum)
     /// All references must outlive this object.
     DistributedDamping(const Session& session, double alpha, double beta, const fem::Mass& mass,
-                       const DistributedElastic& elastic, const DofOwnership& ownership);
+                       const DistributedElastic& elastic, const VertexSum& vertex_sum);
 
     /// K of the rank's elements at q (clamped). Not collective.
     void begin_step(const VecX& q) override;
@@ -41,7 +42,7 @@ public:
 
 private:
     const Session& m_session;
-    VertexSum m_vertex_sum;
+    const VertexSum& m_vertex_sum;
     time_integration::RayleighDamping m_mass_part;       // αM, the whole body
     time_integration::RayleighDamping m_stiffness_part;  // βK, the rank's elements
     int m_num_dofs;

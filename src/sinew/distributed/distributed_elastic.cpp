@@ -11,8 +11,8 @@ using detail::seconds_since;
 using Clock = std::chrono::steady_clock;
 
 DistributedElastic::DistributedElastic(const Session& session, const energies::ElasticEnergy& own,
-                                       const fem::HessianPattern& pattern, const DofOwnership& ownership)
-    : m_session(session), m_vertex_sum(session, ownership), m_pattern(pattern), m_local(own)
+                                       const fem::HessianPattern& pattern, const VertexSum& vertex_sum)
+    : m_session(session), m_vertex_sum(vertex_sum), m_pattern(pattern), m_local(own)
 {
     if (own.rest_shape().volume.size() != pattern.tets().rows())
         fail("DistributedElastic: {} elements in the rank's elastic energy, {} in its Hessian share",

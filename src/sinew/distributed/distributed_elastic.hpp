@@ -4,7 +4,7 @@
 /// gradient are summed over the ranks (every rank gets the whole, bit-identical), the Hessian
 /// is the rank's share (the rank's Hessian pattern, hessian_share()), which the distributed
 /// matrix sums over the ranks (DistributedHessian::prepare). The serial ElasticEnergy of the
-/// rank's elements (the model's, once it keeps only those: Model::keep_elastic_elements) does
+/// rank's elements (the model's, built to keep only those: BodySplit::choose) does
 /// the element work (material batches, kinematics, PSD projection), so every material works as
 /// in a serial run.
 
@@ -20,11 +20,11 @@ public:
     /// @param session  the run's session
     /// @param own  the elastic energy of the rank's elements, in the order of the pattern's
     /// @param pattern  the rank's share of the Hessian pattern (its elements: hessian_share())
-    /// @param ownership  from partition.hpp
+    /// @param vertex_sum  the split's sum over the ranks (BodySplit::vertex_sum)
     /// All references must outlive the term. Throws Error when `own` and `pattern` have
     /// different numbers of elements.
     DistributedElastic(const Session& session, const energies::ElasticEnergy& own, const fem::HessianPattern& pattern,
-                       const DofOwnership& ownership);
+                       const VertexSum& vertex_sum);
 
     std::string_view name() const override { return "elastic"; }
     /// Σ over ranks. Collective.
@@ -48,7 +48,7 @@ public:
 
 private:
     const Session& m_session;
-    VertexSum m_vertex_sum;
+    const VertexSum& m_vertex_sum;
     const fem::HessianPattern& m_pattern;
     const energies::ElasticEnergy& m_local;
     mutable double m_element_seconds = 0;

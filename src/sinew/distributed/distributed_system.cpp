@@ -6,8 +6,6 @@
 #include <sinew/distributed/distributed_damping.hpp>
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
-#include <sinew/distributed/graph_partition.hpp>
-#include <sinew/distributed/vertex_sum.hpp>
 
 namespace sinew::distributed {
 namespace {
@@ -80,30 +78,26 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
                                                            "Hessians: use clamp or abs");
 }
 
-DistributedSystem::DistributedSystem(const Session& session, simulation::Model& model, const std::string& partitioner)
-    : m_session(session), m_system(model.system())
+DistributedSystem::DistributedSystem(const Session& session, simulation::Model& model, const BodySplit& split)
+    : m_session(session), m_split(split), m_system(model.system())
 {
+    // The model was built keeping the rank's elements alone (BodySplit::choose): it holds their
+    // rest shapes and material rows, in the share's order, and no others.
+    if (!split.is_made() || model.elastic_is_whole() || model.elastic_elements() != split.own_elements())
+        fail("DistributedSystem: the model must be built with this split's choose(), keeping the rank's elements");
     const mesh::TetMesh& mesh = model.mesh();
-    if (partitioner != "rcb" && partitioner != "petsc")
-        fail("DistributedSystem: unknown partitioner '{}' (rcb or petsc)", partitioner);
-    m_partition = partitioner == "petsc" ? graph_partition(session, mesh.T, session.size())
-                                         : partition_elements(mesh.X, mesh.T, session.size());
-    m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, model.dofs());
-    m_vertex_sum = std::make_unique<VertexSum>(session, m_ownership);
+    const ElementPartition& partition = split.partition();
+    const DofOwnership& ownership = split.ownership();
     // The step objectives assemble the rank's share of the Hessian (its elements, the vertex
     // blocks it owns) on this pattern; the distributed matrix sums the shares.
     m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), model.dofs(),
-                                                      hessian_share(m_partition, m_ownership, session.rank()));
+                                                      hessian_share(partition, ownership, session.rank()));
     m_system.pattern = m_pattern.get();
-    m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, m_ownership, &model.rest_positions());
-    // The rank holds its elements' rest shapes and material rows alone (in the share's
-    // order), not the whole body's: it needs no other.
-    model.keep_elastic_elements(m_partition.elements[static_cast<std::size_t>(session.rank())],
-                                [sum = m_vertex_sum.get()](const VecX& own, VecX& total) { sum->add(own, total); });
+    m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions());
     for (const auto& term : model.potential().terms()) {
         if (term.get() == &model.elastic())
             m_elastic =
-                &m_potential.add(std::make_unique<DistributedElastic>(session, model.elastic(), *m_pattern, m_ownership));
+                &m_potential.add(std::make_unique<DistributedElastic>(session, model.elastic(), *m_pattern, split.vertex_sum()));
         else
             m_potential.add(std::make_unique<ReplicatedTerm>(*term));
     }
@@ -112,7 +106,7 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     // rank assembles the whole body's K, which the model's own damping would do every step).
     if (const time_integration::RayleighDamping* damping = model.damping()) {
         m_damping = std::make_unique<DistributedDamping>(session, damping->alpha(), damping->beta(), model.mass(),
-                                                         *m_elastic, m_ownership);
+                                                         *m_elastic, split.vertex_sum());
         m_system.damping = m_damping.get();
     }
     optimization::register_linear_solver(
@@ -125,7 +119,7 @@ simulation::ElementExchange DistributedSystem::element_exchange() const
 {
     simulation::ElementExchange exchange;
     const Session& session = m_session;
-    const ElementPartition& partition = m_partition;
+    const ElementPartition& partition = m_split.partition();
     exchange.gather_elements = [&session, &partition](std::span<const double> local, int components) {
         std::vector<int> counts;
         std::size_t total = 0;
@@ -152,10 +146,11 @@ std::string DistributedSystem::rank_report() const
 {
     const int rank = m_session.rank();
     const SolveStatistics& s = m_hessian->statistics();
-    const double values[] = {static_cast<double>(m_partition.elements[static_cast<std::size_t>(rank)].size()),
-                             static_cast<double>(m_ownership.ranges[static_cast<std::size_t>(rank + 1)] -
-                                                 m_ownership.ranges[static_cast<std::size_t>(rank)]),
-                             static_cast<double>(m_ownership.ghosts[static_cast<std::size_t>(rank)].size()),
+    const DofOwnership& ownership = m_split.ownership();
+    const double values[] = {static_cast<double>(m_split.own_elements().size()),
+                             static_cast<double>(ownership.ranges[static_cast<std::size_t>(rank + 1)] -
+                                                 ownership.ranges[static_cast<std::size_t>(rank)]),
+                             static_cast<double>(ownership.ghosts[static_cast<std::size_t>(rank)].size()),
                              m_elastic != nullptr ? m_elastic->element_seconds() : 0.0,
                              s.element_assembly_seconds,
                              s.setup_seconds,

@@ -14,8 +14,9 @@
 /// Example (on every rank, docs/distributed.md):
 ///     distributed::Session session(scene.petsc_options, "");
 ///     distributed::prepare_scene(scene, session.size());   // throws for what is not distributed
-///     simulation::Simulation sim(scene);
-///     distributed::DistributedSystem body(session, sim.model());
+///     distributed::BodySplit split(session, scene.partitioner);
+///     simulation::Simulation sim(scene, split.choose());  // the model keeps the rank's elements
+///     distributed::DistributedSystem body(session, sim.model(), split);
 ///     sim.use_system(&body.system());
 ///     sim.set_element_exchange(body.element_exchange());
 ///     sim.run({.write_outputs = session.rank() == 0});
@@ -23,6 +24,7 @@
 #include <memory>
 #include <string>
 
+#include <sinew/distributed/body_split.hpp>
 #include <sinew/distributed/partition.hpp>
 #include <sinew/distributed/session.hpp>
 #include <sinew/scene/scene.hpp>
@@ -34,7 +36,6 @@ namespace sinew::distributed {
 class DistributedDamping;
 class DistributedElastic;
 class DistributedHessian;
-class VertexSum;
 
 /// Checks that `scene` uses only what the distributed path supports (every integrator: the
 /// implicit backward_euler, bdf2, newmark, implicit_midpoint and quasi_static, and the explicit
@@ -48,21 +49,19 @@ void prepare_scene(scene::Scene& scene, int num_ranks);
 
 class DistributedSystem {
 public:
-    /// @param session, model  outlive this. The model then keeps the elastic energy of the
-    /// rank's elements alone (Model::keep_elastic_elements), and its simulation needs
-    /// element_exchange() for its frames. Registers the "petsc" linear solver for the lifetime
-    /// of this object. Collective.
-    /// @param partitioner  solver.partitioner: "rcb" (partition_elements) or "petsc"
-    ///        (graph_partition)
-    DistributedSystem(const Session& session, simulation::Model& model, const std::string& partitioner = "rcb");
+    /// @param session, model, split  outlive this. The model must have been built with
+    /// split.choose(), so it keeps the elastic energy of the rank's elements alone (Error
+    /// otherwise), and its simulation needs element_exchange() for its frames. Registers the
+    /// "petsc" linear solver for the lifetime of this object. Collective.
+    DistributedSystem(const Session& session, simulation::Model& model, const BodySplit& split);
     ~DistributedSystem();
     DistributedSystem(const DistributedSystem&) = delete;
     DistributedSystem& operator=(const DistributedSystem&) = delete;
 
     /// The view to step (Simulation::use_system).
     const time_integration::MechanicalSystem& system() const { return m_system; }
-    const ElementPartition& partition() const { return m_partition; }
-    const DofOwnership& ownership() const { return m_ownership; }
+    const ElementPartition& partition() const { return m_split.partition(); }
+    const DofOwnership& ownership() const { return m_split.ownership(); }
 
     /// How the ranks make a frame's element fields and a failure diagnosis whole
     /// (Simulation::set_element_exchange): element values gathered on rank 0 in mesh order.
@@ -75,14 +74,12 @@ public:
 
 private:
     const Session& m_session;
-    ElementPartition m_partition;
-    DofOwnership m_ownership;
+    const BodySplit& m_split;
     std::unique_ptr<fem::HessianPattern> m_pattern;  // the rank's share (the system's pattern)
     std::unique_ptr<DistributedHessian> m_hessian;
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;
     std::unique_ptr<DistributedDamping> m_damping;
-    std::unique_ptr<VertexSum> m_vertex_sum;  // the model's sum over the ranks
     time_integration::MechanicalSystem m_system;
 };
 

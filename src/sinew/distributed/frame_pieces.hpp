@@ -5,7 +5,7 @@
 /// barrier so that rank 0 writes the .pvtu only once every piece is in place.
 ///
 /// Example (on every rank):
-///     distributed::DistributedSystem body(session, sim.model());
+///     distributed::DistributedSystem body(session, sim.model(), split);
 ///     sim.set_frame_piece(distributed::frame_piece(session, body));
 ///     simulation::RunOptions options;
 ///     options.write_outputs = session.rank() == 0;

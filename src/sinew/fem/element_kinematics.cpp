@@ -8,22 +8,51 @@
 
 namespace sinew::fem {
 
-RestShape rest_shape(const Points& X, const Tets& T)
+namespace {
+
+/// Dm = [X1−X0, X2−X0, X3−X0] of tet e, checked to have a positive, finite determinant.
+Mat3 checked_rest_edges(const Points& X, const Tets& T, Eigen::Index e, double& det)
+{
+    Mat3 Dm;
+    for (int j = 0; j < 3; ++j) Dm.col(j) = (X.row(T(e, j + 1)) - X.row(T(e, 0))).transpose();
+    det = Dm.determinant();
+    if (!(det > 0) || !std::isfinite(det))
+        fail("tet {} (vertices {} {} {} {}) has non-positive rest volume {}", e, T(e, 0), T(e, 1), T(e, 2), T(e, 3),
+             det / 6);
+    return Dm;
+}
+
+}  // namespace
+
+RestShape rest_shape(const Points& X, const Tets& T, std::span<const int> elements)
 {
     RestShape rest;
-    rest.Dm_inv.resize(T.rows());
-    rest.volume.resize(T.rows());
-    for (Eigen::Index e = 0; e < T.rows(); ++e) {
-        Mat3 Dm;
-        for (int j = 0; j < 3; ++j) Dm.col(j) = (X.row(T(e, j + 1)) - X.row(T(e, 0))).transpose();
-        const double det = Dm.determinant();
-        if (!(det > 0) || !std::isfinite(det))
-            fail("tet {} (vertices {} {} {} {}) has non-positive rest volume {}", e, T(e, 0),
-                 T(e, 1), T(e, 2), T(e, 3), det / 6);
-        rest.Dm_inv[e] = Dm.inverse();
-        rest.volume[e] = det / 6;
+    rest.Dm_inv.resize(elements.size());
+    rest.volume.resize(static_cast<Eigen::Index>(elements.size()));
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+        double det = 0;
+        rest.Dm_inv[k] = checked_rest_edges(X, T, elements[k], det).inverse();
+        rest.volume[static_cast<Eigen::Index>(k)] = det / 6;
     }
     return rest;
+}
+
+RestShape rest_shape(const Points& X, const Tets& T)
+{
+    std::vector<int> every(static_cast<std::size_t>(T.rows()));
+    for (std::size_t e = 0; e < every.size(); ++e) every[e] = static_cast<int>(e);
+    return rest_shape(X, T, every);
+}
+
+VecX rest_volumes(const Points& X, const Tets& T)
+{
+    VecX volume(T.rows());
+    for (Eigen::Index e = 0; e < T.rows(); ++e) {
+        double det = 0;
+        checked_rest_edges(X, T, e, det);
+        volume[e] = det / 6;
+    }
+    return volume;
 }
 
 Eigen::Matrix<double, 9, 12> dF_dx(const Mat3& Dm_inv)

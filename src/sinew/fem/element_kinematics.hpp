@@ -4,6 +4,7 @@
 /// F = Ds Dm⁻¹ and its derivative with respect to the element's 12 vertex coordinates.
 /// See docs/conventions.md for the vec(F) order and the element DOF order.
 
+#include <span>
 #include <vector>
 
 #include <sinew/common/types.hpp>
@@ -21,6 +22,13 @@ struct RestShape {
 /// @param T  #T×4 tets, positively oriented (mesh::validate_mesh guarantees it)
 /// Throws Error naming the tet when one is degenerate or inverted.
 RestShape rest_shape(const Points& X, const Tets& T);
+
+/// The same for the tets `elements` of T alone, in that order (a rank of a distributed run
+/// keeps its own elements' only). Throws Error as rest_shape(X, T) for those tets.
+RestShape rest_shape(const Points& X, const Tets& T, std::span<const int> elements);
+
+/// Every tet's rest volume W = det(Dm)/6, without the inverses. Throws Error as rest_shape().
+VecX rest_volumes(const Points& X, const Tets& T);
 
 /// Deformation gradient of tet `tet` at deformed positions x (3#V interleaved).
 inline Mat3 deformation_gradient(const VecX& x, const Eigen::Vector4i& tet, const Mat3& Dm_inv)

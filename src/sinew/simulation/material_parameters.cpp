@@ -179,7 +179,7 @@ ParameterFile read_parameter_file(const std::filesystem::path& path, int num_tet
 
 BlockParameters block_parameters(const scene::MaterialAssignment& assignment, const materials::Material& material,
                                  const mesh::TetMesh& mesh, const std::vector<int>& elements,
-                                 const ParameterFile* file)
+                                 const ParameterFile* file, const std::vector<bool>* keep)
 {
     const std::string& path = assignment.json_path;
     const auto names = material.parameter_names();
@@ -245,12 +245,17 @@ BlockParameters block_parameters(const scene::MaterialAssignment& assignment, co
 
     BlockParameters out;
     const auto n = static_cast<Eigen::Index>(elements.size());
-    out.rows.resize(n, static_cast<Eigen::Index>(names.size()));
+    Eigen::Index num_kept = n;
+    if (keep != nullptr) num_kept = std::count_if(elements.begin(), elements.end(), [&](int e) {
+        return (*keep)[static_cast<std::size_t>(e)];
+    });
+    out.rows.resize(num_kept, static_cast<Eigen::Index>(names.size()));
     out.density.resize(n);
     // Without a Lamé pair the row starts from the model's defaults (for the parameters that have one).
     std::vector<double> defaults(names.size(), 0.0);
     for (std::size_t i = 0; i < names.size(); ++i) defaults[i] = material.parameter_default(i).value_or(0.0);
     std::vector<double> row = defaults;
+    Eigen::Index kept = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
         const int e = elements[static_cast<std::size_t>(i)];
         if (young || lame) {
@@ -270,7 +275,10 @@ BlockParameters block_parameters(const scene::MaterialAssignment& assignment, co
         for (const auto& [index, source] : overrides) row[static_cast<std::size_t>(index)] = evaluate(*source, mesh, e);
         const std::string problem = material.check_parameters(row.data());
         if (!problem.empty()) throw SceneError(path, fmt::format("{}: {}", where(mesh, e), problem));
-        out.rows.row(i) = Eigen::Map<const Eigen::RowVectorXd>(row.data(), static_cast<Eigen::Index>(row.size()));
+        const materials::SmallStrainModuli moduli = material.small_strain_moduli(row.data());
+        out.max_p_wave_modulus = std::max(out.max_p_wave_modulus, moduli.bulk + 4 * moduli.shear / 3);
+        if (keep == nullptr || (*keep)[static_cast<std::size_t>(e)])
+            out.rows.row(kept++) = Eigen::Map<const Eigen::RowVectorXd>(row.data(), static_cast<Eigen::Index>(row.size()));
         const double density = evaluate(sources.at("density"), mesh, e);
         if (!(density > 0))
             throw SceneError(sources.at("density").origin,

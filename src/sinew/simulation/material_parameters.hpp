@@ -38,8 +38,13 @@ ParameterFile read_parameter_file(const std::filesystem::path& path, int num_tet
 
 /// The parameter rows and densities of the tets of one material entry.
 struct BlockParameters {
-    energies::ParameterRows rows;  ///< #elements × material.num_parameters(), row i for elements[i]
-    VecX density;                  ///< #elements densities (kg/m³)
+    /// #elements × material.num_parameters(), row i for elements[i]; with `keep`, one row per
+    /// kept element, in the order of `elements`
+    energies::ParameterRows rows;
+    VecX density;                  ///< #elements densities (kg/m³), kept or not
+    /// The largest small-strain P-wave modulus K + 4μ/3 over all the elements, kept or not
+    /// (Pa): the entry's part of the model's stiffness scale.
+    double max_p_wave_modulus = 0;
 };
 
 /// Evaluates a material entry on its tets. The row of a tet starts from
@@ -51,12 +56,15 @@ struct BlockParameters {
 /// @param mesh        the simulation mesh on its rest shape (centroids; cell arrays)
 /// @param elements    the entry's tets
 /// @param file        the entry's parameter file, read (null when it has none)
+/// @param keep        null to keep every element's row; else keep[e] says whether tet e's row
+///                    is kept (a rank of a distributed run keeps its own). Every element is
+///                    evaluated and checked either way, so every process refuses the same.
 /// Throws SceneError naming the JSON path, and the tet and its centroid where a value is bad
 /// (non-finite, outside the model's admissible set, a non-positive density), or when a
 /// quantity is missing, given twice or unknown.
 BlockParameters block_parameters(const scene::MaterialAssignment& assignment, const materials::Material& material,
                                  const mesh::TetMesh& mesh, const std::vector<int>& elements,
-                                 const ParameterFile* file);
+                                 const ParameterFile* file, const std::vector<bool>* keep = nullptr);
 
 /// A per-tet field of the material parameters, for output: #T values, NaN on tets whose model
 /// has no such parameter.

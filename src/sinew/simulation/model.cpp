@@ -96,75 +96,21 @@ contact::Pose ObstacleMotion::pose(double t) const
     return {m.R, center - m.R * center + m.u};
 }
 
-Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
+Model::Model(const scene::Scene& scene, const ChooseElements& choose) : m_mesh(load_mesh(scene.mesh))
 {
     const int nv = m_mesh.num_vertices();
     const int nt = m_mesh.num_tets();
     m_boundary = mesh::boundary_faces(m_mesh.T);
     m_rest = flatten(m_mesh.X);
-    fem::RestShape rest;
+    // Every tet's volume (the mass needs them all), which checks every tet.
+    VecX volumes;
     try {
-        rest = fem::rest_shape(m_mesh.X, m_mesh.T);
+        volumes = fem::rest_volumes(m_mesh.X, m_mesh.T);
     } catch (const Error& e) {
         // The file was validated on load, so this comes from the scene's transform.
         throw SceneError(scene.mesh.scale != 1 ? "/mesh/scale" : "/mesh",
                          fmt::format("the transformed mesh is degenerate: {}", e.what()));
     }
-
-    // Materials: later assignments override earlier ones.
-    m_material_of_element = VecXi::Constant(nt, -1);
-    for (std::size_t a = 0; a < scene.materials.size(); ++a)
-        for (int e : select_elements(scene.materials[a].elements, m_mesh)) m_material_of_element[e] = static_cast<int>(a);
-    for (int e = 0; e < nt; ++e)
-        if (m_material_of_element[e] < 0)
-            throw SceneError("/materials", fmt::format("tet {} is selected by no material (give the first "
-                                                       "material no \"select\" to cover everything)", e));
-
-    std::vector<energies::MaterialBlock> blocks;
-    m_density.resize(nt);
-    double stiffness_scale = 0;
-    // Per-tet fields of the parameters for output (NaN on tets whose model lacks one).
-    VecX shear_modulus = VecX::Constant(nt, std::nan(""));
-    VecX bulk_modulus = VecX::Constant(nt, std::nan(""));
-    const auto parameter_field = [&](const std::string& name) -> VecX& {
-        for (ParameterField& field : m_parameter_fields)
-            if (field.name == name) return field.values;
-        m_parameter_fields.push_back({name, VecX::Constant(nt, std::nan(""))});
-        return m_parameter_fields.back().values;
-    };
-    for (std::size_t a = 0; a < scene.materials.size(); ++a) {
-        const scene::MaterialAssignment& assignment = scene.materials[a];
-        energies::MaterialBlock block;
-        block.material = materials::make_material(assignment.model);
-        for (int e = 0; e < nt; ++e)
-            if (m_material_of_element[e] == static_cast<int>(a)) block.elements.push_back(e);
-        if (block.elements.empty()) {
-            warn("{}: material {} is overridden everywhere by later materials", assignment.json_path, a);
-            continue;
-        }
-        const std::optional<ParameterFile> file =
-            assignment.parameter_file ? std::optional(read_parameter_file(*assignment.parameter_file, nt)) : std::nullopt;
-        BlockParameters parameters =
-            block_parameters(assignment, *block.material, m_mesh, block.elements, file ? &*file : nullptr);
-        const auto names = block.material->parameter_names();
-        for (Eigen::Index i = 0; i < parameters.rows.rows(); ++i) {
-            const int e = block.elements[static_cast<std::size_t>(i)];
-            const materials::SmallStrainModuli moduli = block.material->small_strain_moduli(parameters.rows.row(i).data());
-            stiffness_scale = std::max(stiffness_scale, moduli.bulk + 4 * moduli.shear / 3);
-            m_density[e] = parameters.density[i];
-            shear_modulus[e] = moduli.shear;
-            bulk_modulus[e] = moduli.bulk;
-            for (std::size_t k = 0; k < names.size(); ++k)
-                parameter_field("parameter_" + std::string(names[k]))[e] = parameters.rows(i, static_cast<Eigen::Index>(k));
-        }
-        block.parameters = std::move(parameters.rows);
-        blocks.push_back(std::move(block));
-    }
-    m_parameter_fields.push_back({"shear_modulus", std::move(shear_modulus)});
-    m_parameter_fields.push_back({"bulk_modulus", std::move(bulk_modulus)});
-
-    m_mass = std::make_unique<fem::Mass>(m_mesh.T, nv, rest.volume, m_density, scene.time.mass);
-    const double total_volume = rest.volume.sum();
 
     // Fixed DOFs: the scene's fixed and prescribed vertices, and vertices used by no tet
     // (they carry no mass and no stiffness; some real meshes have them).
@@ -182,15 +128,118 @@ Model::Model(const scene::Scene& scene) : m_mesh(load_mesh(scene.mesh))
             for (int k = 0; k < 3; ++k) fixed[3 * v + k] = fixed[3 * v + k] || motion.axes[k];
         m_prescribed.push_back(std::move(group));
     }
+    fem::DofMap dofs(fixed);
+
+    // The elements whose elastic energy this process holds: all, or the chosen ones; kept_as[e]
+    // is tet e's place among them (−1 for one left to other processes).
+    std::vector<int> kept_as(static_cast<std::size_t>(nt), -1);
+    if (choose) {
+        KeptElements kept = choose(m_mesh, dofs);
+        if (!kept.sum) fail("Model: a model keeping some elements needs the sum over the processes");
+        for (std::size_t k = 0; k < kept.elements.size(); ++k) {
+            const int e = kept.elements[k];
+            if (e < 0 || e >= nt) fail("Model: kept element {} is not one of the {} tets", e, nt);
+            if (kept_as[static_cast<std::size_t>(e)] >= 0) fail("Model: kept element {} is chosen twice", e);
+            kept_as[static_cast<std::size_t>(e)] = static_cast<int>(k);
+        }
+        m_elastic_elements = std::move(kept.elements);
+        m_sum_over_processes = std::move(kept.sum);
+        m_elastic_is_whole = false;
+        m_elastic_tets.resize(static_cast<Eigen::Index>(m_elastic_elements.size()), 4);
+        for (std::size_t k = 0; k < m_elastic_elements.size(); ++k)
+            m_elastic_tets.row(static_cast<Eigen::Index>(k)) = m_mesh.T.row(m_elastic_elements[k]);
+    } else {
+        for (int e = 0; e < nt; ++e) kept_as[static_cast<std::size_t>(e)] = e;
+    }
+    const Tets& elastic_tets = m_elastic_is_whole ? m_mesh.T : m_elastic_tets;
+    const int num_kept = static_cast<int>(elastic_tets.rows());
+    std::vector<bool> keep(static_cast<std::size_t>(nt));
+    for (int e = 0; e < nt; ++e) keep[static_cast<std::size_t>(e)] = kept_as[static_cast<std::size_t>(e)] >= 0;
+    fem::RestShape rest = m_elastic_is_whole ? fem::rest_shape(m_mesh.X, m_mesh.T)
+                                             : fem::rest_shape(m_mesh.X, m_mesh.T, m_elastic_elements);
+
+    // Materials: later assignments override earlier ones.
+    VecXi material_of_tet = VecXi::Constant(nt, -1);
+    for (std::size_t a = 0; a < scene.materials.size(); ++a)
+        for (int e : select_elements(scene.materials[a].elements, m_mesh)) material_of_tet[e] = static_cast<int>(a);
+    for (int e = 0; e < nt; ++e)
+        if (material_of_tet[e] < 0)
+            throw SceneError("/materials", fmt::format("tet {} is selected by no material (give the first "
+                                                       "material no \"select\" to cover everything)", e));
+
+    // Every tet's density (for the mass); the kept elements' parameter rows and output arrays.
+    std::vector<energies::MaterialBlock> blocks;
+    VecX density_of_tet(nt);
+    double stiffness_scale = 0;
+    // Per-element fields of the parameters for output (NaN on elements whose model lacks one).
+    VecX shear_modulus = VecX::Constant(num_kept, std::nan(""));
+    VecX bulk_modulus = VecX::Constant(num_kept, std::nan(""));
+    const auto parameter_field = [&](const std::string& name) -> std::size_t {
+        for (std::size_t f = 0; f < m_parameter_fields.size(); ++f)
+            if (m_parameter_fields[f].name == name) return f;
+        m_parameter_fields.push_back({name, VecX::Constant(num_kept, std::nan(""))});
+        return m_parameter_fields.size() - 1;
+    };
+    for (std::size_t a = 0; a < scene.materials.size(); ++a) {
+        const scene::MaterialAssignment& assignment = scene.materials[a];
+        std::vector<int> elements;
+        for (int e = 0; e < nt; ++e)
+            if (material_of_tet[e] == static_cast<int>(a)) elements.push_back(e);
+        if (elements.empty()) {
+            warn("{}: material {} is overridden everywhere by later materials", assignment.json_path, a);
+            continue;
+        }
+        energies::MaterialBlock block;
+        block.material = materials::make_material(assignment.model);
+        const std::optional<ParameterFile> file =
+            assignment.parameter_file ? std::optional(read_parameter_file(*assignment.parameter_file, nt)) : std::nullopt;
+        BlockParameters parameters = block_parameters(assignment, *block.material, m_mesh, elements,
+                                                      file ? &*file : nullptr, m_elastic_is_whole ? nullptr : &keep);
+        stiffness_scale = std::max(stiffness_scale, parameters.max_p_wave_modulus);
+        // Every process names the same fields, whether it keeps elements of this entry or not.
+        const auto names = block.material->parameter_names();
+        std::vector<std::size_t> fields;
+        for (std::string_view name : names) fields.push_back(parameter_field("parameter_" + std::string(name)));
+        Eigen::Index row = 0;
+        for (std::size_t i = 0; i < elements.size(); ++i) {
+            const int e = elements[i];
+            density_of_tet[e] = parameters.density[static_cast<Eigen::Index>(i)];
+            const int k = kept_as[static_cast<std::size_t>(e)];
+            if (k < 0) continue;
+            const materials::SmallStrainModuli moduli = block.material->small_strain_moduli(parameters.rows.row(row).data());
+            shear_modulus[k] = moduli.shear;
+            bulk_modulus[k] = moduli.bulk;
+            for (std::size_t j = 0; j < names.size(); ++j)
+                m_parameter_fields[fields[j]].values[k] = parameters.rows(row, static_cast<Eigen::Index>(j));
+            block.elements.push_back(k);
+            ++row;
+        }
+        if (block.elements.empty()) continue;  // none of this entry's elements is kept here
+        block.parameters = std::move(parameters.rows);
+        blocks.push_back(std::move(block));
+    }
+    m_parameter_fields.push_back({"shear_modulus", std::move(shear_modulus)});
+    m_parameter_fields.push_back({"bulk_modulus", std::move(bulk_modulus)});
+
+    m_mass = std::make_unique<fem::Mass>(m_mesh.T, nv, volumes, density_of_tet, scene.time.mass);
+    const double total_volume = volumes.sum();
+    // The per-element output arrays: the kept elements', in their order.
+    m_material_of_element.resize(num_kept);
+    m_density.resize(num_kept);
+    for (int e = 0; e < nt; ++e)
+        if (const int k = kept_as[static_cast<std::size_t>(e)]; k >= 0) {
+            m_material_of_element[k] = material_of_tet[e];
+            m_density[k] = density_of_tet[e];
+        }
+
     // Without the whole body's Hessian (a distributed run) the pattern has no elements: it
     // holds the DOF map, and stepping this model's own system fails, naming the pattern.
-    m_pattern = std::make_unique<fem::HessianPattern>(scene.whole_body_hessian ? m_mesh.T : Tets(), nv,
-                                                      fem::DofMap(fixed));
+    m_pattern = std::make_unique<fem::HessianPattern>(scene.whole_body_hessian ? m_mesh.T : Tets(), nv, std::move(dofs));
 
-    m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(m_mesh.X, m_mesh.T, std::move(rest), std::move(blocks)));
+    m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(m_mesh.X, elastic_tets, std::move(rest), std::move(blocks)));
     if (scene.damping.mass > 0 || scene.damping.stiffness > 0) {
         m_damping = std::make_unique<time_integration::RayleighDamping>(scene.damping.mass, scene.damping.stiffness, *m_mass,
-                                                                        *m_elastic, m_mesh.T, nv, *m_pattern);
+                                                                        *m_elastic, elastic_tets, nv, *m_pattern);
     }
     if (scene.gravity.norm() > 0)
         m_gravity = &m_potential.add(std::make_unique<energies::Gravity>(m_mass->vertex_masses(), scene.gravity));
@@ -385,77 +434,6 @@ VecX Model::whole_elastic_gradient(const VecX& q) const
         m_sum_over_processes(own, gradient);
     }
     return gradient;
-}
-
-void Model::keep_elastic_elements(std::vector<int> elements, SumOverProcesses sum)
-{
-    if (!m_elastic_is_whole) fail("Model::keep_elastic_elements: the model keeps some elements already");
-    if (!sum) fail("Model::keep_elastic_elements: a model keeping some elements needs the sum over the processes");
-    const int nt = m_mesh.num_tets();
-    const int n = static_cast<int>(elements.size());
-    std::vector<int> kept_as(static_cast<std::size_t>(nt), -1);
-    for (int k = 0; k < n; ++k) {
-        const int e = elements[static_cast<std::size_t>(k)];
-        if (e < 0 || e >= nt) fail("Model::keep_elastic_elements: element {} is not one of the {} tets", e, nt);
-        if (kept_as[static_cast<std::size_t>(e)] >= 0)
-            fail("Model::keep_elastic_elements: element {} is given twice", e);
-        kept_as[static_cast<std::size_t>(e)] = k;
-    }
-    const energies::ElasticEnergy& whole = *m_elastic;
-    m_elastic_tets.resize(n, 4);
-    fem::RestShape rest;
-    rest.Dm_inv.resize(static_cast<std::size_t>(n));
-    rest.volume.resize(n);
-    for (int k = 0; k < n; ++k) {
-        const int e = elements[static_cast<std::size_t>(k)];
-        m_elastic_tets.row(k) = m_mesh.T.row(e);
-        rest.Dm_inv[static_cast<std::size_t>(k)] = whole.rest_shape().Dm_inv[static_cast<std::size_t>(e)];
-        rest.volume[k] = whole.rest_shape().volume[e];
-    }
-    // Each block keeps its kept elements' parameter rows, in the block's order.
-    std::vector<energies::MaterialBlock> blocks;
-    for (const energies::MaterialBlock& block : whole.blocks()) {
-        energies::MaterialBlock kept;
-        kept.material = block.material;
-        std::vector<Eigen::Index> rows;
-        for (std::size_t i = 0; i < block.elements.size(); ++i) {
-            const int k = kept_as[static_cast<std::size_t>(block.elements[i])];
-            if (k < 0) continue;
-            kept.elements.push_back(k);
-            rows.push_back(static_cast<Eigen::Index>(i));
-        }
-        if (rows.empty()) continue;
-        kept.parameters.resize(static_cast<Eigen::Index>(rows.size()), block.parameters.cols());
-        for (std::size_t i = 0; i < rows.size(); ++i)
-            kept.parameters.row(static_cast<Eigen::Index>(i)) = block.parameters.row(rows[i]);
-        blocks.push_back(std::move(kept));
-    }
-    m_elastic = &m_potential.replace(
-        whole, std::make_unique<energies::ElasticEnergy>(m_mesh.X, m_elastic_tets, std::move(rest), std::move(blocks)));
-    // The damping's K is the kept elements' too (the old one referred to the freed energy).
-    if (m_damping) {
-        m_damping = std::make_unique<time_integration::RayleighDamping>(
-            m_damping->alpha(), m_damping->beta(), *m_mass, *m_elastic, m_elastic_tets, m_mesh.num_vertices(), *m_pattern);
-        m_system.damping = m_damping.get();
-    }
-    // The per-element output arrays follow the kept elements (the mass was made from the
-    // densities already).
-    VecXi material(n);
-    VecX density(n);
-    for (int k = 0; k < n; ++k) {
-        material[k] = m_material_of_element[elements[static_cast<std::size_t>(k)]];
-        density[k] = m_density[elements[static_cast<std::size_t>(k)]];
-    }
-    m_material_of_element = std::move(material);
-    m_density = std::move(density);
-    for (ParameterField& field : m_parameter_fields) {
-        VecX kept(n);
-        for (int k = 0; k < n; ++k) kept[k] = field.values[elements[static_cast<std::size_t>(k)]];
-        field.values = std::move(kept);
-    }
-    m_elastic_elements = std::move(elements);
-    m_elastic_is_whole = false;
-    m_sum_over_processes = std::move(sum);
 }
 
 void Model::prescribe(double t, VecX& q) const

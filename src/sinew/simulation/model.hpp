@@ -67,13 +67,39 @@ struct ScriptedSpring {
     double stiffness;
 };
 
+/// How processes that each keep some elements make the whole body's 3#V vector from their
+/// elements' contributions: total += the sum over the processes of their `own`, on every
+/// process (collective).
+using SumOverProcesses = std::function<void(const VecX& own, VecX& total)>;
+
+/// The elements a process keeps (a rank of a distributed run: its partition's) and how the
+/// processes sum their parts.
+struct KeptElements {
+    std::vector<int> elements;  ///< distinct tet indices, in the order elastic() is to have them
+    SumOverProcesses sum;
+};
+
+/// Chooses the kept elements once the mesh (on its rest shape, transformed as the scene says)
+/// and its DOF map are known, before any element's rest shape or material row is stored.
+using ChooseElements = std::function<KeptElements(const mesh::TetMesh& mesh, const fem::DofMap& dofs)>;
+
 /// The discretized body. Not copyable or movable: system() points into it.
 class Model {
 public:
     /// Builds everything from a validated scene. Throws SceneError naming the JSON path of a
     /// selector that selects nothing or a material with impossible parameters, InputError for
     /// an unreadable mesh.
-    explicit Model(const scene::Scene& scene);
+    ///
+    /// With `choose`, the model keeps the elastic energy of the chosen elements alone: their
+    /// rest shapes, material rows and per-element output arrays (material, density, parameter
+    /// fields), never the others', so that a rank of a distributed run holds only its own.
+    /// Every element is still checked (a degenerate tet, an impossible parameter anywhere is
+    /// refused by every process alike), and the mass, the stiffness and density scales are
+    /// the whole body's. The potential and the damping are then this process's part of the
+    /// body's; where the model needs the whole body's elastic forces (the first contact's
+    /// barrier stiffness, whole_elastic_gradient()) it sums them with the chosen `sum`.
+    /// Throws Error when the chosen elements are out of range or repeated, or `sum` is null.
+    explicit Model(const scene::Scene& scene, const ChooseElements& choose = {});
     Model(const Model&) = delete;
     Model& operator=(const Model&) = delete;
 
@@ -82,26 +108,13 @@ public:
     const Triangles& boundary() const { return m_boundary; }
     const VecX& rest_positions() const { return m_rest; }
     /// The elastic energy of the elements this process holds: every element, in mesh order,
-    /// unless keep_elastic_elements() chose some (a rank of a distributed run).
+    /// unless the model was built to keep some (a rank of a distributed run).
     const energies::ElasticEnergy& elastic() const { return *m_elastic; }
     /// True while elastic() has every element, in mesh order.
     bool elastic_is_whole() const { return m_elastic_is_whole; }
     /// The mesh elements of elastic(), in its order (its element k is mesh element
     /// elastic_elements()[k]); empty while elastic_is_whole().
     const std::vector<int>& elastic_elements() const { return m_elastic_elements; }
-    /// How processes that each keep some elements make the whole body's 3#V vector from
-    /// their elements' contributions: total += the sum over the processes of their `own`, on
-    /// every process (collective).
-    using SumOverProcesses = std::function<void(const VecX& own, VecX& total)>;
-    /// Keeps the elastic energy of `elements` alone (distinct tet indices, in the order its
-    /// elements are to have) and frees the rest shapes, material rows and per-element output
-    /// arrays (material, density, parameter fields) of the others, so that a rank of a
-    /// distributed run holds only its own. The potential and the damping are
-    /// then this process's part of the body's; where the model needs the whole body's elastic
-    /// forces (the first contact's barrier stiffness, whole_elastic_gradient()) it sums them
-    /// with `sum`. Throws Error for an index out of range or repeated, a null `sum`, or when an
-    /// earlier call kept some already.
-    void keep_elastic_elements(std::vector<int> elements, SumOverProcesses sum);
     /// ∇V_el(q) of the whole body (3#V), on every process: collective when the model keeps
     /// some elements.
     VecX whole_elastic_gradient(const VecX& q) const;
@@ -113,7 +126,7 @@ public:
     const fem::Mass& mass() const { return *m_mass; }
     const fem::DofMap& dofs() const { return m_pattern->dofs(); }
     /// The next three have one value per tet in mesh order, or per kept element in
-    /// elastic_elements()'s order once the model keeps some (keep_elastic_elements).
+    /// elastic_elements()'s order when the model keeps some.
     /// Material assignment index (into the scene's materials) of each tet.
     const VecXi& material_of_element() const { return m_material_of_element; }
     /// Each tet's mass density (kg/m³).
@@ -159,8 +172,8 @@ private:
     energies::Potential m_potential;
     const energies::ElasticEnergy* m_elastic = nullptr;
     bool m_elastic_is_whole = true;
-    std::vector<int> m_elastic_elements;  // keep_elastic_elements()
-    Tets m_elastic_tets;                  // their tets (the damping's K refers to them)
+    std::vector<int> m_elastic_elements;  // the kept ones (empty while whole)
+    Tets m_elastic_tets;                  // their tets (the elastic energy and damping's K refer to them)
     SumOverProcesses m_sum_over_processes;
     energies::Gravity* m_gravity = nullptr;
     energies::NodalForces* m_forces = nullptr;

@@ -48,7 +48,7 @@ struct FramePiece {
 };
 
 /// How the processes of a distributed run gather what each computes on its own elements when
-/// the model keeps only those (Model::keep_elastic_elements): a whole frame's cell fields, a
+/// the model keeps only those (Model's ChooseElements): a whole frame's cell fields, a
 /// failed step's diagnosis. Every process calls it, so it may communicate.
 struct ElementExchange {
     /// `local` holds `components` values per element of this process's Model::elastic_elements(),
@@ -105,7 +105,9 @@ struct RunSummary {
 class Simulation {
 public:
     /// Builds the model and the integrator. Throws on bad scene content (SceneError with path).
-    explicit Simulation(const scene::Scene& scene);
+    /// @param choose  the elements the model keeps (Model's constructor; a rank of a
+    ///        distributed run: BodySplit::choose); empty for the whole body
+    explicit Simulation(const scene::Scene& scene, const ChooseElements& choose = {});
 
     const scene::Scene& scene() const { return m_scene; }
     Model& model() { return *m_model; }

@@ -74,8 +74,13 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     ASSERT_EQ(session.size(), 1);
     prepare_scene(scene, session.size());
     EXPECT_EQ(scene.integrator_options.optimizer.linear_solver, "petsc");
-    simulation::Simulation distributed(scene);
-    const DistributedSystem body(session, distributed.model());
+    BodySplit split(session, "rcb");
+    simulation::Simulation distributed(scene, split.choose());
+    const DistributedSystem body(session, distributed.model(), split);
+    // One model per split, and a system only on a model built with it.
+    EXPECT_THROW(simulation::Simulation(scene, split.choose()), Error);
+    EXPECT_THROW(DistributedSystem(session, serial.model(), split), Error);
+    EXPECT_THROW(BodySplit(session, "metis"), Error);
     distributed.use_system(&body.system());
     for (int k = 0; k < 5; ++k) ASSERT_TRUE(distributed.step().ok()) << "step " << k;
 

@@ -1,8 +1,9 @@
-// A model that keeps some elements' elastic energy only (Model::keep_elastic_elements, what a
+// A model built to keep some elements' elastic energy only (Model's ChooseElements, what a
 // rank of a distributed run does): two models keeping complementary sets, in shuffled orders,
 // sum to the whole body's energy and gradient, and each kept element has the whole body's
 // rest shape, material and parameters (its ψ, F and P are the whole model's for that element,
-// its material, density and parameter fields too).
+// its material, density and parameter fields too); the mass and the scales stay the whole
+// body's, and every element is checked whichever a model keeps.
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,14 @@ const char* kTwoMaterialDampedBeam = R"~({
 // One process: its own contributions are the whole.
 void add_this_process_part(const VecX& own, VecX& total) { total += own; }
 
+// Keeps `elements`, summing with `sum`.
+simulation::ChooseElements keeping(std::vector<int> elements, simulation::SumOverProcesses sum = add_this_process_part)
+{
+    return [elements = std::move(elements), sum = std::move(sum)](const mesh::TetMesh&, const fem::DofMap&) {
+        return simulation::KeptElements{elements, sum};
+    };
+}
+
 struct ElementSplit {
     std::vector<int> first, second;  // complementary, each shuffled
 };
@@ -60,16 +69,22 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
 {
     const scene::Scene scene = scene_from_text(kTwoMaterialDampedBeam);
     const simulation::Simulation whole_simulation(scene);
-    simulation::Simulation a_simulation(scene);
-    simulation::Simulation b_simulation(scene);
     const simulation::Model& whole = whole_simulation.model();
-    simulation::Model& a = a_simulation.model();
-    simulation::Model& b = b_simulation.model();
     const int nt = whole.mesh().num_tets();
     ASSERT_GT(whole.elastic().num_blocks(), 1) << "both materials cover elements";
     const ElementSplit split = split_every_third(nt);
-    a.keep_elastic_elements(split.first, add_this_process_part);
-    b.keep_elastic_elements(split.second, add_this_process_part);
+    // The choice is made on the scene's mesh and DOF map, once.
+    int chosen = 0;
+    simulation::Simulation a_simulation(scene, [&](const mesh::TetMesh& mesh, const fem::DofMap& dofs) {
+        ++chosen;
+        EXPECT_EQ(mesh.num_tets(), nt);
+        EXPECT_EQ(dofs.num_free(), whole.dofs().num_free());
+        return simulation::KeptElements{split.first, add_this_process_part};
+    });
+    EXPECT_EQ(chosen, 1);
+    simulation::Simulation b_simulation(scene, keeping(split.second));
+    const simulation::Model& a = a_simulation.model();
+    const simulation::Model& b = b_simulation.model();
     EXPECT_TRUE(whole.elastic_is_whole());
     EXPECT_FALSE(a.elastic_is_whole());
     EXPECT_EQ(a.elastic_elements(), split.first);
@@ -86,14 +101,19 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
     EXPECT_LT((g_parts - g_whole).cwiseAbs().maxCoeff(), 1e-10 * g_whole.cwiseAbs().maxCoeff());
     // Where the model needs the whole body's elastic forces it sums over the processes; here
     // a "sum" that adds the other model's part stands for the second process.
-    simulation::Simulation c_simulation(scene);
-    c_simulation.model().keep_elastic_elements(split.first, [&](const VecX& own, VecX& total) {
-        total += own;
-        b.elastic().add_gradient(q, 1.0, total);
-    });
+    simulation::Simulation c_simulation(scene, keeping(split.first, [&](const VecX& own, VecX& total) {
+                                            total += own;
+                                            b.elastic().add_gradient(q, 1.0, total);
+                                        }));
     EXPECT_LT((c_simulation.model().whole_elastic_gradient(q) - g_whole).cwiseAbs().maxCoeff(),
               1e-10 * g_whole.cwiseAbs().maxCoeff());
     EXPECT_EQ(whole.whole_elastic_gradient(q), g_whole);
+    // The mass and the scales of the stopping test are the whole body's on every process.
+    EXPECT_EQ(a.mass().total(), whole.mass().total());
+    EXPECT_EQ(a.mass().vertex_masses(), whole.mass().vertex_masses());
+    EXPECT_EQ(a.system().stiffness_scale, whole.system().stiffness_scale);
+    EXPECT_EQ(b.system().stiffness_scale, whole.system().stiffness_scale);
+    EXPECT_EQ(a.system().density_scale, whole.system().density_scale);
     // The model's potential is then its part of the body's: the other terms come once per model.
     EXPECT_NEAR(a.potential().value(q) - a.elastic().value(q), whole.potential().value(q) - W, 1e-9 * std::abs(W));
 
@@ -127,35 +147,54 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
         }
         EXPECT_EQ(part->density().size(), static_cast<Eigen::Index>(part->elastic_elements().size()));
     }
-    // The damping was made anew on the kept energy, with the scene's coefficients.
+    // The damping is made on the kept energy, with the scene's coefficients.
     ASSERT_NE(a.damping(), nullptr);
     EXPECT_EQ(a.damping()->alpha(), 0.5);
     EXPECT_EQ(a.damping()->beta(), 0.01);
     EXPECT_EQ(a.system().damping, a.damping());
 }
 
-TEST(KeptElements, ElementsOutOfRangeRepeatedOrKeptTwiceAreRefused)
+TEST(KeptElements, ElementsOutOfRangeOrRepeatedAreRefused)
 {
     const scene::Scene scene = scene_from_text(kTwoMaterialDampedBeam);
-    simulation::Simulation simulation(scene);
-    simulation::Model& model = simulation.model();
-    const int nt = model.mesh().num_tets();
-    EXPECT_THROW(model.keep_elastic_elements({0, nt}, add_this_process_part), Error);
-    EXPECT_THROW(model.keep_elastic_elements({-1}, add_this_process_part), Error);
-    EXPECT_THROW(model.keep_elastic_elements({3, 1, 3}, add_this_process_part), Error);
-    EXPECT_THROW(model.keep_elastic_elements({1, 2}, nullptr), Error);
-    EXPECT_TRUE(model.elastic_is_whole()) << "a refused call changes nothing";
-    model.keep_elastic_elements({1, 2}, add_this_process_part);
-    EXPECT_THROW(model.keep_elastic_elements({1}, add_this_process_part), Error);
+    const int nt = simulation::Simulation(scene).model().mesh().num_tets();
+    EXPECT_THROW(simulation::Simulation(scene, keeping({0, nt})), Error);
+    EXPECT_THROW(simulation::Simulation(scene, keeping({-1})), Error);
+    EXPECT_THROW(simulation::Simulation(scene, keeping({3, 1, 3})), Error);
+    EXPECT_THROW(simulation::Simulation(scene, keeping({1, 2}, nullptr)), Error);
     // Its frames and diagnoses need the processes' exchange, which a lone model lacks.
-    EXPECT_THROW(simulation::diagnose_elements(model, model.rest_positions()), Error);
     scene::Scene writing = scene;
     writing.output.directory = temp_dir("kept_elements_without_exchange");
-    simulation::Simulation lone(writing);
-    lone.model().keep_elastic_elements({0}, add_this_process_part);
+    simulation::Simulation lone(writing, keeping({0}));
+    EXPECT_THROW(simulation::diagnose_elements(lone.model(), lone.model().rest_positions()), Error);
     simulation::RunOptions no_steps;
     no_steps.max_steps = 0;
     EXPECT_THROW(lone.run(no_steps), Error);
+}
+
+// Every element is evaluated and checked, kept or not: the ranks of a distributed run refuse
+// the same scene with the same message, none left waiting for the others.
+TEST(KeptElements, AnImpossibleParameterOnElementsKeptElsewhereIsStillRefused)
+{
+    const scene::Scene scene = scene_from_text(R"~({
+        "mesh": {"box": {"min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "cells": [4, 2, 2]}},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": "1e5 * (x - 0.1)", "poisson_ratio": 0.4}]
+    })~");
+    // Keep the elements where E > 0 only.
+    const mesh::TetMesh box = simulation::Simulation(scene_from_text(kTwoMaterialDampedBeam)).model().mesh();
+    std::vector<int> positive;
+    for (int e = 0; e < box.num_tets(); ++e) {
+        double x = 0;
+        for (int a = 0; a < 4; ++a) x += box.X(box.T(e, a), 0) / 4;
+        if (x > 0.2) positive.push_back(e);
+    }
+    ASSERT_FALSE(positive.empty());
+    try {
+        simulation::Simulation kept(scene, keeping(positive));
+        FAIL() << "a negative Young's modulus on elements the model does not keep was accepted";
+    } catch (const SceneError& error) {
+        EXPECT_EQ(error.json_path(), "/materials/0");
+    }
 }
 
 }  // namespace

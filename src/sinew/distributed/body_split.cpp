@@ -1,0 +1,59 @@
+#include <sinew/distributed/body_split.hpp>
+
+#include <sinew/common/error.hpp>
+#include <sinew/distributed/graph_partition.hpp>
+
+namespace sinew::distributed {
+
+BodySplit::BodySplit(const Session& session, std::string partitioner)
+    : m_session(session), m_partitioner(std::move(partitioner))
+{
+    if (m_partitioner != "rcb" && m_partitioner != "petsc")
+        fail("BodySplit: unknown partitioner '{}' (rcb or petsc)", m_partitioner);
+}
+
+simulation::ChooseElements BodySplit::choose()
+{
+    return [this](const mesh::TetMesh& mesh, const fem::DofMap& dofs) { return make(mesh, dofs); };
+}
+
+simulation::KeptElements BodySplit::make(const mesh::TetMesh& mesh, const fem::DofMap& dofs)
+{
+    if (is_made()) fail("BodySplit: the body is split already (one model per split)");
+    m_partition = m_partitioner == "petsc" ? graph_partition(m_session, mesh.T, m_session.size())
+                                           : partition_elements(mesh.X, mesh.T, m_session.size());
+    m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, dofs);
+    m_vertex_sum = std::make_unique<VertexSum>(m_session, *m_ownership);
+    return {own_elements(), [sum = m_vertex_sum.get()](const VecX& own, VecX& total) { sum->add(own, total); }};
+}
+
+void BodySplit::require_made() const
+{
+    if (!is_made()) fail("BodySplit: no model was built with choose() yet, so the body is not split");
+}
+
+const ElementPartition& BodySplit::partition() const
+{
+    require_made();
+    return m_partition;
+}
+
+const DofOwnership& BodySplit::ownership() const
+{
+    require_made();
+    return *m_ownership;
+}
+
+const VertexSum& BodySplit::vertex_sum() const
+{
+    require_made();
+    return *m_vertex_sum;
+}
+
+const std::vector<int>& BodySplit::own_elements() const
+{
+    require_made();
+    return m_partition.elements[static_cast<std::size_t>(m_session.rank())];
+}
+
+}  // namespace sinew::distributed
