@@ -13,14 +13,15 @@
 ///                            peak resident memory of a fresh process that builds the case and
 ///                            takes one step, per tet (the benchmark re-runs its own binary)
 
+#include <sinew/common/resources.hpp>
 #include <sinew/time_integration/backward_euler.hpp>
 
 #include <fmt/format.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -37,12 +38,7 @@ double seconds_since(Clock::time_point start)
 }
 
 /// Peak resident set size of this process so far, in KiB.
-long peak_rss_kib()
-{
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return usage.ru_maxrss;
-}
+long peak_rss_kib() { return std::lround(peak_resident_bytes() / 1024); }
 
 /// The start of every run here: the beam held bent and twisted (Problem::q_bent), released at
 /// rest under gravity, so that it swings and the Newton matrices change from step to step.

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include <sys/resource.h>
+
 #include <sinew/common/error.hpp>
 
 namespace sinew {
@@ -60,6 +62,13 @@ std::optional<double> environment_cap()
 }
 
 }  // namespace
+
+double peak_resident_bytes()
+{
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return 1024.0 * static_cast<double>(usage.ru_maxrss);  // Linux reports KiB
+}
 
 std::optional<double> available_memory_bytes()
 {

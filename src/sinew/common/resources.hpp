@@ -18,6 +18,9 @@ namespace sinew {
 /// these can be read (the guards then stay silent).
 std::optional<double> available_memory_bytes();
 
+/// The most memory this process has held resident so far (its peak resident set size), bytes.
+double peak_resident_bytes();
+
 /// Throws Error "<what> needs about X GiB, more than the Y GiB available; <hint>" when `bytes`
 /// exceeds available_memory_bytes().
 void check_memory(double bytes, std::string_view what, std::string_view hint);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/common/resources.hpp>
 #include <sinew/distributed/distributed_damping.hpp>
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
@@ -111,6 +112,7 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     }
     optimization::register_linear_solver(
         "petsc", [hessian = m_hessian.get()] { return std::make_unique<PetscLinearSolver>(*hessian); });
+    m_set_up_peak_bytes = peak_resident_bytes();
 }
 
 DistributedSystem::~DistributedSystem() { optimization::register_linear_solver("petsc", nullptr); }
@@ -157,7 +159,9 @@ std::string DistributedSystem::rank_report() const
                              s.solve_seconds,
                              static_cast<double>(s.solves),
                              static_cast<double>(s.ksp_iterations),
-                             m_damping != nullptr ? m_damping->stiffness_seconds() : 0.0};
+                             m_damping != nullptr ? m_damping->stiffness_seconds() : 0.0,
+                             m_set_up_peak_bytes / 1e6,
+                             peak_resident_bytes() / 1e6};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -169,6 +173,7 @@ std::string DistributedSystem::rank_report() const
                               "{:.1f} iterations each)",
                               r, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[7] > 0 ? v[8] / v[7] : 0.0);
         if (m_damping != nullptr) report += fmt::format("; damping K {:.3f} s", v[9]);
+        report += fmt::format("; peak memory {:.1f} MB once set up, {:.1f} MB so far", v[10], v[11]);
         report += '\n';
     }
     return report;

@@ -69,7 +69,8 @@ public:
     simulation::ElementExchange element_exchange() const;
 
     /// One line per rank (elements, owned and ghost DOFs, seconds in element loops, matrix
-    /// assembly and KSP), gathered on every rank; for logs and the scaling study.
+    /// assembly and KSP, peak resident memory once set up and so far), gathered on every rank;
+    /// for logs, the scaling study and sizing a cluster run.
     std::string rank_report() const;
 
 private:
@@ -81,6 +82,7 @@ private:
     const DistributedElastic* m_elastic = nullptr;
     std::unique_ptr<DistributedDamping> m_damping;
     time_integration::MechanicalSystem m_system;
+    double m_set_up_peak_bytes = 0;  // the process's peak resident memory once this was built
 };
 
 }  // namespace sinew::distributed

@@ -93,6 +93,7 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     // The directions came from PETSc.
     EXPECT_THAT(body.rank_report(), HasSubstr("rank 0: 288 elements"));
     EXPECT_THAT(body.rank_report(), ::testing::Not(HasSubstr("(0 solves")));
+    EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("peak memory [1-9][0-9.]* MB once set up, [1-9][0-9.]* MB so far"));
 }
 
 TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
