@@ -49,6 +49,8 @@ public:
     std::vector<Mat3> stresses(const VecX& x) const;
     /// #T deformation gradients F_e(x).
     std::vector<Mat3> deformation_gradients(const VecX& x) const;
+    /// The #T×4 tets, as given.
+    const Tets& tets() const { return m_T; }
     /// Block index of each tet (#T), in the order blocks were given.
     const VecXi& block_of_element() const { return m_block_of_element; }
     const fem::RestShape& rest_shape() const { return m_rest; }

@@ -133,6 +133,7 @@ Model::Model(const scene::Scene& scene, const ChooseElements& choose) : m_mesh(l
     // The elements whose elastic energy this process holds: all, or the chosen ones; kept_as[e]
     // is tet e's place among them (−1 for one left to other processes).
     std::vector<int> kept_as(static_cast<std::size_t>(nt), -1);
+    Tets kept_tets;
     if (choose) {
         KeptElements kept = choose(m_mesh, dofs);
         if (!kept.sum) fail("Model: a model keeping some elements needs the sum over the processes");
@@ -145,14 +146,13 @@ Model::Model(const scene::Scene& scene, const ChooseElements& choose) : m_mesh(l
         m_elastic_elements = std::move(kept.elements);
         m_sum_over_processes = std::move(kept.sum);
         m_elastic_is_whole = false;
-        m_elastic_tets.resize(static_cast<Eigen::Index>(m_elastic_elements.size()), 4);
+        kept_tets.resize(static_cast<Eigen::Index>(m_elastic_elements.size()), 4);
         for (std::size_t k = 0; k < m_elastic_elements.size(); ++k)
-            m_elastic_tets.row(static_cast<Eigen::Index>(k)) = m_mesh.T.row(m_elastic_elements[k]);
+            kept_tets.row(static_cast<Eigen::Index>(k)) = m_mesh.T.row(m_elastic_elements[k]);
     } else {
         for (int e = 0; e < nt; ++e) kept_as[static_cast<std::size_t>(e)] = e;
     }
-    const Tets& elastic_tets = m_elastic_is_whole ? m_mesh.T : m_elastic_tets;
-    const int num_kept = static_cast<int>(elastic_tets.rows());
+    const int num_kept = m_elastic_is_whole ? nt : static_cast<int>(kept_tets.rows());
     std::vector<bool> keep(static_cast<std::size_t>(nt));
     for (int e = 0; e < nt; ++e) keep[static_cast<std::size_t>(e)] = kept_as[static_cast<std::size_t>(e)] >= 0;
     fem::RestShape rest = m_elastic_is_whole ? fem::rest_shape(m_mesh.X, m_mesh.T)
@@ -236,10 +236,11 @@ Model::Model(const scene::Scene& scene, const ChooseElements& choose) : m_mesh(l
     // holds the DOF map, and stepping this model's own system fails, naming the pattern.
     m_pattern = std::make_unique<fem::HessianPattern>(scene.whole_body_hessian ? m_mesh.T : Tets(), nv, std::move(dofs));
 
-    m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(m_mesh.X, elastic_tets, std::move(rest), std::move(blocks)));
+    m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(
+        m_mesh.X, m_elastic_is_whole ? m_mesh.T : kept_tets, std::move(rest), std::move(blocks)));
     if (scene.damping.mass > 0 || scene.damping.stiffness > 0) {
-        m_damping = std::make_unique<time_integration::RayleighDamping>(scene.damping.mass, scene.damping.stiffness, *m_mass,
-                                                                        *m_elastic, elastic_tets, nv, *m_pattern);
+        m_damping = std::make_unique<time_integration::RayleighDamping>(
+            scene.damping.mass, scene.damping.stiffness, *m_mass, *m_elastic, m_elastic->tets(), nv, *m_pattern);
     }
     if (scene.gravity.norm() > 0)
         m_gravity = &m_potential.add(std::make_unique<energies::Gravity>(m_mass->vertex_masses(), scene.gravity));

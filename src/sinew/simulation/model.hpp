@@ -173,7 +173,6 @@ private:
     const energies::ElasticEnergy* m_elastic = nullptr;
     bool m_elastic_is_whole = true;
     std::vector<int> m_elastic_elements;  // the kept ones (empty while whole)
-    Tets m_elastic_tets;                  // their tets (the elastic energy and damping's K refer to them)
     SumOverProcesses m_sum_over_processes;
     energies::Gravity* m_gravity = nullptr;
     energies::NodalForces* m_forces = nullptr;
