@@ -129,17 +129,19 @@ int run_command(const RunArguments& arguments)
 #endif
 #ifdef SINEW_HAVE_PETSC
     // On the distributed path each rank's model keeps its own elements only (BodySplit).
+    // On the distributed path rank 0 reads the mesh for all, and each rank's model keeps its own
+    // elements only (BodySplit).
     std::unique_ptr<distributed::BodySplit> split;
-    simulation::ChooseElements choose;
+    simulation::AcrossProcesses processes;
     if (session) {
         split = std::make_unique<distributed::BodySplit>(*session, scene.partitioner);
-        choose = split->choose();
+        processes = split->across_ranks();
     }
 #else
-    const simulation::ChooseElements choose;
+    const simulation::AcrossProcesses processes;
 #endif
     simulation::Simulation simulation =
-        naming_scene_file(arguments.scene, [&] { return simulation::Simulation(scene, choose); });
+        naming_scene_file(arguments.scene, [&] { return simulation::Simulation(scene, processes); });
 #ifdef SINEW_HAVE_PETSC
     std::unique_ptr<distributed::DistributedSystem> body;
     if (session) {

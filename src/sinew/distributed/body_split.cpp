@@ -2,6 +2,7 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/distributed/graph_partition.hpp>
+#include <sinew/distributed/mesh_from_first_rank.hpp>
 
 namespace sinew::distributed {
 
@@ -12,9 +13,14 @@ BodySplit::BodySplit(const Session& session, std::string partitioner)
         fail("BodySplit: unknown partitioner '{}' (rcb or petsc)", m_partitioner);
 }
 
-simulation::ChooseElements BodySplit::choose()
+simulation::AcrossProcesses BodySplit::across_ranks()
 {
-    return [this](const mesh::TetMesh& mesh, const fem::DofMap& dofs) { return make(mesh, dofs); };
+    simulation::AcrossProcesses processes;
+    processes.share_mesh = [&session = m_session](const std::function<mesh::TetMesh()>& load) {
+        return mesh_from_first_rank(session, load);
+    };
+    processes.choose_elements = [this](const mesh::TetMesh& mesh, const fem::DofMap& dofs) { return make(mesh, dofs); };
+    return processes;
 }
 
 simulation::KeptElements BodySplit::make(const mesh::TetMesh& mesh, const fem::DofMap& dofs)
@@ -29,7 +35,7 @@ simulation::KeptElements BodySplit::make(const mesh::TetMesh& mesh, const fem::D
 
 void BodySplit::require_made() const
 {
-    if (!is_made()) fail("BodySplit: no model was built with choose() yet, so the body is not split");
+    if (!is_made()) fail("BodySplit: no model was built with across_ranks() yet, so the body is not split");
 }
 
 const ElementPartition& BodySplit::partition() const

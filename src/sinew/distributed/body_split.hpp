@@ -2,13 +2,14 @@
 /// @file
 /// The body split over the ranks of a Session: the element partition, the DOF ownership and
 /// the sum over the ranks of vertex vectors (VertexSum). It is made while each rank's Model is
-/// built (choose(): the model asks once its mesh and DOF map are known), so the model stores
-/// the rank's own elements' rest shapes, material rows and output arrays and never the whole
-/// body's; the DistributedSystem and its terms then share it.
+/// built (across_ranks(): the model asks once its mesh and DOF map are known), so the model
+/// stores the rank's own elements' rest shapes, material rows and output arrays and never the
+/// whole body's; the DistributedSystem and its terms then share it. The mesh itself is read
+/// on rank 0 and sent to the others (mesh_from_first_rank).
 ///
 /// Example (on every rank, docs/distributed.md):
 ///     distributed::BodySplit split(session, scene.partitioner);
-///     simulation::Simulation sim(scene, split.choose());
+///     simulation::Simulation sim(scene, split.across_ranks());
 ///     distributed::DistributedSystem body(session, sim.model(), split);
 
 #include <memory>
@@ -32,12 +33,13 @@ public:
     BodySplit(const BodySplit&) = delete;
     BodySplit& operator=(const BodySplit&) = delete;
 
-    /// For the Model's constructor: partitions the mesh, assigns its free DOFs to the ranks and
-    /// keeps the rank's partition elements, summed over the ranks with vertex_sum(). Collective
-    /// (every rank builds its model alike). Refers to this object, which must outlive the call.
-    simulation::ChooseElements choose();
+    /// For the Model's constructor: the mesh read on rank 0 for all (mesh_from_first_rank);
+    /// then the split: partitions the mesh, assigns its free DOFs to the ranks and keeps the
+    /// rank's partition elements, summed over the ranks with vertex_sum(). Collective (every
+    /// rank builds its model alike). Refers to this object, which must outlive the call.
+    simulation::AcrossProcesses across_ranks();
 
-    /// Whether choose()'s function has run (a model was built with it).
+    /// Whether a model was built with across_ranks() (the body is split).
     bool is_made() const { return m_ownership.has_value(); }
     /// The following need is_made() (else Error).
     const ElementPartition& partition() const;

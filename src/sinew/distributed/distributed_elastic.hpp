@@ -4,7 +4,7 @@
 /// gradient are summed over the ranks (every rank gets the whole, bit-identical), the Hessian
 /// is the rank's share (the rank's Hessian pattern, hessian_share()), which the distributed
 /// matrix sums over the ranks (DistributedHessian::prepare). The serial ElasticEnergy of the
-/// rank's elements (the model's, built to keep only those: BodySplit::choose) does
+/// rank's elements (the model's, built to keep only those: BodySplit::across_ranks) does
 /// the element work (material batches, kinematics, PSD projection), so every material works as
 /// in a serial run.
 

@@ -85,7 +85,8 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     // The model was built keeping the rank's elements alone (BodySplit::choose): it holds their
     // rest shapes and material rows, in the share's order, and no others.
     if (!split.is_made() || model.elastic_is_whole() || model.elastic_elements() != split.own_elements())
-        fail("DistributedSystem: the model must be built with this split's choose(), keeping the rank's elements");
+        fail("DistributedSystem: the model must be built with this split's across_ranks(), keeping the rank's "
+             "elements");
     const mesh::TetMesh& mesh = model.mesh();
     const ElementPartition& partition = split.partition();
     const DofOwnership& ownership = split.ownership();

@@ -15,7 +15,7 @@
 ///     distributed::Session session(scene.petsc_options, "");
 ///     distributed::prepare_scene(scene, session.size());   // throws for what is not distributed
 ///     distributed::BodySplit split(session, scene.partitioner);
-///     simulation::Simulation sim(scene, split.choose());  // the model keeps the rank's elements
+///     simulation::Simulation sim(scene, split.across_ranks());  // keeps the rank's elements
 ///     distributed::DistributedSystem body(session, sim.model(), split);
 ///     sim.use_system(&body.system());
 ///     sim.set_element_exchange(body.element_exchange());
@@ -50,7 +50,7 @@ void prepare_scene(scene::Scene& scene, int num_ranks);
 class DistributedSystem {
 public:
     /// @param session, model, split  outlive this. The model must have been built with
-    /// split.choose(), so it keeps the elastic energy of the rank's elements alone (Error
+    /// split.across_ranks(), so it keeps the elastic energy of the rank's elements alone (Error
     /// otherwise), and its simulation needs element_exchange() for its frames. Registers the
     /// "petsc" linear solver for the lifetime of this object. Collective.
     DistributedSystem(const Session& session, simulation::Model& model, const BodySplit& split);

@@ -1,7 +1,10 @@
 #include <sinew/distributed/session.hpp>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <numeric>
 
 #include <petscsys.h>
@@ -12,6 +15,18 @@
 namespace sinew::distributed {
 
 using detail::check;
+
+namespace {
+
+/// Where each rank's entries start in a concatenation of counts[r] entries per rank.
+std::vector<int> displacements_of(const std::vector<int>& counts)
+{
+    std::vector<int> displacements(counts.size(), 0);
+    for (std::size_t r = 1; r < counts.size(); ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
+    return displacements;
+}
+
+}  // namespace
 
 Session::Session(const std::string& scene_options, const std::string& command_line_options)
 {
@@ -44,8 +59,7 @@ double Session::sum(double value) const
 
 std::vector<double> Session::gather_all(std::span<const double> values, const std::vector<int>& counts) const
 {
-    std::vector<int> displacements(counts.size(), 0);
-    for (std::size_t r = 1; r < counts.size(); ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
+    const std::vector<int> displacements = displacements_of(counts);
     std::vector<double> all(static_cast<std::size_t>(std::accumulate(counts.begin(), counts.end(), 0)));
     MPI_Allgatherv(values.data(), static_cast<int>(values.size()), MPI_DOUBLE, all.data(), counts.data(),
                    displacements.data(), MPI_DOUBLE, PETSC_COMM_WORLD);
@@ -54,13 +68,54 @@ std::vector<double> Session::gather_all(std::span<const double> values, const st
 
 std::vector<double> Session::gather_to_first(std::span<const double> values, const std::vector<int>& counts) const
 {
-    std::vector<int> displacements(counts.size(), 0);
-    for (std::size_t r = 1; r < counts.size(); ++r) displacements[r] = displacements[r - 1] + counts[r - 1];
+    const std::vector<int> displacements = displacements_of(counts);
     std::vector<double> all;
     if (m_rank == 0) all.resize(static_cast<std::size_t>(std::accumulate(counts.begin(), counts.end(), 0)));
     MPI_Gatherv(values.data(), static_cast<int>(values.size()), MPI_DOUBLE, all.data(), counts.data(),
                 displacements.data(), MPI_DOUBLE, 0, PETSC_COMM_WORLD);
     return all;
+}
+
+void Session::broadcast(void* data, std::size_t bytes) const
+{
+    // MPI counts are ints: send large buffers in pieces of 1 GiB.
+    constexpr std::size_t piece = std::size_t{1} << 30;
+    auto* at = static_cast<char*>(data);
+    for (std::size_t sent = 0; sent < bytes; sent += piece)
+        MPI_Bcast(at + sent, static_cast<int>(std::min(piece, bytes - sent)), MPI_BYTE, 0, PETSC_COMM_WORLD);
+}
+
+void Session::on_first_rank(const std::function<void()>& work) const
+{
+    // How rank 0's work ended: 0 done, 1 a SceneError (path and problem), 2 another error.
+    int outcome = 0;
+    std::string json_path, problem;
+    std::exception_ptr error;
+    if (m_rank == 0) {
+        try {
+            work();
+        } catch (const SceneError& e) {
+            outcome = 1;
+            json_path = e.json_path();
+            problem = e.problem();
+            error = std::current_exception();
+        } catch (const std::exception& e) {
+            outcome = 2;
+            problem = e.what();
+            error = std::current_exception();
+        }
+    }
+    broadcast(&outcome, sizeof outcome);
+    if (outcome == 0) return;
+    for (std::string* text : {&json_path, &problem}) {
+        std::uint64_t size = text->size();
+        broadcast(&size, sizeof size);
+        text->resize(size);
+        broadcast(text->data(), size);
+    }
+    if (error) std::rethrow_exception(error);
+    if (outcome == 1) throw SceneError(json_path, problem);
+    throw Error(problem);
 }
 
 bool Session::any_rank(bool local) const

@@ -10,6 +10,7 @@
 ///     double E = session.sum(local_energy);                          // same bits on all ranks
 ///     // ~Session: PetscFinalize (and MPI_Finalize)
 
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -41,6 +42,14 @@ public:
     std::vector<double> gather_all(std::span<const double> values, const std::vector<int>& counts) const;
     /// The same concatenation on rank 0 alone (elsewhere empty): what one rank writes. Collective.
     std::vector<double> gather_to_first(std::span<const double> values, const std::vector<int>& counts) const;
+    /// Copies the `bytes` bytes at `data` from rank 0 to every other rank (in pieces, whatever
+    /// the size). Collective.
+    void broadcast(void* data, std::size_t bytes) const;
+    /// Runs `work` on rank 0 alone (what one process does for all: reading a file) and tells
+    /// the others how it ended. An exception there ends every rank alike: rank 0 throws its
+    /// own, the others a SceneError with the same JSON path and problem, or an Error with the
+    /// same message. Collective.
+    void on_first_rank(const std::function<void()>& work) const;
     /// True on every rank when `local` is true on any (a stop one rank decided). Collective.
     bool any_rank(bool local) const;
     /// Blocks until every rank arrives.

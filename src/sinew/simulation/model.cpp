@@ -96,7 +96,8 @@ contact::Pose ObstacleMotion::pose(double t) const
     return {m.R, center - m.R * center + m.u};
 }
 
-Model::Model(const scene::Scene& scene, const ChooseElements& choose) : m_mesh(load_mesh(scene.mesh))
+Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
+    : m_mesh(processes.share_mesh ? processes.share_mesh([&] { return load_mesh(scene.mesh); }) : load_mesh(scene.mesh))
 {
     const int nv = m_mesh.num_vertices();
     const int nt = m_mesh.num_tets();
@@ -134,8 +135,8 @@ Model::Model(const scene::Scene& scene, const ChooseElements& choose) : m_mesh(l
     // is tet e's place among them (−1 for one left to other processes).
     std::vector<int> kept_as(static_cast<std::size_t>(nt), -1);
     Tets kept_tets;
-    if (choose) {
-        KeptElements kept = choose(m_mesh, dofs);
+    if (processes.choose_elements) {
+        KeptElements kept = processes.choose_elements(m_mesh, dofs);
         if (!kept.sum) fail("Model: a model keeping some elements needs the sum over the processes");
         for (std::size_t k = 0; k < kept.elements.size(); ++k) {
             const int e = kept.elements[k];

@@ -83,6 +83,16 @@ struct KeptElements {
 /// and its DOF map are known, before any element's rest shape or material row is stored.
 using ChooseElements = std::function<KeptElements(const mesh::TetMesh& mesh, const fem::DofMap& dofs)>;
 
+/// How several processes build one body together (the ranks of a distributed run); empty
+/// members: this process alone, the whole body.
+struct AcrossProcesses {
+    /// Loads the mesh with `load` on one process and returns it on every process (collective);
+    /// empty: every process loads it itself.
+    std::function<mesh::TetMesh(const std::function<mesh::TetMesh()>& load)> share_mesh;
+    /// The elements this process keeps; empty: all of them.
+    ChooseElements choose_elements;
+};
+
 /// The discretized body. Not copyable or movable: system() points into it.
 class Model {
 public:
@@ -90,7 +100,9 @@ public:
     /// selector that selects nothing or a material with impossible parameters, InputError for
     /// an unreadable mesh.
     ///
-    /// With `choose`, the model keeps the elastic energy of the chosen elements alone: their
+    /// With `processes.share_mesh`, the mesh is loaded through it (read once for all the
+    /// processes). With `processes.choose_elements`, the model keeps the elastic energy of the
+    /// chosen elements alone: their
     /// rest shapes, material rows and per-element output arrays (material, density, parameter
     /// fields), never the others', so that a rank of a distributed run holds only its own.
     /// Every element is still checked (a degenerate tet, an impossible parameter anywhere is
@@ -99,7 +111,7 @@ public:
     /// body's; where the model needs the whole body's elastic forces (the first contact's
     /// barrier stiffness, whole_elastic_gradient()) it sums them with the chosen `sum`.
     /// Throws Error when the chosen elements are out of range or repeated, or `sum` is null.
-    explicit Model(const scene::Scene& scene, const ChooseElements& choose = {});
+    explicit Model(const scene::Scene& scene, const AcrossProcesses& processes = {});
     Model(const Model&) = delete;
     Model& operator=(const Model&) = delete;
 

@@ -92,10 +92,10 @@ std::string piece_file(const std::string& stem, int piece) { return fmt::format(
 
 }  // namespace
 
-Simulation::Simulation(const scene::Scene& scene, const ChooseElements& choose)
+Simulation::Simulation(const scene::Scene& scene, const AcrossProcesses& processes)
     : m_scene(scene),
       m_threads(std::make_unique<ThreadLimit>(static_cast<std::size_t>(scene.threads))),
-      m_model(std::make_unique<Model>(scene, choose)),
+      m_model(std::make_unique<Model>(scene, processes)),
       m_integrator(time_integration::make_integrator(scene.time.integrator, scene.integrator_options)),
       m_stats(stats_columns(*m_model))
 {

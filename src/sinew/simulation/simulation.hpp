@@ -105,9 +105,10 @@ struct RunSummary {
 class Simulation {
 public:
     /// Builds the model and the integrator. Throws on bad scene content (SceneError with path).
-    /// @param choose  the elements the model keeps (Model's constructor; a rank of a
-    ///        distributed run: BodySplit::choose); empty for the whole body
-    explicit Simulation(const scene::Scene& scene, const ChooseElements& choose = {});
+    /// @param processes  how several processes build the model together (Model's constructor;
+    ///        the ranks of a distributed run: BodySplit::across_ranks); empty: this process
+    ///        alone, the whole body
+    explicit Simulation(const scene::Scene& scene, const AcrossProcesses& processes = {});
 
     const scene::Scene& scene() const { return m_scene; }
     Model& model() { return *m_model; }

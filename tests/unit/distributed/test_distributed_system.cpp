@@ -18,7 +18,9 @@
 #include <sinew/common/error.hpp>
 #include <sinew/distributed/distributed_system.hpp>
 #include <sinew/distributed/session.hpp>
+#include <sinew/mesh/box_mesh.hpp>
 #include <sinew/mesh/read_vtk.hpp>
+#include <sinew/output/vtu_writer.hpp>
 #include <sinew/scene/load_scene.hpp>
 #include <sinew/simulation/simulation.hpp>
 
@@ -75,10 +77,10 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     prepare_scene(scene, session.size());
     EXPECT_EQ(scene.integrator_options.optimizer.linear_solver, "petsc");
     BodySplit split(session, "rcb");
-    simulation::Simulation distributed(scene, split.choose());
+    simulation::Simulation distributed(scene, split.across_ranks());
     const DistributedSystem body(session, distributed.model(), split);
     // One model per split, and a system only on a model built with it.
-    EXPECT_THROW(simulation::Simulation(scene, split.choose()), Error);
+    EXPECT_THROW(simulation::Simulation(scene, split.across_ranks()), Error);
     EXPECT_THROW(DistributedSystem(session, serial.model(), split), Error);
     EXPECT_THROW(BodySplit(session, "metis"), Error);
     distributed.use_system(&body.system());
@@ -380,6 +382,78 @@ TEST(DistributedSystem, AnErrorOnOneRankEndsEveryRankInsteadOfHanging)
     EXPECT_THAT(run.err, HasSubstr("frame_00002.vtu")) << run.describe();
     EXPECT_THAT(run.err, HasSubstr("on rank 0 of 2: ending every rank of the job")) << run.describe();
     EXPECT_TRUE(fs::exists(out / "frame_00001.vtu")) << "the frames before the error stay";
+}
+
+// Rank 0 reads the mesh file and sends it to the others (mesh_from_first_rank). A file with
+// region tags, used by a material's selection, and a cell array, used for a parameter, must
+// reach rank 1 as it is: the two-rank run then matches the serial one, element fields
+// included (a region tag or cell value lost on the way changes rank 1's elements' stiffness).
+TEST(DistributedSystem, AMeshFileWithRegionsAndCellArraysReachesEveryRankFromTheFirst)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_mesh_from_first_rank");
+    const mesh::TetMesh box = mesh::box_mesh(Vec3(0, 0, 0), Vec3(1, 0.1, 0.1), Vec3i(12, 2, 2));
+    output::IntField tissue{"tissue", {}};
+    output::Field stiffness{"stiffness", 1, {}};
+    for (int e = 0; e < box.num_tets(); ++e) {
+        double x = 0;
+        for (int a = 0; a < 4; ++a) x += box.X(box.T(e, a), 0) / 4;
+        tissue.values.push_back(x < 0.5 ? 1 : 2);
+        stiffness.values.push_back(1e6 * (1 + 2 * x));
+    }
+    output::write_vtu(tmp / "tagged.vtu", box.X, box.T, {}, {stiffness}, {tissue});
+    const fs::path scene = tmp / "tagged.json";
+    std::ofstream(scene) << R"~({
+        "mesh": {"file": "tagged.vtu", "region_array": "tissue"},
+        "materials": [
+            {"model": "neo_hookean", "youngs_modulus": {"cell_data": "stiffness"}, "poisson_ratio": 0.45, "density": 1100},
+            {"select": {"regions": [2]}, "model": "stvk", "youngs_modulus": 3e5, "poisson_ratio": 0.3, "density": 900}],
+        "fixed": [{"select": {"side": "x_min"}}],
+        "time": {"integrator": "backward_euler", "dt": 0.02, "duration": 0.1},
+        "solver": {"project_on_demand": false, "tolerance": 1e-9},
+        "output": {"obj": false}
+    })~";
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", scene.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi = run_on_two_ranks({"run", scene.string(), "-o", (tmp / "mpi").string()});
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    const mesh::TetMesh frame_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu");
+    const mesh::TetMesh frame_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu");
+    EXPECT_GT(max_difference(frame_serial.X, box.X), 1e-3) << "the beam must move";
+    EXPECT_LT(max_difference(frame_serial.X, frame_mpi.X), testing::TWO_RANK_POSITION_TOLERANCE);
+    EXPECT_GE(testing::expect_same_element_fields(frame_serial, frame_mpi), 3);
+    // Both materials are there, on the elements the regions and the cell array say.
+    ASSERT_TRUE(frame_mpi.cell_data.count("shear_modulus"));
+    const VecX& shear = frame_mpi.cell_data.at("shear_modulus");
+    EXPECT_NEAR(shear.minCoeff(), 3e5 / 2.6, 1.0) << "the stvk region";
+    EXPECT_GT(shear.maxCoeff(), 1e6 / 2.9) << "the stiffness array";
+}
+
+// A malformed mesh file is read on rank 0 alone; rank 1 learns of the error from it and both
+// end with the same message, which names the file and line, instead of rank 1 waiting.
+TEST(DistributedSystem, AMalformedMeshFileEndsEveryRankNamingItsLine)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_malformed_mesh");
+    std::ofstream(tmp / "broken.mesh") << "MeshVersionFormatted 2\nDimension 3\nVertices\n2\n0 0 0 1\nnot a number\n";
+    std::ofstream(tmp / "broken.json") << R"~({
+        "mesh": {"file": "broken.mesh"},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": 1e6, "poisson_ratio": 0.45}],
+        "time": {"dt": 0.01, "duration": 0.02}
+    })~";
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", (tmp / "broken.json").string(), "-o", (tmp / "serial").string()});
+    ASSERT_NE(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult run = run_on_two_ranks({"run", (tmp / "broken.json").string(), "-o",
+                                                         (tmp / "out").string()});
+    ASSERT_FALSE(run.timed_out) << run.describe();
+    EXPECT_EQ(run.exit_code, serial.exit_code) << run.describe();
+    // Each rank prints it: rank 0 its own error, rank 1 the one it was sent.
+    const std::string expected = (tmp / "broken.mesh").string() + ":6";
+    std::size_t count = 0;
+    for (std::size_t at = run.err.find(expected); at != std::string::npos; at = run.err.find(expected, at + 1)) ++count;
+    EXPECT_EQ(count, 2u) << run.describe();
 }
 
 TEST(DistributedSystem, PetscOptionsReachKspAndAreRefusedOnTheSerialPath)

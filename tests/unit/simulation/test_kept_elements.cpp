@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <random>
 
@@ -35,11 +36,14 @@ const char* kTwoMaterialDampedBeam = R"~({
 void add_this_process_part(const VecX& own, VecX& total) { total += own; }
 
 // Keeps `elements`, summing with `sum`.
-simulation::ChooseElements keeping(std::vector<int> elements, simulation::SumOverProcesses sum = add_this_process_part)
+simulation::AcrossProcesses keeping(std::vector<int> elements, simulation::SumOverProcesses sum = add_this_process_part)
 {
-    return [elements = std::move(elements), sum = std::move(sum)](const mesh::TetMesh&, const fem::DofMap&) {
+    simulation::AcrossProcesses processes;
+    processes.choose_elements = [elements = std::move(elements), sum = std::move(sum)](const mesh::TetMesh&,
+                                                                                        const fem::DofMap&) {
         return simulation::KeptElements{elements, sum};
     };
+    return processes;
 }
 
 struct ElementSplit {
@@ -75,12 +79,14 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
     const ElementSplit split = split_every_third(nt);
     // The choice is made on the scene's mesh and DOF map, once.
     int chosen = 0;
-    simulation::Simulation a_simulation(scene, [&](const mesh::TetMesh& mesh, const fem::DofMap& dofs) {
+    simulation::AcrossProcesses first;
+    first.choose_elements = [&](const mesh::TetMesh& mesh, const fem::DofMap& dofs) {
         ++chosen;
         EXPECT_EQ(mesh.num_tets(), nt);
         EXPECT_EQ(dofs.num_free(), whole.dofs().num_free());
         return simulation::KeptElements{split.first, add_this_process_part};
-    });
+    };
+    simulation::Simulation a_simulation(scene, first);
     EXPECT_EQ(chosen, 1);
     simulation::Simulation b_simulation(scene, keeping(split.second));
     const simulation::Model& a = a_simulation.model();
@@ -170,6 +176,26 @@ TEST(KeptElements, ElementsOutOfRangeOrRepeatedAreRefused)
     simulation::RunOptions no_steps;
     no_steps.max_steps = 0;
     EXPECT_THROW(lone.run(no_steps), Error);
+}
+
+// The mesh comes through share_mesh when the processes share it (rank 0 reads it for all):
+// the model loads it only through that, once, and builds itself on what it returns.
+TEST(KeptElements, AModelBuiltAcrossProcessesTakesTheMeshItsShareReturns)
+{
+    const scene::Scene scene = scene_from_text(kTwoMaterialDampedBeam);
+    int loads = 0;
+    simulation::AcrossProcesses processes;
+    processes.share_mesh = [&](const std::function<mesh::TetMesh()>& load) {
+        ++loads;
+        mesh::TetMesh mesh = load();
+        mesh.X.col(0) *= 2;  // what another process's copy might hold
+        return mesh;
+    };
+    const simulation::Simulation simulation(scene, processes);
+    EXPECT_EQ(loads, 1);
+    EXPECT_DOUBLE_EQ(simulation.model().mesh().X.col(0).maxCoeff(), 0.8);
+    EXPECT_DOUBLE_EQ(simulation.model().rest_positions().maxCoeff(), 0.8);
+    EXPECT_TRUE(simulation.model().elastic_is_whole()) << "sharing the mesh keeps every element";
 }
 
 // Every element is evaluated and checked, kept or not: the ranks of a distributed run refuse
