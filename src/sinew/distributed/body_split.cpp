@@ -2,7 +2,7 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/distributed/graph_partition.hpp>
-#include <sinew/distributed/mesh_from_first_rank.hpp>
+#include <sinew/distributed/from_first_rank.hpp>
 
 namespace sinew::distributed {
 
@@ -16,8 +16,15 @@ BodySplit::BodySplit(const Session& session, std::string partitioner)
 simulation::AcrossProcesses BodySplit::across_ranks()
 {
     simulation::AcrossProcesses processes;
-    processes.share_mesh = [&session = m_session](const std::function<mesh::TetMesh()>& load) {
+    const Session& session = m_session;
+    processes.share_mesh = [&session](const std::function<mesh::TetMesh()>& load) {
         return mesh_from_first_rank(session, load);
+    };
+    processes.share_surface = [&session](const std::function<mesh::SurfaceMesh()>& load) {
+        return surface_from_first_rank(session, load);
+    };
+    processes.share_parameter_file = [&session](const std::function<simulation::ParameterFile()>& load) {
+        return parameter_file_from_first_rank(session, load);
     };
     processes.choose_elements = [this](const mesh::TetMesh& mesh, const fem::DofMap& dofs) { return make(mesh, dofs); };
     return processes;

@@ -4,8 +4,9 @@
 /// the sum over the ranks of vertex vectors (VertexSum). It is made while each rank's Model is
 /// built (across_ranks(): the model asks once its mesh and DOF map are known), so the model
 /// stores the rank's own elements' rest shapes, material rows and output arrays and never the
-/// whole body's; the DistributedSystem and its terms then share it. The mesh itself is read
-/// on rank 0 and sent to the others (mesh_from_first_rank).
+/// whole body's; the DistributedSystem and its terms then share it. The files the scene names
+/// (the mesh, surfaces, parameter files) are read on rank 0 and sent to the others
+/// (from_first_rank.hpp).
 ///
 /// Example (on every rank, docs/distributed.md):
 ///     distributed::BodySplit split(session, scene.partitioner);
@@ -33,7 +34,7 @@ public:
     BodySplit(const BodySplit&) = delete;
     BodySplit& operator=(const BodySplit&) = delete;
 
-    /// For the Model's constructor: the mesh read on rank 0 for all (mesh_from_first_rank);
+    /// For the Model's constructor: the scene's files read on rank 0 for all (from_first_rank.hpp);
     /// then the split: partitions the mesh, assigns its free DOFs to the ranks and keeps the
     /// rank's partition elements, summed over the ranks with vertex_sum(). Collective (every
     /// rank builds its model alike). Refers to this object, which must outlive the call.

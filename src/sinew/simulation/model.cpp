@@ -97,7 +97,7 @@ contact::Pose ObstacleMotion::pose(double t) const
 }
 
 Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
-    : m_mesh(processes.share_mesh ? processes.share_mesh([&] { return load_mesh(scene.mesh); }) : load_mesh(scene.mesh))
+    : m_mesh(load_shared<mesh::TetMesh>(processes.share_mesh, [&] { return load_mesh(scene.mesh); }))
 {
     const int nv = m_mesh.num_vertices();
     const int nt = m_mesh.num_tets();
@@ -193,7 +193,10 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
         energies::MaterialBlock block;
         block.material = materials::make_material(assignment.model);
         const std::optional<ParameterFile> file =
-            assignment.parameter_file ? std::optional(read_parameter_file(*assignment.parameter_file, nt)) : std::nullopt;
+            assignment.parameter_file ? std::optional(load_shared<ParameterFile>(processes.share_parameter_file, [&] {
+                return read_parameter_file(*assignment.parameter_file, nt);
+            }))
+                                      : std::nullopt;
         BlockParameters parameters = block_parameters(assignment, *block.material, m_mesh, elements,
                                                       file ? &*file : nullptr, m_elastic_is_whole ? nullptr : &keep);
         stiffness_scale = std::max(stiffness_scale, parameters.max_p_wave_modulus);
@@ -259,7 +262,7 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
                 m_scripted_springs.push_back({id, v, offset, spring.keyframes, spring.release_time, spring.stiffness});
         }
 
-    if (!scene.contact.obstacles.empty()) build_contact(scene);
+    if (!scene.contact.obstacles.empty()) build_contact(scene, processes);
 
     m_system.potential = &m_potential;
     m_system.damping = m_damping.get();
@@ -279,7 +282,7 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
     };
 }
 
-void Model::build_contact(const scene::Scene& scene)
+void Model::build_contact(const scene::Scene& scene, const AcrossProcesses& processes)
 {
     const double L = (m_mesh.X.colwise().maxCoeff() - m_mesh.X.colwise().minCoeff()).norm();
     const double dhat = scene.contact.dhat * L;
@@ -310,10 +313,12 @@ void Model::build_contact(const scene::Scene& scene)
             // A surface file is the obstacle's surface as it is (open surfaces too); a tet
             // mesh file gives its boundary.
             if (mesh::is_surface_file(spec.file)) {
-                const mesh::SurfaceMesh obstacle_surface = mesh::read_surface(spec.file);
+                const mesh::SurfaceMesh obstacle_surface = load_shared<mesh::SurfaceMesh>(
+                    processes.share_surface, [&] { return mesh::read_surface(spec.file); });
                 obstacle = contact::make_triangle_mesh(obstacle_surface.V * spec.scale, obstacle_surface.F);
             } else {
-                const mesh::TetMesh solid = mesh::read_mesh(spec.file);
+                const mesh::TetMesh solid =
+                    load_shared<mesh::TetMesh>(processes.share_mesh, [&] { return mesh::read_mesh(spec.file); });
                 obstacle = contact::make_triangle_mesh(solid.X * spec.scale, mesh::boundary_faces(solid.T));
             }
             break;

@@ -15,6 +15,7 @@
 #include <sinew/contact/contact_potential.hpp>
 #include <sinew/contact/friction_potential.hpp>
 #include <sinew/energies/spring_handles.hpp>
+#include <sinew/mesh/surface_mesh.hpp>
 #include <sinew/mesh/tet_mesh.hpp>
 #include <sinew/scene/scene.hpp>
 #include <sinew/simulation/material_parameters.hpp>
@@ -83,15 +84,29 @@ struct KeptElements {
 /// and its DOF map are known, before any element's rest shape or material row is stored.
 using ChooseElements = std::function<KeptElements(const mesh::TetMesh& mesh, const fem::DofMap& dofs)>;
 
+/// Loads a T with `load` on one process and returns it on every process (collective).
+template <typename T>
+using LoadOnOne = std::function<T(const std::function<T()>& load)>;
+
 /// How several processes build one body together (the ranks of a distributed run); empty
 /// members: this process alone, the whole body.
 struct AcrossProcesses {
-    /// Loads the mesh with `load` on one process and returns it on every process (collective);
-    /// empty: every process loads it itself.
-    std::function<mesh::TetMesh(const std::function<mesh::TetMesh()>& load)> share_mesh;
+    /// How the files the scene names are loaded: the mesh, surfaces (a mesh obstacle's, the
+    /// display mesh) and parameter files, each on one process for all (in the same order on
+    /// every process); empty: every process loads each itself.
+    LoadOnOne<mesh::TetMesh> share_mesh;
+    LoadOnOne<mesh::SurfaceMesh> share_surface;
+    LoadOnOne<ParameterFile> share_parameter_file;
     /// The elements this process keeps; empty: all of them.
     ChooseElements choose_elements;
 };
+
+/// `load()` on this process, or through `share` where the processes share the loading.
+template <typename T>
+T load_shared(const LoadOnOne<T>& share, const std::function<T()>& load)
+{
+    return share ? share(load) : load();
+}
 
 /// The discretized body. Not copyable or movable: system() points into it.
 class Model {
@@ -100,8 +115,8 @@ public:
     /// selector that selects nothing or a material with impossible parameters, InputError for
     /// an unreadable mesh.
     ///
-    /// With `processes.share_mesh`, the mesh is loaded through it (read once for all the
-    /// processes). With `processes.choose_elements`, the model keeps the elastic energy of the
+    /// With `processes`' share functions, the files the scene names are loaded through them
+    /// (read once for all the processes). With `processes.choose_elements`, the model keeps the elastic energy of the
     /// chosen elements alone: their
     /// rest shapes, material rows and per-element output arrays (material, density, parameter
     /// fields), never the others', so that a rank of a distributed run holds only its own.
@@ -170,7 +185,7 @@ public:
     const time_integration::MechanicalSystem& system() const { return m_system; }
 
 private:
-    void build_contact(const scene::Scene& scene);
+    void build_contact(const scene::Scene& scene, const AcrossProcesses& processes);
 
     mesh::TetMesh m_mesh;
     Triangles m_boundary;

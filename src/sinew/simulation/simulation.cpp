@@ -110,7 +110,8 @@ Simulation::Simulation(const scene::Scene& scene, const AcrossProcesses& process
     m_piece.elements.resize(static_cast<std::size_t>(m_model->mesh().num_tets()));
     for (std::size_t e = 0; e < m_piece.elements.size(); ++e) m_piece.elements[e] = static_cast<int>(e);
     if (scene.output.display) {
-        mesh::SurfaceMesh surface = mesh::read_surface(*scene.output.display);
+        mesh::SurfaceMesh surface = load_shared<mesh::SurfaceMesh>(
+            processes.share_surface, [&] { return mesh::read_surface(*scene.output.display); });
         surface.V = transformed(scene.mesh, surface.V);  // into the frame of the simulation mesh
         m_display = std::make_unique<DisplayMesh>(std::move(surface), m_model->mesh().X, m_model->mesh().T);
         if (m_display->num_outside() > 0)

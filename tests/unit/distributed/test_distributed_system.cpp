@@ -18,8 +18,10 @@
 #include <sinew/common/error.hpp>
 #include <sinew/distributed/distributed_system.hpp>
 #include <sinew/distributed/session.hpp>
+#include <sinew/mesh/boundary_faces.hpp>
 #include <sinew/mesh/box_mesh.hpp>
 #include <sinew/mesh/read_vtk.hpp>
+#include <sinew/output/obj_writer.hpp>
 #include <sinew/output/vtu_writer.hpp>
 #include <sinew/scene/load_scene.hpp>
 #include <sinew/simulation/simulation.hpp>
@@ -384,11 +386,13 @@ TEST(DistributedSystem, AnErrorOnOneRankEndsEveryRankInsteadOfHanging)
     EXPECT_TRUE(fs::exists(out / "frame_00001.vtu")) << "the frames before the error stay";
 }
 
-// Rank 0 reads the mesh file and sends it to the others (mesh_from_first_rank). A file with
-// region tags, used by a material's selection, and a cell array, used for a parameter, must
-// reach rank 1 as it is: the two-rank run then matches the serial one, element fields
-// included (a region tag or cell value lost on the way changes rank 1's elements' stiffness).
-TEST(DistributedSystem, AMeshFileWithRegionsAndCellArraysReachesEveryRankFromTheFirst)
+// Rank 0 reads the files the scene names and sends them to the others (from_first_rank.hpp).
+// A mesh file with region tags, used by a material's selection, and a cell array, used for a
+// parameter, a parameter file (the densities), a display surface and a mesh obstacle (away
+// from the beam) must reach rank 1 as they are: the two-rank run then matches the serial one,
+// element fields included (a region tag, cell value or density lost on the way changes rank
+// 1's elements, and a file rank 1 lacked would leave it erring alone).
+TEST(DistributedSystem, TheScenesFilesReachEveryRankFromTheFirst)
 {
     SINEW_REQUIRE_CLI();
     const fs::path tmp = testing::temp_dir("distributed_mesh_from_first_rank");
@@ -402,16 +406,28 @@ TEST(DistributedSystem, AMeshFileWithRegionsAndCellArraysReachesEveryRankFromThe
         stiffness.values.push_back(1e6 * (1 + 2 * x));
     }
     output::write_vtu(tmp / "tagged.vtu", box.X, box.T, {}, {stiffness}, {tissue});
+    {
+        std::ofstream densities(tmp / "densities.csv");
+        densities << "density\n";
+        for (int e = 0; e < box.num_tets(); ++e) densities << 1000 + 3 * e << "\n";
+    }
+    const Triangles surface = mesh::boundary_faces(box.T);
+    output::write_obj(tmp / "display.obj", box.X, surface);
+    Points floor = box.X;
+    floor.col(1).array() -= 1.0;  // a copy of the beam 1 m below it: never touched
+    output::write_obj(tmp / "floor.obj", floor, surface);
     const fs::path scene = tmp / "tagged.json";
     std::ofstream(scene) << R"~({
         "mesh": {"file": "tagged.vtu", "region_array": "tissue"},
         "materials": [
-            {"model": "neo_hookean", "youngs_modulus": {"cell_data": "stiffness"}, "poisson_ratio": 0.45, "density": 1100},
+            {"model": "neo_hookean", "youngs_modulus": {"cell_data": "stiffness"}, "poisson_ratio": 0.45,
+             "parameter_file": "densities.csv"},
             {"select": {"regions": [2]}, "model": "stvk", "youngs_modulus": 3e5, "poisson_ratio": 0.3, "density": 900}],
         "fixed": [{"select": {"side": "x_min"}}],
+        "contact": {"obstacles": [{"mesh": {"file": "floor.obj"}}]},
         "time": {"integrator": "backward_euler", "dt": 0.02, "duration": 0.1},
         "solver": {"project_on_demand": false, "tolerance": 1e-9},
-        "output": {"obj": false}
+        "output": {"obj": false, "display": "display.obj"}
     })~";
     const testing::ProcessResult serial =
         testing::run_sinew({"run", scene.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
@@ -428,6 +444,13 @@ TEST(DistributedSystem, AMeshFileWithRegionsAndCellArraysReachesEveryRankFromThe
     const VecX& shear = frame_mpi.cell_data.at("shear_modulus");
     EXPECT_NEAR(shear.minCoeff(), 3e5 / 2.6, 1.0) << "the stvk region";
     EXPECT_GT(shear.maxCoeff(), 1e6 / 2.9) << "the stiffness array";
+    const VecX& density = frame_mpi.cell_data.at("density");
+    int last_of_the_first_material = 0;
+    for (int e = 0; e < box.num_tets(); ++e)
+        if (tissue.values[static_cast<std::size_t>(e)] == 1) last_of_the_first_material = e;
+    EXPECT_EQ(density.maxCoeff(), 1000 + 3 * last_of_the_first_material) << "the parameter file";
+    EXPECT_EQ(density.minCoeff(), 900) << "the stvk region";
+    EXPECT_TRUE(fs::exists(tmp / "mpi" / "display_00005.obj"));
 }
 
 // A malformed mesh file is read on rank 0 alone; rank 1 learns of the error from it and both

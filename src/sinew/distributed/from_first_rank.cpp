@@ -1,4 +1,4 @@
-#include <sinew/distributed/mesh_from_first_rank.hpp>
+#include <sinew/distributed/from_first_rank.hpp>
 
 #include <cstdint>
 #include <string>
@@ -78,6 +78,32 @@ mesh::TetMesh mesh_from_first_rank(const Session& session, const std::function<m
         send.matrix(values);
     });
     return mesh;
+}
+
+mesh::SurfaceMesh surface_from_first_rank(const Session& session, const std::function<mesh::SurfaceMesh()>& load)
+{
+    mesh::SurfaceMesh surface;
+    session.on_first_rank([&] { surface = load(); });
+    const FromFirstRank send(session);
+    send.matrix(surface.V);
+    send.matrix(surface.F);
+    return surface;
+}
+
+simulation::ParameterFile parameter_file_from_first_rank(const Session& session,
+                                                         const std::function<simulation::ParameterFile()>& load)
+{
+    simulation::ParameterFile file;
+    session.on_first_rank([&] { file = load(); });
+    const FromFirstRank send(session);
+    std::string path = file.path.string();
+    send.text(path);
+    file.path = path;
+    send.map(file.columns, [&](std::string& name, VecX& values) {
+        send.text(name);
+        send.matrix(values);
+    });
+    return file;
 }
 
 }  // namespace sinew::distributed
