@@ -132,22 +132,22 @@ DistributedHessian::~DistributedHessian()
     MatDestroy(&m_H);
 }
 
-bool DistributedHessian::prepare(const optimization::SparseMatrix& share)
+void DistributedHessian::prepare(const optimization::SparseMatrix& share)
 {
     const auto start = Clock::now();
-    if (MatZeroEntries(m_H) != 0) return false;
+    check(MatZeroEntries(m_H), "MatZeroEntries of the Newton matrix");
     m_statistics.setup_seconds += seconds_since(start);
     // Every rank's share, the entries of rows owned elsewhere travelling at assembly.
     const auto assembly_start = Clock::now();
-    if (add_both_triangles(m_H, share, m_ownership.global_index) != 0) return false;
-    if (MatAssemblyBegin(m_H, MAT_FINAL_ASSEMBLY) != 0 || MatAssemblyEnd(m_H, MAT_FINAL_ASSEMBLY) != 0) return false;
+    check(add_both_triangles(m_H, share, m_ownership.global_index), "MatSetValues of the rank's share");
+    check(MatAssemblyBegin(m_H, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin of the Newton matrix");
+    check(MatAssemblyEnd(m_H, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd of the Newton matrix");
     m_statistics.element_assembly_seconds += seconds_since(assembly_start);
     const auto setup_start = Clock::now();
     MatSetOption(m_H, MAT_SYMMETRIC, PETSC_TRUE);
     MatSetOption(m_H, MAT_SPD, PETSC_TRUE);
-    if (KSPSetOperators(m_ksp, m_H, m_H) != 0) return false;
+    check(KSPSetOperators(m_ksp, m_H, m_H), "KSPSetOperators");
     m_statistics.setup_seconds += seconds_since(setup_start);
-    return true;
 }
 
 VecX DistributedHessian::solve(const VecX& b)

@@ -49,8 +49,12 @@ public:
 
     /// H ← Σ over ranks of each rank's `share` (upper triangle, CSC over all free DOFs in serial
     /// numbering, laid out by the rank's share pattern or a superset of it within the
-    /// preallocated structure), ready to solve. Collective. False when PETSc fails.
-    bool prepare(const optimization::SparseMatrix& share);
+    /// preallocated structure), ready to solve. Collective. Throws Error naming PETSc's call
+    /// when it fails (an entry outside the preallocated structure, on this rank alone perhaps):
+    /// a failure is not the indefinite matrix a serial factorization reports, which the
+    /// minimizer would answer with a diagonal shift of this rank's share alone, and a rank that
+    /// throws ends the job (Session::end_job) instead of leaving the others in the assembly.
+    void prepare(const optimization::SparseMatrix& share);
     /// d with H d = b (serial numbering; b the same on every rank); the same d on every rank.
     /// A KSP that stops at its iteration cap returns its last iterate (a descent direction of
     /// an SPD system); one that breaks down returns zero, which the minimizer replaces by −g.
@@ -75,13 +79,18 @@ private:
 };
 
 /// The optimizer's LinearSolver face of a DistributedHessian ("petsc"): analysis is done once
-/// at construction, factorize() is prepare(), solve() is solve().
+/// at construction, factorize() is prepare() (always true: a PETSc failure throws), solve()
+/// is solve().
 class PetscLinearSolver final : public optimization::LinearSolver {
 public:
     explicit PetscLinearSolver(DistributedHessian& hessian) : m_hessian(hessian) {}
     std::string_view name() const override { return "petsc"; }
     void analyze_pattern(const optimization::SparseMatrix& /*A*/) override {}
-    bool factorize(const optimization::SparseMatrix& A) override { return m_hessian.prepare(A); }
+    bool factorize(const optimization::SparseMatrix& A) override
+    {
+        m_hessian.prepare(A);
+        return true;
+    }
     VecX solve(const VecX& b) const override { return m_hessian.solve(b); }
 
 private:

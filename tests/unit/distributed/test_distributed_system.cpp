@@ -21,6 +21,7 @@
 #include <sinew/mesh/boundary_faces.hpp>
 #include <sinew/mesh/box_mesh.hpp>
 #include <sinew/mesh/read_vtk.hpp>
+#include <sinew/optimization/linear_solver.hpp>
 #include <sinew/output/obj_writer.hpp>
 #include <sinew/output/vtu_writer.hpp>
 #include <sinew/scene/load_scene.hpp>
@@ -98,6 +99,15 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     EXPECT_THAT(body.rank_report(), HasSubstr("rank 0: 288 elements"));
     EXPECT_THAT(body.rank_report(), ::testing::Not(HasSubstr("(0 solves")));
     EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("peak memory [1-9][0-9.]* MB once set up, [1-9][0-9.]* MB so far"));
+    // A PETSc failure assembling the Newton matrix (here an entry outside the preallocated
+    // structure) is an error, not a failed factorization, which the minimizer would answer with
+    // a diagonal shift of this rank's share alone.
+    const std::unique_ptr<optimization::LinearSolver> petsc = optimization::make_linear_solver("petsc");
+    const auto n = static_cast<Eigen::Index>(distributed.model().dofs().num_free());
+    optimization::SparseMatrix outside(n, n);
+    outside.insert(0, n - 1) = 1.0;  // the first and last free DOFs share no element
+    outside.makeCompressed();
+    EXPECT_THROW(petsc->factorize(outside), Error);
 }
 
 TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
