@@ -167,8 +167,10 @@ VecX DistributedHessian::solve(const VecX& b)
     ++m_statistics.solves;
     m_statistics.ksp_iterations += iterations;
 
+    const auto scatter_start = Clock::now();
     check(VecScatterBegin(m_to_all, m_x, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
     check(VecScatterEnd(m_to_all, m_x, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    m_statistics.scatter_seconds += seconds_since(scatter_start);
     VecX d = VecX::Zero(b.size());
     if (reason > 0 || reason == KSP_DIVERGED_ITS) {
         const PetscScalar* all = nullptr;

@@ -31,7 +31,8 @@ struct SolveStatistics {
     int solves = 0;
     long ksp_iterations = 0;
     double setup_seconds = 0;  ///< zeroing the matrix, KSPSetOperators
-    double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup)
+    double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup) and the scatter below
+    double scatter_seconds = 0;  ///< the solution scattered to every rank (VecScatterCreateToAll)
     double element_assembly_seconds = 0;  ///< the shares' insertion and assembly (with the ghost rows' communication)
 };
 

@@ -162,7 +162,11 @@ std::string DistributedSystem::rank_report() const
                              static_cast<double>(s.ksp_iterations),
                              m_damping != nullptr ? m_damping->stiffness_seconds() : 0.0,
                              m_set_up_peak_bytes / 1e6,
-                             peak_resident_bytes() / 1e6};
+                             peak_resident_bytes() / 1e6,
+                             static_cast<double>(m_split.vertex_sum().calls()),
+                             m_split.vertex_sum().seconds(),
+                             m_split.vertex_sum().doubles_received() * sizeof(double) / 1e6,
+                             s.scatter_seconds};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -174,6 +178,9 @@ std::string DistributedSystem::rank_report() const
                               "{:.1f} iterations each)",
                               r, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[7] > 0 ? v[8] / v[7] : 0.0);
         if (m_damping != nullptr) report += fmt::format("; damping K {:.3f} s", v[9]);
+        report += fmt::format("; replicated vectors: {:.0f} gradient sums {:.3f} s ({:.1f} MB received), "
+                              "direction scatters {:.3f} s",
+                              v[12], v[13], v[14], v[15]);
         report += fmt::format("; peak memory {:.1f} MB once set up, {:.1f} MB so far", v[10], v[11]);
         report += '\n';
     }

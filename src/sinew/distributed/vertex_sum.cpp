@@ -1,5 +1,9 @@
 #include <sinew/distributed/vertex_sum.hpp>
 
+#include <chrono>
+
+#include <sinew/distributed/petsc_support.hpp>
+
 namespace sinew::distributed {
 
 VertexSum::VertexSum(const Session& session, const DofOwnership& ownership)
@@ -10,6 +14,7 @@ VertexSum::VertexSum(const Session& session, const DofOwnership& ownership)
 
 void VertexSum::add(const VecX& local, VecX& total) const
 {
+    const auto start = std::chrono::steady_clock::now();
     const std::vector<int>& mine = m_ownership.vertices[static_cast<std::size_t>(m_session.rank())];
     std::vector<double> packed;
     packed.reserve(3 * mine.size());
@@ -21,6 +26,9 @@ void VertexSum::add(const VecX& local, VecX& total) const
     for (const std::vector<int>& vertices : m_ownership.vertices)
         for (int v : vertices)
             for (int c = 0; c < 3; ++c) total[3 * v + c] += all[at++];
+    ++m_calls;
+    m_seconds += detail::seconds_since(start);
+    m_doubles_received += static_cast<double>(all.size() - packed.size());
 }
 
 }  // namespace sinew::distributed

@@ -21,10 +21,19 @@ public:
     /// total += Σ over ranks of each rank's `local` (3#V, read on its vertices only). Collective.
     void add(const VecX& local, VecX& total) const;
 
+    /// What the sums cost this rank so far: calls, seconds (packing, the gather and the sum)
+    /// and doubles received, for the rank report.
+    int calls() const { return m_calls; }
+    double seconds() const { return m_seconds; }
+    double doubles_received() const { return m_doubles_received; }
+
 private:
     const Session& m_session;
     const DofOwnership& m_ownership;
     std::vector<int> m_counts;  // 3·(vertices of each rank)
+    mutable int m_calls = 0;
+    mutable double m_seconds = 0;
+    mutable double m_doubles_received = 0;
 };
 
 }  // namespace sinew::distributed

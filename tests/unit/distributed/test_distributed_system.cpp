@@ -99,6 +99,7 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     EXPECT_THAT(body.rank_report(), HasSubstr("rank 0: 288 elements"));
     EXPECT_THAT(body.rank_report(), ::testing::Not(HasSubstr("(0 solves")));
     EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("peak memory [1-9][0-9.]* MB once set up, [1-9][0-9.]* MB so far"));
+    EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("replicated vectors: [1-9][0-9]* gradient sums"));
     // A PETSc failure assembling the Newton matrix (here an entry outside the preallocated
     // structure) is an error, not a failed factorization, which the minimizer would answer with
     // a diagonal shift of this rank's share alone.
