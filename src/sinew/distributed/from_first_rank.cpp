@@ -30,6 +30,15 @@ public:
         s.resize(static_cast<std::size_t>(count(static_cast<std::int64_t>(s.size()))));
         m_session.broadcast(s.data(), s.size());
     }
+    /// A map of named arrays (cell data, point data, parameter columns).
+    template <typename Map>
+    void named_arrays(Map& m) const
+    {
+        map(m, [&](std::string& name, auto& values) {
+            text(name);
+            matrix(values);
+        });
+    }
     /// A map's entries, each sent by entry(key, value).
     template <typename Map, typename Entry>
     void map(Map& m, const Entry& entry) const
@@ -55,55 +64,50 @@ private:
     const Session& m_session;
 };
 
+/// load() on rank 0, then its result sent to every other rank by send_parts(send, value).
+template <typename T, typename SendParts>
+T loaded_on_first(const Session& session, const std::function<T()>& load, const SendParts& send_parts)
+{
+    T value;
+    session.on_first_rank([&] { value = load(); });
+    send_parts(FromFirstRank(session), value);
+    return value;
+}
+
 }  // namespace
 
 mesh::TetMesh mesh_from_first_rank(const Session& session, const std::function<mesh::TetMesh()>& load)
 {
-    mesh::TetMesh mesh;
-    session.on_first_rank([&] { mesh = load(); });
-    const FromFirstRank send(session);
-    send.matrix(mesh.X);
-    send.matrix(mesh.T);
-    send.matrix(mesh.region);
-    send.map(mesh.region_names, [&](int& tag, std::string& name) {
-        tag = static_cast<int>(send.count(tag));
-        send.text(name);
+    return loaded_on_first(session, load, [](const FromFirstRank& send, mesh::TetMesh& mesh) {
+        send.matrix(mesh.X);
+        send.matrix(mesh.T);
+        send.matrix(mesh.region);
+        send.map(mesh.region_names, [&](int& tag, std::string& name) {
+            tag = static_cast<int>(send.count(tag));
+            send.text(name);
+        });
+        send.named_arrays(mesh.cell_data);
+        send.named_arrays(mesh.point_data);
     });
-    send.map(mesh.cell_data, [&](std::string& name, VecX& values) {
-        send.text(name);
-        send.matrix(values);
-    });
-    send.map(mesh.point_data, [&](std::string& name, MatX& values) {
-        send.text(name);
-        send.matrix(values);
-    });
-    return mesh;
 }
 
 mesh::SurfaceMesh surface_from_first_rank(const Session& session, const std::function<mesh::SurfaceMesh()>& load)
 {
-    mesh::SurfaceMesh surface;
-    session.on_first_rank([&] { surface = load(); });
-    const FromFirstRank send(session);
-    send.matrix(surface.V);
-    send.matrix(surface.F);
-    return surface;
+    return loaded_on_first(session, load, [](const FromFirstRank& send, mesh::SurfaceMesh& surface) {
+        send.matrix(surface.V);
+        send.matrix(surface.F);
+    });
 }
 
 simulation::ParameterFile parameter_file_from_first_rank(const Session& session,
                                                          const std::function<simulation::ParameterFile()>& load)
 {
-    simulation::ParameterFile file;
-    session.on_first_rank([&] { file = load(); });
-    const FromFirstRank send(session);
-    std::string path = file.path.string();
-    send.text(path);
-    file.path = path;
-    send.map(file.columns, [&](std::string& name, VecX& values) {
-        send.text(name);
-        send.matrix(values);
+    return loaded_on_first(session, load, [](const FromFirstRank& send, simulation::ParameterFile& file) {
+        std::string path = file.path.string();
+        send.text(path);
+        file.path = path;
+        send.named_arrays(file.columns);
     });
-    return file;
 }
 
 }  // namespace sinew::distributed
