@@ -52,6 +52,41 @@ Eigen::Quaterniond rotation_of(const scene::Keyframe& k)
     return Eigen::Quaterniond(Eigen::AngleAxisd(k.rotation_degrees * std::numbers::pi / 180, k.rotation_axis));
 }
 
+/// Which DOFs are fixed: the scene's fixed and prescribed vertices' (the latter already
+/// selected into `prescribed`), and those of vertices used by no tet (they carry no mass and no
+/// stiffness; some real meshes have them).
+std::vector<bool> fixed_dofs(const scene::Scene& scene, const mesh::TetMesh& mesh,
+                             const std::vector<PrescribedGroup>& prescribed)
+{
+    const int nv = mesh.num_vertices();
+    std::vector<bool> fixed(3 * static_cast<std::size_t>(nv), false);
+    std::vector<bool> used(static_cast<std::size_t>(nv), false);
+    for (Eigen::Index i = 0; i < mesh.T.size(); ++i) used[static_cast<std::size_t>(mesh.T.data()[i])] = true;
+    for (int v = 0; v < nv; ++v)
+        if (!used[static_cast<std::size_t>(v)]) fixed[3 * v] = fixed[3 * v + 1] = fixed[3 * v + 2] = true;
+    for (const scene::FixedCondition& condition : scene.fixed)
+        for (int v : select_vertices(condition.vertices, mesh))
+            for (int k = 0; k < 3; ++k) fixed[3 * v + k] = fixed[3 * v + k] || condition.axes[k];
+    for (const PrescribedGroup& group : prescribed)
+        for (int v : group.vertices)
+            for (int k = 0; k < 3; ++k) fixed[3 * v + k] = fixed[3 * v + k] || group.axes[k];
+    return fixed;
+}
+
+/// Each tet's place among `elements` (−1 for the tets not in it). Throws Error for an index
+/// out of range or given twice.
+std::vector<int> places_among(const std::vector<int>& elements, int num_tets)
+{
+    std::vector<int> place(static_cast<std::size_t>(num_tets), -1);
+    for (std::size_t k = 0; k < elements.size(); ++k) {
+        const int e = elements[k];
+        if (e < 0 || e >= num_tets) fail("Model: kept element {} is not one of the {} tets", e, num_tets);
+        if (place[static_cast<std::size_t>(e)] >= 0) fail("Model: kept element {} is chosen twice", e);
+        place[static_cast<std::size_t>(e)] = static_cast<int>(k);
+    }
+    return place;
+}
+
 }  // namespace
 
 RigidMotion keyframe_motion(const std::vector<scene::Keyframe>& keys, double t)
@@ -113,23 +148,9 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
                          fmt::format("the transformed mesh is degenerate: {}", e.what()));
     }
 
-    // Fixed DOFs: the scene's fixed and prescribed vertices, and vertices used by no tet
-    // (they carry no mass and no stiffness; some real meshes have them).
-    std::vector<bool> fixed(3 * static_cast<std::size_t>(nv), false);
-    std::vector<bool> used(nv, false);
-    for (Eigen::Index i = 0; i < m_mesh.T.size(); ++i) used[m_mesh.T.data()[i]] = true;
-    for (int v = 0; v < nv; ++v)
-        if (!used[v]) fixed[3 * v] = fixed[3 * v + 1] = fixed[3 * v + 2] = true;
-    for (const scene::FixedCondition& condition : scene.fixed)
-        for (int v : select_vertices(condition.vertices, m_mesh))
-            for (int k = 0; k < 3; ++k) fixed[3 * v + k] = fixed[3 * v + k] || condition.axes[k];
-    for (const scene::PrescribedMotion& motion : scene.prescribed) {
-        PrescribedGroup group{select_vertices(motion.vertices, m_mesh), motion.center, motion.keyframes, motion.axes};
-        for (int v : group.vertices)
-            for (int k = 0; k < 3; ++k) fixed[3 * v + k] = fixed[3 * v + k] || motion.axes[k];
-        m_prescribed.push_back(std::move(group));
-    }
-    fem::DofMap dofs(fixed);
+    for (const scene::PrescribedMotion& motion : scene.prescribed)
+        m_prescribed.push_back({select_vertices(motion.vertices, m_mesh), motion.center, motion.keyframes, motion.axes});
+    fem::DofMap dofs(fixed_dofs(scene, m_mesh, m_prescribed));
 
     // The elements whose elastic energy this process holds: all, or the chosen ones; kept_as[e]
     // is tet e's place among them (−1 for one left to other processes).
@@ -138,12 +159,7 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
     if (processes.choose_elements) {
         KeptElements kept = processes.choose_elements(m_mesh, dofs);
         if (!kept.sum) fail("Model: a model keeping some elements needs the sum over the processes");
-        for (std::size_t k = 0; k < kept.elements.size(); ++k) {
-            const int e = kept.elements[k];
-            if (e < 0 || e >= nt) fail("Model: kept element {} is not one of the {} tets", e, nt);
-            if (kept_as[static_cast<std::size_t>(e)] >= 0) fail("Model: kept element {} is chosen twice", e);
-            kept_as[static_cast<std::size_t>(e)] = static_cast<int>(k);
-        }
+        kept_as = places_among(kept.elements, nt);
         m_elastic_elements = std::move(kept.elements);
         m_sum_over_processes = std::move(kept.sum);
         m_elastic_is_whole = false;
