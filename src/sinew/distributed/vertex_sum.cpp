@@ -1,34 +1,98 @@
 #include <sinew/distributed/vertex_sum.hpp>
 
+#include <algorithm>
 #include <chrono>
+
+#include <petscvec.h>
 
 #include <sinew/distributed/petsc_support.hpp>
 
 namespace sinew::distributed {
 
+using detail::check;
+
+struct VertexSum::Vectors {
+    Vec by_owner = nullptr;    // 3 entries per vertex, owned by the vertex's owner; ghosts
+    Vec everywhere = nullptr;  // 3#V on every rank, in the vertex-owner numbering
+    VecScatter to_all = nullptr;
+    ~Vectors()
+    {
+        VecScatterDestroy(&to_all);
+        VecDestroy(&everywhere);
+        VecDestroy(&by_owner);
+    }
+};
+
 VertexSum::VertexSum(const Session& session, const DofOwnership& ownership)
-    : m_session(session), m_ownership(ownership)
+    : m_vertices(ownership.vertices.at(static_cast<std::size_t>(session.rank()))), m_petsc(std::make_unique<Vectors>())
 {
-    for (const std::vector<int>& vertices : ownership.vertices) m_counts.push_back(3 * static_cast<int>(vertices.size()));
+    const int rank = session.rank();
+    const std::vector<int>& owner = ownership.owner_of_vertex;
+    const int num_vertices = static_cast<int>(owner.size());
+    // The vertex-owner numbering: rank by rank, each rank's vertices in increasing index.
+    std::vector<int> owned_by(static_cast<std::size_t>(session.size()) + 1, 0);
+    for (int r : owner) ++owned_by[static_cast<std::size_t>(r) + 1];
+    for (std::size_t r = 1; r < owned_by.size(); ++r) owned_by[r] += owned_by[r - 1];
+    m_layout_slot.resize(owner.size());
+    std::vector<int> next(owned_by.begin(), owned_by.end() - 1);
+    for (int v = 0; v < num_vertices; ++v) m_layout_slot[static_cast<std::size_t>(v)] = next[static_cast<std::size_t>(owner[static_cast<std::size_t>(v)])]++;
+    const int first_owned = owned_by[static_cast<std::size_t>(rank)];
+    const int num_owned = owned_by[static_cast<std::size_t>(rank) + 1] - first_owned;
+
+    std::vector<PetscInt> ghosts;
+    m_local_slot.reserve(m_vertices.size());
+    for (int v : m_vertices) {
+        if (owner[static_cast<std::size_t>(v)] == rank) {
+            m_local_slot.push_back(m_layout_slot[static_cast<std::size_t>(v)] - first_owned);
+        } else {
+            m_local_slot.push_back(num_owned + static_cast<int>(ghosts.size()));
+            ghosts.push_back(m_layout_slot[static_cast<std::size_t>(v)]);
+        }
+    }
+    m_local_size = num_owned + static_cast<int>(ghosts.size());
+    // What reaches this rank per sum: the other ranks' contributions to the vertices it owns,
+    // and every other rank's owned sums.
+    int ghost_contributions = 0;
+    for (std::size_t r = 0; r < ownership.vertices.size(); ++r)
+        if (static_cast<int>(r) != rank)
+            for (int v : ownership.vertices[r]) ghost_contributions += owner[static_cast<std::size_t>(v)] == rank;
+    m_doubles_per_call = 3.0 * (ghost_contributions + num_vertices - num_owned);
+
+    check(VecCreateGhostBlock(PETSC_COMM_WORLD, 3, 3 * num_owned, 3 * num_vertices, static_cast<PetscInt>(ghosts.size()),
+                              ghosts.data(), &m_petsc->by_owner),
+          "VecCreateGhostBlock of the vertex sums");
+    check(VecScatterCreateToAll(m_petsc->by_owner, &m_petsc->to_all, &m_petsc->everywhere), "VecScatterCreateToAll of the vertex sums");
 }
+
+VertexSum::~VertexSum() = default;
 
 void VertexSum::add(const VecX& local, VecX& total) const
 {
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<int>& mine = m_ownership.vertices[static_cast<std::size_t>(m_session.rank())];
-    std::vector<double> packed;
-    packed.reserve(3 * mine.size());
-    for (int v : mine)
-        for (int c = 0; c < 3; ++c) packed.push_back(local[3 * v + c]);
-    const std::vector<double> all = m_session.gather_all(packed, m_counts);
-    // Rank by rank, so the sum has the same order (and bits) everywhere.
-    std::size_t at = 0;
-    for (const std::vector<int>& vertices : m_ownership.vertices)
-        for (int v : vertices)
-            for (int c = 0; c < 3; ++c) total[3 * v + c] += all[at++];
+    // The rank's contributions into the local form (its owned vertices, then its ghosts); an
+    // owned vertex in none of its elements (one in no element at all) contributes nothing.
+    Vec local_form = nullptr;
+    check(VecGhostGetLocalForm(m_petsc->by_owner, &local_form), "VecGhostGetLocalForm");
+    PetscScalar* entries = nullptr;
+    check(VecGetArray(local_form, &entries), "VecGetArray");
+    std::fill(entries, entries + 3 * static_cast<std::ptrdiff_t>(m_local_size), 0.0);
+    for (std::size_t i = 0; i < m_vertices.size(); ++i)
+        for (int c = 0; c < 3; ++c) entries[3 * m_local_slot[i] + c] = local[3 * m_vertices[i] + c];
+    check(VecRestoreArray(local_form, &entries), "VecRestoreArray");
+    check(VecGhostRestoreLocalForm(m_petsc->by_owner, &local_form), "VecGhostRestoreLocalForm");
+    // Each ghost's contribution added on its owner, then every owner's sums to every rank.
+    check(VecGhostUpdateBegin(m_petsc->by_owner, ADD_VALUES, SCATTER_REVERSE), "VecGhostUpdateBegin");
+    check(VecGhostUpdateEnd(m_petsc->by_owner, ADD_VALUES, SCATTER_REVERSE), "VecGhostUpdateEnd");
+    check(VecScatterBegin(m_petsc->to_all, m_petsc->by_owner, m_petsc->everywhere, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+    check(VecScatterEnd(m_petsc->to_all, m_petsc->by_owner, m_petsc->everywhere, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    const PetscScalar* sums = nullptr;
+    check(VecGetArrayRead(m_petsc->everywhere, &sums), "VecGetArrayRead");
+    for (std::size_t v = 0; v < m_layout_slot.size(); ++v)
+        for (int c = 0; c < 3; ++c) total[3 * static_cast<Eigen::Index>(v) + c] += sums[3 * m_layout_slot[v] + c];
+    check(VecRestoreArrayRead(m_petsc->everywhere, &sums), "VecRestoreArrayRead");
     ++m_calls;
     m_seconds += detail::seconds_since(start);
-    m_doubles_received += static_cast<double>(all.size() - packed.size());
+    m_doubles_received += m_doubles_per_call;
 }
 
 }  // namespace sinew::distributed

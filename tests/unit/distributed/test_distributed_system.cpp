@@ -17,6 +17,7 @@
 
 #include <sinew/common/error.hpp>
 #include <sinew/distributed/distributed_system.hpp>
+#include <sinew/distributed/partition.hpp>
 #include <sinew/distributed/session.hpp>
 #include <sinew/mesh/boundary_faces.hpp>
 #include <sinew/mesh/box_mesh.hpp>
@@ -157,6 +158,48 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
             }
         }
     }
+}
+
+// The gradient's sum over the ranks where more than two meet: each vertex's contributions are
+// added on its owner alone and the sums sent to every rank (VertexSum), so a vertex of four
+// ranks' elements must get all four, once each, and every rank the same bits (ranks that
+// decided differently would hang or drift apart).
+TEST(DistributedSystem, FourRanksMeetingAtAVertexMatchTheSerialRun)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path plate = testing::test_data("distributed/plate.json");
+    // The premise: the four ranks' partition has vertices in all four's elements, and clamped
+    // vertices in two ranks' (the elastic force there, the clamp's reaction, is summed too).
+    const mesh::TetMesh mesh = mesh::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 0.1), Vec3i(4, 4, 1));
+    std::vector<bool> fixed(static_cast<std::size_t>(3 * mesh.num_vertices()), false);
+    for (int v = 0; v < mesh.num_vertices(); ++v)
+        for (int c = 0; c < 3; ++c) fixed[static_cast<std::size_t>(3 * v + c)] = mesh.X(v, 0) == 0;
+    const DofOwnership ownership =
+        dof_ownership(mesh.T, mesh.num_vertices(), partition_elements(mesh.X, mesh.T, 4), fem::DofMap(fixed));
+    std::vector<int> ranks_of_vertex(static_cast<std::size_t>(mesh.num_vertices()), 0);
+    for (const std::vector<int>& vertices : ownership.vertices)
+        for (int v : vertices) ++ranks_of_vertex[static_cast<std::size_t>(v)];
+    int of_four = 0, clamped_shared = 0;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+        of_four += ranks_of_vertex[static_cast<std::size_t>(v)] == 4;
+        clamped_shared += ranks_of_vertex[static_cast<std::size_t>(v)] > 1 && mesh.X(v, 0) == 0;
+    }
+    ASSERT_GT(of_four, 0);
+    ASSERT_GT(clamped_shared, 0);
+
+    const fs::path tmp = testing::temp_dir("distributed_four_ranks");
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", plate.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi =
+        testing::run_sinew_on_ranks(4, {"run", plate.string(), "-o", (tmp / "mpi").string()}, std::chrono::seconds(90));
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.err + mpi.out, HasSubstr("distributed over 4 ranks")) << mpi.describe();
+    const mesh::TetMesh frame_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu");
+    const mesh::TetMesh frame_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu");
+    EXPECT_LT(max_difference(frame_serial.X, frame_mpi.X), testing::TWO_RANK_POSITION_TOLERANCE);
+    EXPECT_GT(max_difference(frame_serial.X, mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X), 1e-3);
+    EXPECT_GE(testing::expect_same_element_fields(frame_serial, frame_mpi), 6);
 }
 
 // The replicated terms and the other integrators, serially and on two ranks: each implicit
