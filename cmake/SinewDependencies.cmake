@@ -87,6 +87,14 @@ if(NOT SINEW_WITH_PETSC STREQUAL "OFF" AND "simulation" IN_LIST SINEW_MODULES)
   if(PETSc_FOUND)
     set(SINEW_PETSC_FOUND ON)
     message(STATUS "Sinew: distributed solves (mpirun -n N sinew run) with PETSc ${PETSC_VERSION}")
+    # METIS, the element partitioner "metis" of the distributed path (Debian's PETSc has
+    # PT-Scotch but neither METIS nor ParMETIS); optional, the others work without it.
+    find_package(METIS)
+    if(METIS_FOUND)
+      message(STATUS "Sinew: the distributed path can partition with METIS")
+    else()
+      message(STATUS "Sinew: METIS not found (Debian: libmetis-dev); the partitioner \"metis\" is not built")
+    endif()
   elseif(SINEW_WITH_PETSC STREQUAL "ON")
     message(FATAL_ERROR "Sinew: SINEW_WITH_PETSC=ON but PETSc (petsc.pc) or MPI was not found; "
                         "Debian: apt-get install petsc-dev openmpi-bin")

@@ -25,6 +25,8 @@ packages=(
   clang libclang-rt-14-dev
   # PETSc with OpenMPI for distributed solves (mpirun -n N sinew run); optional: -DSINEW_WITH_PETSC=OFF
   petsc-dev openmpi-bin
+  # METIS, the distributed path's "metis" partitioner (Debian's PETSc has no METIS of its own)
+  libmetis-dev
 )
 
 missing=()

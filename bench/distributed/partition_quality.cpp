@@ -1,7 +1,8 @@
 // The interface of each partitioner (docs/distributed.md): for every mesh or scene and part
 // count, the ghost DOFs summed over the ranks (what each Newton solve's halo exchange moves),
 // the largest rank's ghosts, the shared faces cut, and the largest part against the mean, for
-// recursive coordinate bisection (`rcb`) and PETSc's MatPartitioning (`petsc`, PT-Scotch).
+// recursive coordinate bisection (`rcb`), PETSc's MatPartitioning (`petsc`, PT-Scotch) and, in
+// builds with METIS, METIS's k-way partitioning (`metis`).
 //
 // Usage (after a build with PETSc; under mpirun too, where PT-Scotch runs in parallel):
 //     build/bin/sinew_partition_quality [--parts 2,4] MESH_OR_SCENE...
@@ -74,9 +75,11 @@ int main(int argc, char** argv)
     }
     try {
         const distributed::Session session("", "");
+        const std::string names = distributed::has_metis() ? "RCB / PT-Scotch / METIS" : "RCB / PT-Scotch";
         if (session.rank() == 0)
-            std::printf("| mesh | tets | free DOFs | parts | ghost DOFs RCB / PT-Scotch (max per rank) | faces cut "
-                        "RCB / PT-Scotch | largest part over mean RCB / PT-Scotch |\n|---|---|---|---|---|---|---|\n");
+            std::printf("| mesh | tets | free DOFs | parts | ghost DOFs %s (max per rank) | faces cut %s | largest "
+                        "part over mean %s |\n|---|---|---|---|---|---|---|\n",
+                        names.c_str(), names.c_str(), names.c_str());
         for (const std::string& input : inputs) {
             mesh::TetMesh mesh;
             fem::DofMap dofs;
@@ -92,13 +95,20 @@ int main(int argc, char** argv)
             for (int parts : parts_list) {
                 const Quality rcb = quality(mesh, dofs, graph, distributed::partition_elements(mesh.X, mesh.T, parts));
                 std::string type;
-                const Quality petsc =
-                    quality(mesh, dofs, graph, distributed::graph_partition(session, mesh.T, parts, &type));
+                std::vector<Quality> q = {
+                    rcb, quality(mesh, dofs, graph, distributed::graph_partition(session, mesh.T, parts, &type))};
+                if (distributed::has_metis())
+                    q.push_back(quality(mesh, dofs, graph, distributed::metis_partition(session, mesh.T, parts)));
+                std::string ghosts, cuts, imbalances;
+                for (const Quality& each : q) {
+                    const char* separator = ghosts.empty() ? "" : " / ";
+                    ghosts += fmt::format("{}{} ({})", separator, each.ghosts, each.max_ghosts);
+                    cuts += fmt::format("{}{}", separator, each.cut);
+                    imbalances += fmt::format("{}{:+.1f} %", separator, 100 * each.imbalance);
+                }
                 if (session.rank() == 0)
-                    std::printf("| %s | %d | %d | %d | %ld (%ld) / %ld (%ld) | %ld / %ld | %+.1f %% / %+.1f %% (%s) |\n",
-                                input.c_str(), mesh.num_tets(), dofs.num_free(), parts, rcb.ghosts, rcb.max_ghosts,
-                                petsc.ghosts, petsc.max_ghosts, rcb.cut, petsc.cut, 100 * rcb.imbalance,
-                                100 * petsc.imbalance, type.c_str());
+                    std::printf("| %s | %d | %d | %d | %s | %s | %s (%s) |\n", input.c_str(), mesh.num_tets(),
+                                dofs.num_free(), parts, ghosts.c_str(), cuts.c_str(), imbalances.c_str(), type.c_str());
             }
         }
     } catch (const Error& e) {

@@ -9,8 +9,8 @@ namespace sinew::distributed {
 BodySplit::BodySplit(const Session& session, std::string partitioner)
     : m_session(session), m_partitioner(std::move(partitioner))
 {
-    if (m_partitioner != "rcb" && m_partitioner != "petsc")
-        fail("BodySplit: unknown partitioner '{}' (rcb or petsc)", m_partitioner);
+    if (m_partitioner != "rcb" && m_partitioner != "petsc" && m_partitioner != "metis")
+        fail("BodySplit: unknown partitioner '{}' (rcb, petsc or metis)", m_partitioner);
 }
 
 simulation::AcrossProcesses BodySplit::across_ranks()
@@ -33,8 +33,12 @@ simulation::AcrossProcesses BodySplit::across_ranks()
 simulation::KeptElements BodySplit::make(const mesh::TetMesh& mesh, const fem::DofMap& dofs)
 {
     if (is_made()) fail("BodySplit: the body is split already (one model per split)");
-    m_partition = m_partitioner == "petsc" ? graph_partition(m_session, mesh.T, m_session.size())
-                                           : partition_elements(mesh.X, mesh.T, m_session.size());
+    if (m_partitioner == "petsc")
+        m_partition = graph_partition(m_session, mesh.T, m_session.size());
+    else if (m_partitioner == "metis")
+        m_partition = metis_partition(m_session, mesh.T, m_session.size());
+    else
+        m_partition = partition_elements(mesh.X, mesh.T, m_session.size());
     m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, dofs);
     m_vertex_sum = std::make_unique<VertexSum>(m_session, *m_ownership);
     return {own_elements(), [sum = m_vertex_sum.get()](const VecX& own, VecX& total) { sum->add(own, total); }};

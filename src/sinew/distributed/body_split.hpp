@@ -28,8 +28,8 @@ namespace sinew::distributed {
 class BodySplit {
 public:
     /// @param session  outlives this
-    /// @param partitioner  solver.partitioner: "rcb" (partition_elements) or "petsc"
-    ///        (graph_partition); anything else is refused (Error)
+    /// @param partitioner  solver.partitioner: "rcb" (partition_elements), "petsc"
+    ///        (graph_partition) or "metis" (metis_partition); anything else is refused (Error)
     BodySplit(const Session& session, std::string partitioner);
     BodySplit(const BodySplit&) = delete;
     BodySplit& operator=(const BodySplit&) = delete;

@@ -7,6 +7,7 @@
 #include <sinew/distributed/distributed_damping.hpp>
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
+#include <sinew/distributed/graph_partition.hpp>
 
 namespace sinew::distributed {
 namespace {
@@ -47,6 +48,9 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
     // systems PETSc solves. The explicit ones need only the potential's gradient, which the
     // distributed elastic term sums over the ranks, and the mass, which is replicated: each rank
     // computes the same acceleration (a consistent mass matrix is factored once per rank).
+    if (scene.partitioner == "metis" && !has_metis())
+        throw SceneError("/solver/partitioner", where + "was built without METIS (Debian: libmetis-dev, then "
+                                                        "rebuild): use rcb or petsc");
     const std::string& integrator = scene.time.integrator;
     const bool is_explicit = integrator == "forward_euler" || integrator == "symplectic_euler";
     if (!is_explicit && integrator != "backward_euler" && integrator != "bdf2" && integrator != "newmark" &&

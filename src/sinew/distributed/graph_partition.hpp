@@ -1,12 +1,13 @@
 #pragma once
 /// @file
-/// Graph partitioning of the elements with PETSc's MatPartitioning (PT-Scotch where PETSc has
-/// it): the parts of the element face-adjacency graph with a small edge cut, in balanced
-/// shares. The alternative to partition_elements' coordinate bisection for irregular meshes;
-/// the DOF ownership rules (dof_ownership) are the same for both.
+/// Graph partitioning of the elements: the parts of the element face-adjacency graph with a
+/// small edge cut, in balanced shares, by PETSc's MatPartitioning (PT-Scotch where PETSc has
+/// it) or by METIS. The alternatives to partition_elements' coordinate bisection for irregular
+/// meshes; the DOF ownership rules (dof_ownership) are the same for all.
 ///
 /// Example (on every rank, inside a Session):
 ///     const ElementPartition p = graph_partition(session, mesh.T, session.size());
+///     // or, in a build with METIS: metis_partition(session, mesh.T, session.size())
 ///     const DofOwnership own = dof_ownership(mesh.T, mesh.num_vertices(), p, dofs);
 ///     fmt::print("{} faces cut\n", edge_cut(element_graph(mesh.T), p));
 
@@ -53,5 +54,17 @@ bool has_ptscotch();
 /// @param type  set, when given, to the MatPartitioning type that ran
 /// @throws Error when PETSc fails or returns a part outside [0, num_parts)
 ElementPartition graph_partition(const Session& session, const Tets& T, int num_parts, std::string* type = nullptr);
+
+/// Whether this build has METIS (Debian: libmetis-dev), so metis_partition works.
+bool has_metis();
+
+/// Splits the elements into `num_parts` parts with METIS's multilevel k-way partitioning of
+/// element_graph(T) (METIS_PartGraphKway: unit weights, its default 3 % imbalance tolerance,
+/// a fixed seed, so the same mesh gives the same parts on every run). METIS is serial: rank 0
+/// builds the graph and partitions it, and sends the parts to the others, which never hold
+/// the graph. Collective. Rank 0 logs the edge cut.
+/// @param session  PETSc is running;  @param T  #T×4 tets;  @param num_parts  ≥ 1
+/// @throws Error when the build has no METIS or METIS fails (naming its error), on every rank
+ElementPartition metis_partition(const Session& session, const Tets& T, int num_parts);
 
 }  // namespace sinew::distributed

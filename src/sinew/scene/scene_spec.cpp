@@ -373,12 +373,13 @@ Spec build_scene_spec()
                                              "line's --petsc-options come after and win (docs/distributed.md).")
                                     .default_value(""))
         .field("partitioner", Spec::string("Distributed path: how the elements are spread over the ranks: recursive "
-                                           "coordinate bisection of their centroids (`rcb`), or PETSc's "
-                                           "MatPartitioning of the elements' face-adjacency graph (`petsc`: "
-                                           "PT-Scotch where PETSc has it, `-mat_partitioning_type` in "
-                                           "`petsc_options` picks another). Serial runs have no partition "
+                                           "coordinate bisection of their centroids (`rcb`), or a partition "
+                                           "of the elements' face-adjacency graph: PETSc's MatPartitioning "
+                                           "(`petsc`: PT-Scotch where PETSc has it, `-mat_partitioning_type` "
+                                           "in `petsc_options` picks another) or METIS's k-way partitioning "
+                                           "(`metis`, in builds with METIS). Serial runs have no partition "
                                            "(docs/distributed.md).")
-                                   .choices({"rcb", "petsc"})
+                                   .choices({"rcb", "petsc", "metis"})
                                    .default_value("rcb"))
         .field("line_search", line_search.default_value(json::object()));
 

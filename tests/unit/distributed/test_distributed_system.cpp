@@ -86,7 +86,7 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     // One model per split, and a system only on a model built with it.
     EXPECT_THROW(simulation::Simulation(scene, split.across_ranks()), Error);
     EXPECT_THROW(DistributedSystem(session, serial.model(), split), Error);
-    EXPECT_THROW(BodySplit(session, "metis"), Error);
+    EXPECT_THROW(BodySplit(session, "parmetis"), Error);
     distributed.use_system(&body.system());
     for (int k = 0; k < 5; ++k) ASSERT_TRUE(distributed.step().ok()) << "step " << k;
 

@@ -1,7 +1,7 @@
-// The PETSc (PT-Scotch) partitioner: the dual graph and edge cut against brute force, the
-// partition and ownership invariants of the coordinate bisection also for graph parts, its
-// balance, its interface against RCB's on a real mesh, and a two-rank run with it against the
-// serial run.
+// The graph partitioners, PETSc's (PT-Scotch) and METIS: the dual graph and edge cut against
+// brute force, the partition and ownership invariants of the coordinate bisection also for
+// graph parts, their balance, their interface against RCB's on a real mesh, and two-rank runs
+// with them against the serial run.
 
 #include <algorithm>
 #include <cstdlib>
@@ -97,6 +97,28 @@ TEST(ElementGraph, PartitionFromRanksListsEachRanksElements)
     EXPECT_THROW(partition_from_ranks({0, -1}, 3), Error);
 }
 
+/// Every element on exactly one of `parts` ranks, each rank's list increasing and non-empty,
+/// the largest within `tolerance` of the mean (and one element).
+void expect_balanced_parts(const ElementPartition& p, int nt, int parts, double tolerance)
+{
+    ASSERT_EQ(p.num_ranks, parts);
+    ASSERT_EQ(p.elements.size(), static_cast<std::size_t>(parts));
+    std::vector<int> seen(static_cast<std::size_t>(nt), 0);
+    std::size_t largest = 0;
+    for (int r = 0; r < parts; ++r) {
+        const std::vector<int>& mine = p.elements[static_cast<std::size_t>(r)];
+        EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end()));
+        EXPECT_FALSE(mine.empty());
+        largest = std::max(largest, mine.size());
+        for (int e : mine) {
+            ++seen[static_cast<std::size_t>(e)];
+            EXPECT_EQ(p.rank_of_element[static_cast<std::size_t>(e)], r);
+        }
+    }
+    EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int n) { return n == 1; }));
+    EXPECT_LE(static_cast<double>(largest), (1 + tolerance) * nt / parts + 1);
+}
+
 TEST(PetscPartition, EveryElementOnExactlyOneRankInBalancedShares)
 {
     const Case c = box_case();
@@ -109,24 +131,40 @@ TEST(PetscPartition, EveryElementOnExactlyOneRankInBalancedShares)
             EXPECT_EQ(type, "ptscotch");
         }
         EXPECT_FALSE(type.empty());
-        ASSERT_EQ(p.num_ranks, parts);
-        ASSERT_EQ(p.elements.size(), static_cast<std::size_t>(parts));
-        std::vector<int> seen(static_cast<std::size_t>(nt), 0);
-        std::size_t largest = 0;
-        for (int r = 0; r < parts; ++r) {
-            const std::vector<int>& mine = p.elements[static_cast<std::size_t>(r)];
-            EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end()));
-            EXPECT_FALSE(mine.empty());
-            largest = std::max(largest, mine.size());
-            for (int e : mine) {
-                ++seen[static_cast<std::size_t>(e)];
-                EXPECT_EQ(p.rank_of_element[static_cast<std::size_t>(e)], r);
-            }
-        }
-        EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int n) { return n == 1; }));
         // PT-Scotch's imbalance tolerance is 1 %; allow 5 % and one element.
-        EXPECT_LE(static_cast<double>(largest), 1.05 * nt / parts + 1);
+        expect_balanced_parts(p, nt, parts, 0.05);
     }
+}
+
+TEST(MetisPartition, EveryElementOnExactlyOneRankInBalancedSharesTheSameEachTime)
+{
+    if (!has_metis()) GTEST_SKIP() << "this build has no METIS (Debian: libmetis-dev)";
+    const Case c = box_case();
+    const int nt = c.mesh.num_tets();
+    for (int parts : {1, 2, 3, 5}) {
+        SCOPED_TRACE(fmt::format("{} parts", parts));
+        const ElementPartition p = metis_partition(session(), c.mesh.T, parts);
+        // METIS's default imbalance tolerance is 3 %; allow 5 % and one element.
+        expect_balanced_parts(p, nt, parts, 0.05);
+        // A fixed seed: a rerun (or another run of the scene) gets the same parts.
+        EXPECT_EQ(metis_partition(session(), c.mesh.T, parts).rank_of_element, p.rank_of_element);
+        if (parts > 1) {
+            EXPECT_GT(edge_cut(element_graph(c.mesh.T), p), 0);
+        }
+    }
+    EXPECT_THROW(metis_partition(session(), c.mesh.T, 0), Error);
+}
+
+TEST(MetisPartition, MorePartsThanElementsLeavesSomeRanksEmpty)
+{
+    if (!has_metis()) GTEST_SKIP() << "this build has no METIS (Debian: libmetis-dev)";
+    const mesh::TetMesh cube = mesh::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3i(1, 1, 1));
+    const ElementPartition p = metis_partition(session(), cube.T, 8);
+    ASSERT_EQ(p.elements.size(), 8u);
+    std::vector<int> seen(static_cast<std::size_t>(cube.num_tets()), 0);
+    for (const std::vector<int>& mine : p.elements)
+        for (int e : mine) ++seen[static_cast<std::size_t>(e)];
+    EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int n) { return n == 1; }));
 }
 
 TEST(PetscPartition, OwnershipRulesAndGhostsAsForCoordinateBisection)
@@ -174,20 +212,15 @@ TEST(PetscPartition, OwnershipRulesAndGhostsAsForCoordinateBisection)
     EXPECT_GT(total_ghosts(own), 0);
 }
 
-/// Ghost DOFs (all vertices free) and edge cut of both partitioners.
+/// Ghost DOFs (all vertices free) and edge cut of a partition.
 struct Interface {
-    long rcb_ghosts, petsc_ghosts, rcb_cut, petsc_cut;
+    long ghosts, cut;
 };
 
-Interface interfaces(const mesh::TetMesh& mesh, int parts)
+Interface interface_of(const mesh::TetMesh& mesh, const ElementPartition& p)
 {
     const fem::DofMap dofs(std::vector<bool>(static_cast<std::size_t>(3 * mesh.num_vertices()), false));
-    const ElementGraph graph = element_graph(mesh.T);
-    const ElementPartition rcb = partition_elements(mesh.X, mesh.T, parts);
-    const ElementPartition petsc = graph_partition(session(), mesh.T, parts);
-    return {total_ghosts(dof_ownership(mesh.T, mesh.num_vertices(), rcb, dofs)),
-            total_ghosts(dof_ownership(mesh.T, mesh.num_vertices(), petsc, dofs)), edge_cut(graph, rcb),
-            edge_cut(graph, petsc)};
+    return {total_ghosts(dof_ownership(mesh.T, mesh.num_vertices(), p, dofs)), edge_cut(element_graph(mesh.T), p)};
 }
 
 TEST(PetscPartition, InterfaceOfARealMeshAgainstCoordinateBisection)
@@ -195,12 +228,28 @@ TEST(PetscPartition, InterfaceOfARealMeshAgainstCoordinateBisection)
     SINEW_REQUIRE_SHARED_MESH(path, "polyfem_bunny.msh");
     const mesh::TetMesh bunny = mesh::read_mesh(path);
     for (int parts : {2, 4}) {
-        const Interface i = interfaces(bunny, parts);
+        const Interface rcb = interface_of(bunny, partition_elements(bunny.X, bunny.T, parts));
+        const Interface petsc = interface_of(bunny, graph_partition(session(), bunny.T, parts));
         std::printf("bunny (%d tets), %d parts: ghost DOFs RCB %ld, PT-Scotch %ld; faces cut RCB %ld, PT-Scotch %ld\n",
-                    bunny.num_tets(), parts, i.rcb_ghosts, i.petsc_ghosts, i.rcb_cut, i.petsc_cut);
+                    bunny.num_tets(), parts, rcb.ghosts, petsc.ghosts, rcb.cut, petsc.cut);
         // A graph partitioner minimizes the cut; it should not be much worse than planes.
-        EXPECT_LE(i.petsc_cut, 1.25 * static_cast<double>(i.rcb_cut)) << parts << " parts";
-        EXPECT_GT(i.petsc_cut, 0);
+        EXPECT_LE(petsc.cut, 1.25 * static_cast<double>(rcb.cut)) << parts << " parts";
+        EXPECT_GT(petsc.cut, 0);
+    }
+}
+
+TEST(MetisPartition, InterfaceOfARealMeshAgainstCoordinateBisection)
+{
+    if (!has_metis()) GTEST_SKIP() << "this build has no METIS (Debian: libmetis-dev)";
+    SINEW_REQUIRE_SHARED_MESH(path, "polyfem_bunny.msh");
+    const mesh::TetMesh bunny = mesh::read_mesh(path);
+    for (int parts : {2, 4}) {
+        const Interface rcb = interface_of(bunny, partition_elements(bunny.X, bunny.T, parts));
+        const Interface metis = interface_of(bunny, metis_partition(session(), bunny.T, parts));
+        std::printf("bunny (%d tets), %d parts: ghost DOFs RCB %ld, METIS %ld; faces cut RCB %ld, METIS %ld\n",
+                    bunny.num_tets(), parts, rcb.ghosts, metis.ghosts, rcb.cut, metis.cut);
+        EXPECT_LE(metis.cut, 1.25 * static_cast<double>(rcb.cut)) << parts << " parts";
+        EXPECT_GT(metis.cut, 0);
     }
 }
 
@@ -242,6 +291,32 @@ TEST(PetscPartition, TwoRanksUnderMpirunMatchTheSerialRun)
         mpirun({"-o", (tmp / "current").string(), "--steps", "1", "--petsc-options", "-mat_partitioning_type current"});
     EXPECT_EQ(current.exit_code, 0) << current.describe();
     EXPECT_THAT(current.err + current.out, HasSubstr("MatPartitioning (current)")) << current.describe();
+}
+
+TEST(MetisPartition, TwoRanksUnderMpirunMatchTheSerialRun)
+{
+    if (!has_metis()) GTEST_SKIP() << "this build has no METIS (Debian: libmetis-dev)";
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_metis_partitioner");
+    const fs::path cantilever = testing::test_data("distributed/cantilever.json");
+    nlohmann::json scene_json = scene::read_json_file(cantilever);
+    scene_json["solver"]["partitioner"] = "metis";
+    std::ofstream(tmp / "metis.json") << scene_json.dump(2);
+
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", cantilever.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi = testing::run_sinew_on_ranks(
+        2, {"run", (tmp / "metis.json").string(), "-o", (tmp / "mpi").string()}, std::chrono::seconds(60));
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.err + mpi.out, HasSubstr("partitioned 288 elements into 2 parts with METIS: ")) << mpi.describe();
+    const mesh::TetMesh frame_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu");
+    const mesh::TetMesh frame_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00005.vtu");
+    ASSERT_EQ(frame_mpi.X.rows(), frame_serial.X.rows());
+    EXPECT_LT((frame_serial.X - frame_mpi.X).cwiseAbs().maxCoeff(), testing::TWO_RANK_POSITION_TOLERANCE);
+    EXPECT_GE(testing::expect_same_element_fields(frame_serial, frame_mpi), 6);
+    EXPECT_EQ(nlohmann::json::parse(std::ifstream(tmp / "mpi" / "summary.json"))["mean_iterations"],
+              nlohmann::json::parse(std::ifstream(tmp / "serial" / "summary.json"))["mean_iterations"]);
 }
 
 }  // namespace
