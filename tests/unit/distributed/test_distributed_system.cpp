@@ -558,6 +558,26 @@ TEST(DistributedSystem, PetscOptionsReachKspAndAreRefusedOnTheSerialPath)
     EXPECT_THAT(bad.err, HasSubstr("KSPSetFromOptions")) << bad.describe();
 }
 
+// The other preconditioner, Hypre's BoomerAMG (Debian's PETSc has Hypre), chosen by a
+// PETSc option: CG still converges to the KSP tolerance each solve, so the run is the serial
+// one to the same bound as with GAMG.
+TEST(DistributedSystem, BoomerAmgChosenByAPetscOptionMatchesTheSerialRun)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_boomeramg");
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", cantilever().string(), "-o", (tmp / "serial").string(), "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi = run_on_two_ranks({"run", cantilever().string(), "-o", (tmp / "mpi").string(),
+                                                         "--steps", "2", "--petsc-options", "-pc_type hypre -ksp_view"});
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.out + mpi.err, HasSubstr("HYPRE BoomerAMG preconditioning")) << "-ksp_view shows the preconditioner";
+    EXPECT_THAT(mpi.out + mpi.err, ::testing::Not(HasSubstr("did not converge"))) << mpi.describe();
+    EXPECT_LT(max_difference(mesh::read_vtu(tmp / "serial" / "frame_00002.vtu").X,
+                             mesh::read_vtu(tmp / "mpi" / "frame_00002.vtu").X),
+              testing::TWO_RANK_POSITION_TOLERANCE);
+}
+
 TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
 {
     const scene::Scene base = scene::load_scene(cantilever());
