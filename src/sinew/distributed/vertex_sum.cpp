@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <span>
 
 #include <petscvec.h>
 
@@ -12,20 +13,14 @@ namespace sinew::distributed {
 using detail::check;
 
 struct VertexSum::Vectors {
-    Vec by_owner = nullptr;    // 3 entries per vertex, owned by the vertex's owner; ghosts
-    Vec everywhere = nullptr;  // 3#V on every rank, in the vertex-owner numbering
-    VecScatter to_all = nullptr;
-    ~Vectors()
-    {
-        VecScatterDestroy(&to_all);
-        VecDestroy(&everywhere);
-        VecDestroy(&by_owner);
-    }
+    Vec by_owner = nullptr;  // 3 entries per vertex, owned by the vertex's owner; ghosts
+    ~Vectors() { VecDestroy(&by_owner); }
 };
 
 VertexSum::VertexSum(const Session& session, const DofOwnership& ownership)
-    : m_vertices(ownership.vertices.at(static_cast<std::size_t>(session.rank()))), m_petsc(std::make_unique<Vectors>())
+    : m_session(session), m_vertices(ownership.vertices.at(static_cast<std::size_t>(session.rank())))
 {
+    if (session.size() == 1) return;
     const int rank = session.rank();
     const std::vector<int>& owner = ownership.owner_of_vertex;
     const int num_vertices = static_cast<int>(owner.size());
@@ -38,6 +33,8 @@ VertexSum::VertexSum(const Session& session, const DofOwnership& ownership)
     for (int v = 0; v < num_vertices; ++v) m_layout_slot[static_cast<std::size_t>(v)] = next[static_cast<std::size_t>(owner[static_cast<std::size_t>(v)])]++;
     const int first_owned = owned_by[static_cast<std::size_t>(rank)];
     const int num_owned = owned_by[static_cast<std::size_t>(rank) + 1] - first_owned;
+    m_num_owned = num_owned;
+    for (std::size_t r = 0; r + 1 < owned_by.size(); ++r) m_owned_counts.push_back(3 * (owned_by[r + 1] - owned_by[r]));
 
     std::vector<PetscInt> ghosts;
     m_local_slot.reserve(m_vertices.size());
@@ -58,10 +55,10 @@ VertexSum::VertexSum(const Session& session, const DofOwnership& ownership)
             for (int v : ownership.vertices[r]) ghost_contributions += owner[static_cast<std::size_t>(v)] == rank;
     m_doubles_per_call = 3.0 * (ghost_contributions + num_vertices - num_owned);
 
+    m_petsc = std::make_unique<Vectors>();
     check(VecCreateGhostBlock(PETSC_COMM_WORLD, 3, 3 * num_owned, 3 * num_vertices, static_cast<PetscInt>(ghosts.size()),
                               ghosts.data(), &m_petsc->by_owner),
           "VecCreateGhostBlock of the vertex sums");
-    check(VecScatterCreateToAll(m_petsc->by_owner, &m_petsc->to_all, &m_petsc->everywhere), "VecScatterCreateToAll of the vertex sums");
 }
 
 VertexSum::~VertexSum() = default;
@@ -69,6 +66,13 @@ VertexSum::~VertexSum() = default;
 void VertexSum::add(const VecX& local, VecX& total) const
 {
     const auto start = std::chrono::steady_clock::now();
+    ++m_calls;
+    if (!m_petsc) {  // one rank: its contributions are the sum
+        for (int v : m_vertices)
+            for (int c = 0; c < 3; ++c) total[3 * v + c] += local[3 * v + c];
+        m_seconds += detail::seconds_since(start);
+        return;
+    }
     // The rank's contributions into the local form (its owned vertices, then its ghosts); an
     // owned vertex in none of its elements (one in no element at all) contributes nothing.
     Vec local_form = nullptr;
@@ -83,14 +87,13 @@ void VertexSum::add(const VecX& local, VecX& total) const
     // Each ghost's contribution added on its owner, then every owner's sums to every rank.
     check(VecGhostUpdateBegin(m_petsc->by_owner, ADD_VALUES, SCATTER_REVERSE), "VecGhostUpdateBegin");
     check(VecGhostUpdateEnd(m_petsc->by_owner, ADD_VALUES, SCATTER_REVERSE), "VecGhostUpdateEnd");
-    check(VecScatterBegin(m_petsc->to_all, m_petsc->by_owner, m_petsc->everywhere, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
-    check(VecScatterEnd(m_petsc->to_all, m_petsc->by_owner, m_petsc->everywhere, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
-    const PetscScalar* sums = nullptr;
-    check(VecGetArrayRead(m_petsc->everywhere, &sums), "VecGetArrayRead");
+    const PetscScalar* owned = nullptr;
+    check(VecGetArrayRead(m_petsc->by_owner, &owned), "VecGetArrayRead");
+    const std::vector<double> sums =
+        m_session.gather_all(std::span<const double>(owned, 3 * static_cast<std::size_t>(m_num_owned)), m_owned_counts);
+    check(VecRestoreArrayRead(m_petsc->by_owner, &owned), "VecRestoreArrayRead");
     for (std::size_t v = 0; v < m_layout_slot.size(); ++v)
-        for (int c = 0; c < 3; ++c) total[3 * static_cast<Eigen::Index>(v) + c] += sums[3 * m_layout_slot[v] + c];
-    check(VecRestoreArrayRead(m_petsc->everywhere, &sums), "VecRestoreArrayRead");
-    ++m_calls;
+        for (int c = 0; c < 3; ++c) total[3 * static_cast<Eigen::Index>(v) + c] += sums[3 * static_cast<std::size_t>(m_layout_slot[v]) + c];
     m_seconds += detail::seconds_since(start);
     m_doubles_received += m_doubles_per_call;
 }

@@ -4,9 +4,10 @@
 /// elements (a gradient's element contributions). The contributions are assembled into a
 /// PETSc vector distributed by vertex owner, with the rank's other vertices as ghosts: a
 /// ghost's contribution travels to its owner alone (a neighbour exchange), which adds it to
-/// its own. Every rank then receives the owners' sums, so it holds the whole sum, bit for bit
-/// the same everywhere (each entry was added once, on its owner). That keeps the ranks'
-/// line-search and stopping decisions identical (docs/distributed.md).
+/// its own. Every rank then receives the owners' sums (one all-gather of the owned blocks), so
+/// it holds the whole sum, bit for bit the same everywhere (each entry was added once, on its
+/// owner). That keeps the ranks' line-search and stopping decisions identical
+/// (docs/distributed.md). On one rank the sum is the rank's own vector, and nothing is built.
 
 #include <memory>
 #include <vector>
@@ -38,11 +39,14 @@ public:
     double doubles_received() const { return m_doubles_received; }
 
 private:
+    const Session& m_session;
     const std::vector<int>& m_vertices;  // the rank's element vertices: where `local` is read
     /// For each of m_vertices, its entry (vertex) in the distributed vector's local form: the
     /// owned vertices first, in increasing index, then the ghosts.
     std::vector<int> m_local_slot;
-    int m_local_size = 0;           // vertices in the local form (owned and ghosts)
+    int m_local_size = 0;            // vertices in the local form (owned and ghosts)
+    int m_num_owned = 0;             // vertices this rank owns (the local form's first)
+    std::vector<int> m_owned_counts;  // per rank, 3 × the vertices it owns
     std::vector<int> m_layout_slot;  // #V: each vertex's place in the vertex-owner numbering
     double m_doubles_per_call = 0;
     struct Vectors;  // PETSc's, which the headers that include this one need not know
