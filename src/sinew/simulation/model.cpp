@@ -138,10 +138,18 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
     const int nt = m_mesh.num_tets();
     m_boundary = mesh::boundary_faces(m_mesh.T);
     m_rest = flatten(m_mesh.X);
-    // Every tet's volume (the mass needs them all), which checks every tet.
+    // Every tet's volume (the mass needs them all), which checks every tet. A model that keeps
+    // every element computes its rest shapes here, whose volumes these are; one that keeps some
+    // computes its own elements' below, and the volumes alone here.
     VecX volumes;
+    std::optional<fem::RestShape> whole_rest;
     try {
-        volumes = fem::rest_volumes(m_mesh.X, m_mesh.T);
+        if (processes.choose_elements) {
+            volumes = fem::rest_volumes(m_mesh.X, m_mesh.T);
+        } else {
+            whole_rest = fem::rest_shape(m_mesh.X, m_mesh.T);
+            volumes = whole_rest->volume;
+        }
     } catch (const Error& e) {
         // The file was validated on load, so this comes from the scene's transform.
         throw SceneError(scene.mesh.scale != 1 ? "/mesh/scale" : "/mesh",
@@ -170,9 +178,12 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
         for (int e = 0; e < nt; ++e) kept_as[static_cast<std::size_t>(e)] = e;
     }
     const int num_kept = m_elastic_is_whole ? nt : static_cast<int>(kept_tets.rows());
-    std::vector<bool> keep(static_cast<std::size_t>(nt));
-    for (int e = 0; e < nt; ++e) keep[static_cast<std::size_t>(e)] = kept_as[static_cast<std::size_t>(e)] >= 0;
-    fem::RestShape rest = m_elastic_is_whole ? fem::rest_shape(m_mesh.X, m_mesh.T)
+    std::vector<bool> keep;  // which elements' parameter rows to store (none: all)
+    if (!m_elastic_is_whole) {
+        keep.resize(static_cast<std::size_t>(nt));
+        for (int e = 0; e < nt; ++e) keep[static_cast<std::size_t>(e)] = kept_as[static_cast<std::size_t>(e)] >= 0;
+    }
+    fem::RestShape rest = m_elastic_is_whole ? std::move(*whole_rest)
                                              : fem::rest_shape(m_mesh.X, m_mesh.T, m_elastic_elements);
 
     // Materials: later assignments override earlier ones.
