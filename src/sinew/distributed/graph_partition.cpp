@@ -31,24 +31,39 @@ ElementGraph element_graph(const Tets& T)
             faces.push_back(f);
         }
     std::sort(faces.begin(), faces.end());
-    std::vector<std::vector<int>> adjacent(static_cast<std::size_t>(nt));
-    for (std::size_t i = 0; i < faces.size();) {
-        std::size_t j = i + 1;
-        while (j < faces.size() && std::equal(faces[i].begin(), faces[i].begin() + 3, faces[j].begin())) ++j;
-        for (std::size_t a = i; a < j; ++a)
-            for (std::size_t b = i; b < j; ++b)
-                if (a != b && faces[a][3] != faces[b][3])
-                    adjacent[static_cast<std::size_t>(faces[a][3])].push_back(faces[b][3]);
-        i = j;
-    }
+    // Straight into CSR (no list per element, which would cost more than the graph): count
+    // each element's links, place them, then sort and deduplicate each row in place.
+    const auto for_each_link = [&faces](const auto& link) {
+        for (std::size_t i = 0; i < faces.size();) {
+            std::size_t j = i + 1;
+            while (j < faces.size() && std::equal(faces[i].begin(), faces[i].begin() + 3, faces[j].begin())) ++j;
+            for (std::size_t a = i; a < j; ++a)
+                for (std::size_t b = i; b < j; ++b)
+                    if (a != b && faces[a][3] != faces[b][3]) link(faces[a][3], faces[b][3]);
+            i = j;
+        }
+    };
+    std::vector<int> start(static_cast<std::size_t>(nt) + 1, 0);
+    for_each_link([&start](int e, int) { ++start[static_cast<std::size_t>(e) + 1]; });
+    for (std::size_t e = 1; e < start.size(); ++e) start[e] += start[e - 1];
+    std::vector<int> links(static_cast<std::size_t>(start.back()));
+    std::vector<int> next(start.begin(), start.end() - 1);
+    for_each_link([&](int e, int f) { links[static_cast<std::size_t>(next[static_cast<std::size_t>(e)]++)] = f; });
+    std::vector<std::array<int, 4>>().swap(faces);
     ElementGraph graph;
     graph.offsets.assign(1, 0);
-    for (std::vector<int>& n : adjacent) {
-        std::sort(n.begin(), n.end());
-        n.erase(std::unique(n.begin(), n.end()), n.end());
-        graph.neighbours.insert(graph.neighbours.end(), n.begin(), n.end());
-        graph.offsets.push_back(static_cast<int>(graph.neighbours.size()));
+    graph.offsets.reserve(static_cast<std::size_t>(nt) + 1);
+    std::size_t kept = 0;
+    for (int e = 0; e < nt; ++e) {
+        const auto first = links.begin() + start[static_cast<std::size_t>(e)];
+        const auto last = links.begin() + start[static_cast<std::size_t>(e) + 1];
+        std::sort(first, last);
+        const auto unique_end = std::unique(first, last);
+        for (auto it = first; it != unique_end; ++it) links[kept++] = *it;
+        graph.offsets.push_back(static_cast<int>(kept));
     }
+    links.resize(kept);
+    graph.neighbours = std::move(links);
     return graph;
 }
 
