@@ -82,8 +82,8 @@ int main(int argc, char** argv)
     CLI::App* render_cmd = app.add_subcommand("render", "PNG frames (and an MP4) of a run's surface, headless");
     render_cmd->add_option("run", render.run_directory, "Run folder (frames.pvd, frame_NNNNN.vtu)")->required();
     render_cmd->add_option("-o,--output", render.output, "Folder for frame_NNNNN.png")->required();
-    render_cmd->add_option("--field", render.field, "Colour by this field")
-        ->check(CLI::IsMember({"displacement", "energy_density", "J", "region"}))
+    render_cmd->add_option("--field", render.field, "Colour by this field (rank: the partition of a run's frame pieces)")
+        ->check(CLI::IsMember({"displacement", "energy_density", "J", "region", "rank"}))
         ->capture_default_str();
     render_cmd->add_option("--width", render.width, "Image width (pixels)")->check(CLI::Range(16, 8192))->capture_default_str();
     render_cmd->add_option("--height", render.height, "Image height (pixels)")->check(CLI::Range(16, 8192))->capture_default_str();

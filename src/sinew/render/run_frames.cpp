@@ -47,8 +47,12 @@ std::pair<Vec3, Vec3> surface_box(const Points& x, const Triangles& F)
     return {lo, hi};
 }
 
+/// Fields whose values are ids (one colour each), not magnitudes.
+bool is_categorical(const std::string& field) { return field == "region" || field == "rank"; }
+
 std::string label_of(const std::string& field)
 {
+    if (field == "rank") return "MPI rank";
     if (field == "displacement") return "displacement (m)";
     if (field == "energy_density") return "energy density (Pa)";
     if (field == "J") return "J = det F";
@@ -127,7 +131,7 @@ BoundarySurface boundary_surface(const Tets& T)
 
 const std::vector<std::string>& available_fields()
 {
-    static const std::vector<std::string> fields = {"displacement", "energy_density", "J", "region"};
+    static const std::vector<std::string> fields = {"displacement", "energy_density", "J", "region", "rank"};
     return fields;
 }
 
@@ -153,6 +157,9 @@ Surface frame_surface(const mesh::TetMesh& frame, const BoundarySurface& boundar
         return surface;
     }
     const auto it = frame.cell_data.find(field);
+    if (it == frame.cell_data.end() && field == "rank")
+        throw InputError(source, 0, "has no cell field 'rank' to colour by: each element's rank is written by runs on "
+                                    "several ranks with \"output\": {\"distributed_frames\": \"pieces\"}");
     if (it == frame.cell_data.end()) {
         std::string known;
         for (const std::string& name : available_fields()) known += (known.empty() ? "" : ", ") + name;
@@ -175,10 +182,10 @@ ColorScale color_scale_of(const std::string& field, const std::vector<VecX>& val
             if (!std::isfinite(v[i])) continue;
             lo = std::min(lo, v[i]);
             hi = std::max(hi, v[i]);
-            if (field == "region") ids.insert(static_cast<int>(std::lround(v[i])));
+            if (is_categorical(field)) ids.insert(static_cast<int>(std::lround(v[i])));
         }
     if (!(lo <= hi)) lo = hi = 0;
-    if (field == "region") {
+    if (is_categorical(field)) {
         scale.map = ColorMap::CATEGORICAL;
         scale.categories.assign(ids.begin(), ids.end());
         return scale;
@@ -304,7 +311,7 @@ void LiveRenderer::render(const std::filesystem::path& vtu)
     }
     // The range only grows, so colours never mean less than they did in an earlier frame.
     std::vector<VecX> values = {surface.values};
-    if (m_frames > 0 && m_options.field != "region") values.push_back((VecX(2) << m_min, m_max).finished());
+    if (m_frames > 0 && !is_categorical(m_options.field)) values.push_back((VecX(2) << m_min, m_max).finished());
     ColorScale scale = color_scale_of(m_options.field, values, m_options.range);
     if (scale.map == ColorMap::CATEGORICAL) {
         for (int id : scale.categories)

@@ -37,7 +37,8 @@ struct BoundarySurface {
 BoundarySurface boundary_surface(const Tets& T);
 
 /// The fields a run can be coloured by: displacement (magnitude, per vertex), energy_density,
-/// J (per tet, shown on its boundary triangles) and region (the tet's tag).
+/// J (per tet, shown on its boundary triangles), region (the tet's tag) and rank (the MPI rank
+/// that held the tet, in the joined frame pieces of a distributed run: its partition).
 const std::vector<std::string>& available_fields();
 
 /// The surface of one frame coloured by `field`.

@@ -171,6 +171,27 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
     std::size_t differing = 0;
     for (std::size_t i = 0; i < a.rgb.size(); ++i) differing += std::abs(int(a.rgb[i]) - int(b.rgb[i])) > 8;
     EXPECT_LT(differing, a.rgb.size() / 1000) << "channels that differ by more than 8 of 255";
+
+    // A picture of the partition: the pieces coloured by rank show both ranks' colours (the
+    // first two categorical ones, blue and orange); a serial run has no ranks to show.
+    const testing::ProcessResult render_ranks = testing::run_sinew(
+        {"render", out.string(), "-o", (tmp / "png_ranks").string(), "--width", "160", "--height", "90", "--field", "rank"},
+        std::chrono::seconds(120));
+    ASSERT_EQ(render_ranks.exit_code, 0) << render_ranks.describe();
+    const render::Image ranks = render::read_png(tmp / "png_ranks" / "frame_00005.png");
+    int blue = 0, orange = 0;
+    for (int y = 0; y < ranks.height; ++y)
+        for (int x = 0; x < ranks.width * 3 / 4; ++x) {  // left of the colour bar
+            const std::uint8_t* p = ranks.pixel(x, y);
+            blue += p[2] > p[1] + 20 && p[1] > p[0] + 20;
+            orange += p[0] > p[1] + 20 && p[1] > p[2] + 20;
+        }
+    EXPECT_GT(blue, 20) << "rank 0's colour";
+    EXPECT_GT(orange, 20) << "rank 1's colour";
+    const testing::ProcessResult render_serial_ranks = testing::run_sinew(
+        {"render", (tmp / "serial").string(), "-o", (tmp / "png_serial_ranks").string(), "--field", "rank"});
+    EXPECT_NE(render_serial_ranks.exit_code, 0);
+    EXPECT_THAT(render_serial_ranks.err, HasSubstr("distributed_frames")) << render_serial_ranks.describe();
 }
 
 TEST(FramePieces, TwoRanksRenderTheJoinedFramesAsTheRunGoes)

@@ -67,9 +67,34 @@ TEST(RunFrames, ColourScalesSpanTheRun)
     const ColorScale r = color_scale_of("region", {(VecX(3) << 2, 0, 2).finished()}, {});
     EXPECT_EQ(r.map, ColorMap::CATEGORICAL);
     EXPECT_EQ(r.categories, (std::vector<int>{0, 2}));
+    const ColorScale ranks = color_scale_of("rank", {(VecX(3) << 1, 0, 1).finished(), (VecX(1) << 3).finished()}, {});
+    EXPECT_EQ(ranks.map, ColorMap::CATEGORICAL);
+    EXPECT_EQ(ranks.categories, (std::vector<int>{0, 1, 3}));
     const ColorScale fixed = color_scale_of("energy_density", {(VecX(1) << 5).finished()}, std::pair{1.0, 2.0});
     EXPECT_DOUBLE_EQ(fixed.min, 1);
     EXPECT_DOUBLE_EQ(fixed.max, 2);
+}
+
+// A distributed run's joined frame pieces carry each tet's rank: each boundary triangle shows
+// its tet's; a frame without them (a serial run, or gathered frames) says where they come from.
+TEST(RunFrames, TheRankFieldColoursEachTriangleByItsTetsRank)
+{
+    mesh::TetMesh frame = mesh::box_mesh(Vec3(0, 0, 0), Vec3(1, 0.5, 0.25), Vec3i(3, 2, 2));
+    const BoundarySurface boundary = boundary_surface(frame.T);
+    try {
+        (void)frame_surface(frame, boundary, "rank", "run/frame_00000.vtu");
+        FAIL() << "no rank array";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("run/frame_00000.vtu"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("distributed_frames"), std::string::npos) << e.what();
+    }
+    VecX rank(frame.num_tets());
+    for (Eigen::Index t = 0; t < rank.size(); ++t) rank[t] = static_cast<double>(t % 3);
+    frame.cell_data["rank"] = rank;
+    const Surface surface = frame_surface(frame, boundary, "rank", "run/frame_00000.vtu");
+    EXPECT_EQ(surface.location, FieldLocation::FACE);
+    ASSERT_EQ(surface.values.size(), boundary.F.rows());
+    for (Eigen::Index f = 0; f < boundary.F.rows(); ++f) EXPECT_EQ(surface.values[f], rank[boundary.owner[f]]);
 }
 
 }  // namespace
