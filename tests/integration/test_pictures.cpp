@@ -100,6 +100,9 @@ TEST(Pictures, EveryFieldRenders)
     const fs::path tmp = temp_dir("pictures_fields");
     const fs::path run = short_run(tmp);
     for (const std::string& field : render::available_fields()) {
+        // A serial run has no ranks: FramePieces.* renders the rank field of a run in pieces,
+        // and checks that this one is refused.
+        if (field == "rank") continue;
         const ProcessResult r = run_sinew({"render", run.string(), "-o", (tmp / field).string(), "--width", "64",
                                            "--height", "48", "--field", field, "--samples", "1", "-q"}, 120s);
         SKIP_WITHOUT_GL(r);
