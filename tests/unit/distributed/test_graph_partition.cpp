@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <set>
 
 #include <fmt/format.h>
@@ -223,50 +224,58 @@ Interface interface_of(const mesh::TetMesh& mesh, const ElementPartition& p)
     return {total_ghosts(dof_ownership(mesh.T, mesh.num_vertices(), p, dofs)), edge_cut(element_graph(mesh.T), p)};
 }
 
+/// On a real mesh, in 2 and 4 parts, a graph partitioner's cut (printed with RCB's) against
+/// the planes': it minimizes the cut, so it should not be much worse.
+void expect_cut_no_worse_than_rcb(const mesh::TetMesh& mesh, const char* name,
+                                  const std::function<ElementPartition(const Tets&, int)>& partition)
+{
+    for (int parts : {2, 4}) {
+        const Interface rcb = interface_of(mesh, partition_elements(mesh.X, mesh.T, parts));
+        const Interface graph = interface_of(mesh, partition(mesh.T, parts));
+        std::printf("%d tets, %d parts: ghost DOFs RCB %ld, %s %ld; faces cut RCB %ld, %s %ld\n", mesh.num_tets(),
+                    parts, rcb.ghosts, name, graph.ghosts, rcb.cut, name, graph.cut);
+        EXPECT_LE(graph.cut, 1.25 * static_cast<double>(rcb.cut)) << parts << " parts";
+        EXPECT_GT(graph.cut, 0);
+    }
+}
+
 TEST(PetscPartition, InterfaceOfARealMeshAgainstCoordinateBisection)
 {
     SINEW_REQUIRE_SHARED_MESH(path, "polyfem_bunny.msh");
-    const mesh::TetMesh bunny = mesh::read_mesh(path);
-    for (int parts : {2, 4}) {
-        const Interface rcb = interface_of(bunny, partition_elements(bunny.X, bunny.T, parts));
-        const Interface petsc = interface_of(bunny, graph_partition(session(), bunny.T, parts));
-        std::printf("bunny (%d tets), %d parts: ghost DOFs RCB %ld, PT-Scotch %ld; faces cut RCB %ld, PT-Scotch %ld\n",
-                    bunny.num_tets(), parts, rcb.ghosts, petsc.ghosts, rcb.cut, petsc.cut);
-        // A graph partitioner minimizes the cut; it should not be much worse than planes.
-        EXPECT_LE(petsc.cut, 1.25 * static_cast<double>(rcb.cut)) << parts << " parts";
-        EXPECT_GT(petsc.cut, 0);
-    }
+    expect_cut_no_worse_than_rcb(mesh::read_mesh(path), "PT-Scotch",
+                                 [](const Tets& T, int parts) { return graph_partition(session(), T, parts); });
 }
 
 TEST(MetisPartition, InterfaceOfARealMeshAgainstCoordinateBisection)
 {
     if (!has_metis()) GTEST_SKIP() << "this build has no METIS (Debian: libmetis-dev)";
     SINEW_REQUIRE_SHARED_MESH(path, "polyfem_bunny.msh");
-    const mesh::TetMesh bunny = mesh::read_mesh(path);
-    for (int parts : {2, 4}) {
-        const Interface rcb = interface_of(bunny, partition_elements(bunny.X, bunny.T, parts));
-        const Interface metis = interface_of(bunny, metis_partition(session(), bunny.T, parts));
-        std::printf("bunny (%d tets), %d parts: ghost DOFs RCB %ld, METIS %ld; faces cut RCB %ld, METIS %ld\n",
-                    bunny.num_tets(), parts, rcb.ghosts, metis.ghosts, rcb.cut, metis.cut);
-        EXPECT_LE(metis.cut, 1.25 * static_cast<double>(rcb.cut)) << parts << " parts";
-        EXPECT_GT(metis.cut, 0);
-    }
+    expect_cut_no_worse_than_rcb(mesh::read_mesh(path), "METIS",
+                                 [](const Tets& T, int parts) { return metis_partition(session(), T, parts); });
+}
+
+/// The distributed cantilever with `partitioner`, written into `tmp` (the scene's path), after
+/// its serial run into tmp/serial.
+fs::path cantilever_partitioned_by(const std::string& partitioner, const fs::path& tmp)
+{
+    const fs::path cantilever = testing::test_data("distributed/cantilever.json");
+    nlohmann::json scene_json = scene::read_json_file(cantilever);
+    scene_json["solver"]["partitioner"] = partitioner;
+    const fs::path scene = tmp / (partitioner + ".json");
+    std::ofstream(scene) << scene_json.dump(2);
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", cantilever.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
+    EXPECT_EQ(serial.exit_code, 0) << serial.describe();
+    return scene;
 }
 
 TEST(PetscPartition, TwoRanksUnderMpirunMatchTheSerialRun)
 {
     SINEW_REQUIRE_CLI();
     const fs::path tmp = testing::temp_dir("distributed_petsc_partitioner");
-    const fs::path cantilever = testing::test_data("distributed/cantilever.json");
-    nlohmann::json scene_json = scene::read_json_file(cantilever);
-    scene_json["solver"]["partitioner"] = "petsc";
-    std::ofstream(tmp / "petsc.json") << scene_json.dump(2);
-
-    const testing::ProcessResult serial =
-        testing::run_sinew({"run", cantilever.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
-    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const fs::path scene = cantilever_partitioned_by("petsc", tmp);
     auto mpirun = [&](const std::vector<std::string>& extra) {
-        std::vector<std::string> arguments = {"run", (tmp / "petsc.json").string()};
+        std::vector<std::string> arguments = {"run", scene.string()};
         arguments.insert(arguments.end(), extra.begin(), extra.end());
         return testing::run_sinew_on_ranks(2, arguments, std::chrono::seconds(60));
     };
@@ -298,16 +307,9 @@ TEST(MetisPartition, TwoRanksUnderMpirunMatchTheSerialRun)
     if (!has_metis()) GTEST_SKIP() << "this build has no METIS (Debian: libmetis-dev)";
     SINEW_REQUIRE_CLI();
     const fs::path tmp = testing::temp_dir("distributed_metis_partitioner");
-    const fs::path cantilever = testing::test_data("distributed/cantilever.json");
-    nlohmann::json scene_json = scene::read_json_file(cantilever);
-    scene_json["solver"]["partitioner"] = "metis";
-    std::ofstream(tmp / "metis.json") << scene_json.dump(2);
-
-    const testing::ProcessResult serial =
-        testing::run_sinew({"run", cantilever.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
-    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const fs::path scene = cantilever_partitioned_by("metis", tmp);
     const testing::ProcessResult mpi = testing::run_sinew_on_ranks(
-        2, {"run", (tmp / "metis.json").string(), "-o", (tmp / "mpi").string()}, std::chrono::seconds(60));
+        2, {"run", scene.string(), "-o", (tmp / "mpi").string()}, std::chrono::seconds(60));
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
     EXPECT_THAT(mpi.err + mpi.out, HasSubstr("partitioned 288 elements into 2 parts with METIS: ")) << mpi.describe();
     const mesh::TetMesh frame_serial = mesh::read_vtu(tmp / "serial" / "frame_00005.vtu");
