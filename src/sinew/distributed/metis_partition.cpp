@@ -35,10 +35,13 @@ const char* metis_error(int status)
 /// Rank 0's part: the graph and METIS's answer, element by element, and the shared faces cut.
 std::vector<int> metis_parts(const Tets& T, int num_parts, long& faces_cut)
 {
+#ifndef SINEW_HAVE_METIS
+    (void)T, (void)num_parts, (void)faces_cut;
+    fail("the partitioner \"metis\" needs METIS, which this build lacks (Debian: libmetis-dev, then rebuild)");
+#else
     faces_cut = 0;
     std::vector<int> rank_of_element(static_cast<std::size_t>(T.rows()), 0);
     if (num_parts == 1 || T.rows() == 0) return rank_of_element;
-#ifdef SINEW_HAVE_METIS
     const ElementGraph graph = element_graph(T);
     std::vector<idx_t> offsets(graph.offsets.begin(), graph.offsets.end());
     std::vector<idx_t> neighbours(graph.neighbours.begin(), graph.neighbours.end());
@@ -59,10 +62,8 @@ std::vector<int> metis_parts(const Tets& T, int num_parts, long& faces_cut)
              metis_error(status));
     for (std::size_t e = 0; e < part.size(); ++e) rank_of_element[e] = static_cast<int>(part[e]);
     faces_cut = cut;
-#else
-    fail("the partitioner \"metis\" needs METIS, which this build lacks (Debian: libmetis-dev, then rebuild)");
-#endif
     return rank_of_element;
+#endif
 }
 
 }  // namespace
