@@ -191,7 +191,7 @@ std::unique_ptr<time_integration::IncrementalPotential> Problem::objective() con
 {
     // q_bent's fixed entries are at rest, so it is also the target of the fixed DOFs.
     return std::make_unique<time_integration::IncrementalPotential>(model->system(), q_bent, v_zero,
-                                                                    h, 1.0, q_bent, mass_values);
+                                                                    h, 1.0, q_bent, mass_entries);
 }
 
 const Problem& problem(const MeshCase& mesh_case)
@@ -227,7 +227,7 @@ const Problem& problem(const MeshCase& mesh_case)
     for (int i = 0; i < dofs.num_full(); ++i)
         if (dofs.is_fixed(i)) p->q_bent[i] = model.rest_positions()[i];
     p->v_zero = VecX::Zero(p->q_bent.size());
-    p->mass_values = time_integration::mass_hessian_values(model.system());
+    p->mass_entries = time_integration::mass_hessian_entries(model.system());
     slot = std::move(p);
     return *slot;
 }

@@ -82,7 +82,7 @@ struct Problem {
     /// the long axis (smooth, strains of a few percent), fixed DOFs at rest.
     VecX q_bent;
     VecX v_zero;                      ///< 3#V zeros (ṽ, and the velocity at the bent state)
-    std::vector<double> mass_values;  ///< M in the Hessian pattern's layout
+    time_integration::MassEntries mass_entries;  ///< M in the Hessian pattern's layout
 
     int num_tets() const { return model->mesh().num_tets(); }
     int num_free() const { return model->dofs().num_free(); }

@@ -26,7 +26,7 @@ struct ObjectiveHandle {
     VecX q0;
     VecX v_tilde;
     VecX q_target;
-    std::vector<double> mass_values;
+    time_integration::MassEntries mass_entries;
     double c = 1;
     double w = 1;
     std::unique_ptr<Objective> objective;
@@ -81,10 +81,10 @@ std::unique_ptr<IncrementalHandle> make_incremental(SimulationHandle& h, const p
     } else {
         handle->q_target = to_dofs(q_target, h.q().size() / 3, "q_target");
     }
-    handle->mass_values = time_integration::mass_hessian_values(handle->system());
+    handle->mass_entries = time_integration::mass_hessian_entries(handle->system());
     handle->objective = std::make_unique<IncrementalPotential>(
         handle->system(), handle->q0, handle->v_tilde, handle->c, handle->w, handle->q_target,
-        handle->mass_values);
+        handle->mass_entries);
     return handle;
 }
 
@@ -289,13 +289,13 @@ void bind_time_integration(py::module_& m)
             const time_integration::MechanicalSystem& system =
                 mv.owner->simulation().model().system();
             Eigen::SparseMatrix<double> M = system.pattern->make_matrix();
-            const std::vector<double> values = time_integration::mass_hessian_values(system);
-            std::copy(values.begin(), values.end(), M.valuePtr());
+            time_integration::mass_hessian_entries(system).assign_to(
+                std::span<double>(M.valuePtr(), static_cast<std::size_t>(M.nonZeros())));
             return sparse_matrix(M, full);
         },
         py::arg("full") = true,
         "The mass matrix M on the free DOFs (k x k, lumped or consistent as the scene says), in\n"
-        "the Hessian's pattern, stored zeros included (time_integration::mass_hessian_values).\n\n"
+        "the Hessian's pattern, stored zeros included (time_integration::mass_hessian_entries).\n\n"
         "Args:\n"
         "    full: True gives the full symmetric matrix, False its upper triangle.\n\n"
         "Returns:\n"

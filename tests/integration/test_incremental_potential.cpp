@@ -1,12 +1,15 @@
 // The objectives of a time step, through the whole model: the incremental potential's gradient
 // and Hessian against finite differences (lumped and consistent mass, fixed DOFs, gravity,
-// springs), its equality with the position form, and the quasi-static potential likewise.
+// springs), its equality with the position form, the mass entries it starts each Hessian from, and the
+// quasi-static potential likewise.
 
+#include <algorithm>
 #include <random>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <sinew/common/error.hpp>
 #include <sinew/time_integration/implicit_solve.hpp>
 #include <sinew/time_integration/incremental_potential.hpp>
 #include <sinew/time_integration/static_potential.hpp>
@@ -53,9 +56,9 @@ TEST(IncrementalPotential, GradientAndHessianMatchFiniteDifferences)
             perturb(v, 2, 0.1);
             sim->model().prescribe(0.0, q);
             const VecX q_target = q;
-            const std::vector<double> mass_values = time_integration::mass_hessian_values(system);
+            const time_integration::MassEntries mass_entries = time_integration::mass_hessian_entries(system);
             const double h = 0.02;
-            time_integration::IncrementalPotential E(system, q, v, h, 1.0, q_target, mass_values);
+            time_integration::IncrementalPotential E(system, q, v, h, 1.0, q_target, mass_entries);
 
             VecX v_free = system.dofs().restrict_to_free(v);
             perturb(v_free, 3, 0.05);
@@ -66,7 +69,7 @@ TEST(IncrementalPotential, GradientAndHessianMatchFiniteDifferences)
 
             time_integration::MechanicalSystem exact = system;
             exact.project_on_demand = true;  // first evaluation: the exact Hessian
-            time_integration::IncrementalPotential E_exact(exact, q, v, h, 1.0, q_target, mass_values);
+            time_integration::IncrementalPotential E_exact(exact, q, v, h, 1.0, q_target, mass_entries);
             optimization::SparseMatrix H;
             VecX g2;
             E_exact.gradient_hessian(v_free, g2, H);
@@ -93,6 +96,34 @@ TEST(IncrementalPotential, GradientAndHessianMatchFiniteDifferences)
             sim->model().potential().add_gradient(x, 1.0, g_x);
             EXPECT_LT(testing::relative_error(system.dofs().restrict_to_free(g_x) * h, g), 1e-12);
         }
+    }
+}
+
+TEST(MassEntries, HoldExactlyTheEntriesTheMassFills)
+{
+    for (const std::string mass : {"lumped", "consistent"}) {
+        auto sim = body(mass, "neo_hookean");
+        const auto& system = sim->model().system();
+        const auto nonzeros = static_cast<std::size_t>(system.pattern->num_nonzeros());
+        std::vector<double> whole(nonzeros, 0.0);
+        system.mass->add_to_hessian(*system.pattern, 1.0, whole);
+
+        const time_integration::MassEntries entries = time_integration::mass_hessian_entries(system);
+        std::vector<double> assigned(nonzeros, -1.0);  // stale values the assignment must clear
+        entries.assign_to(assigned);
+        EXPECT_EQ(assigned, whole) << mass;
+        ASSERT_EQ(entries.positions.size(), entries.values.size());
+        EXPECT_TRUE(std::is_sorted(entries.positions.begin(), entries.positions.end()));
+        for (double value : entries.values) EXPECT_NE(value, 0.0) << mass;
+        // A lumped mass is diagonal: one entry per free DOF. A consistent one fills the
+        // diagonals of its 3×3 blocks: a third of the elastic blocks' entries, or fewer.
+        const auto num_free = static_cast<std::size_t>(system.dofs().num_free());
+        if (mass == "lumped") EXPECT_EQ(entries.positions.size(), num_free);
+        else EXPECT_LT(entries.positions.size(), nonzeros / 2) << "of " << nonzeros;
+        EXPECT_GE(entries.positions.size(), num_free) << mass;  // every free DOF has its diagonal
+
+        std::vector<double> too_small(static_cast<std::size_t>(entries.positions.back()));
+        EXPECT_THROW(entries.assign_to(too_small), Error) << mass;
     }
 }
 

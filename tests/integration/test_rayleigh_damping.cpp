@@ -210,10 +210,10 @@ TEST(RayleighDamping, StepObjectiveGradientAndHessianMatchFiniteDifferences)
         system.damping->begin_step(start.q);  // K of the damping at the start of the step
         VecX v = VecX::Zero(start.q.size());
         perturb_positions(v, 2, 0.1);
-        const std::vector<double> mass_values = time_integration::mass_hessian_values(system);
+        const time_integration::MassEntries mass_entries = time_integration::mass_hessian_entries(system);
         time_integration::MechanicalSystem exact = system;
         exact.project_on_demand = true;
-        time_integration::IncrementalPotential E(exact, start.q, v, 0.01, 1.0, start.q, mass_values);
+        time_integration::IncrementalPotential E(exact, start.q, v, 0.01, 1.0, start.q, mass_entries);
         VecX v_free = system.dofs().restrict_to_free(v);
         perturb_positions(v_free, 3, 0.05);
         VecX g;
@@ -237,7 +237,7 @@ TEST(RayleighDamping, StepObjectiveGradientAndHessianMatchFiniteDifferences)
         // The damping term is there: without it the objective differs by ½ h vᵀ(αM + βK)v > 0.
         time_integration::MechanicalSystem undamped = exact;
         undamped.damping = nullptr;
-        time_integration::IncrementalPotential E_undamped(undamped, start.q, v, 0.01, 1.0, start.q, mass_values);
+        time_integration::IncrementalPotential E_undamped(undamped, start.q, v, 0.01, 1.0, start.q, mass_entries);
         EXPECT_GT(E.value(v_free) - E_undamped.value(v_free), 0.0) << model;
     }
 }

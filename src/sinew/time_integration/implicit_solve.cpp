@@ -7,22 +7,15 @@
 
 namespace sinew::time_integration {
 
-std::vector<double> mass_hessian_values(const MechanicalSystem& system)
-{
-    std::vector<double> values(static_cast<std::size_t>(system.pattern->num_nonzeros()), 0.0);
-    system.mass->add_to_hessian(*system.pattern, 1.0, values);
-    return values;
-}
-
 void ImplicitSolver::solve(const MechanicalSystem& system, const VecX& q0, const VecX& v_tilde, double c,
                            double w, const VecX& q_target, const VecX& v_guess, const VecX& q_start,
                            ImplicitResult& result, StepReport& report)
 {
     if (m_mass_pattern != system.pattern) {
-        m_mass_values = mass_hessian_values(system);
+        m_mass_entries = mass_hessian_entries(system);
         m_mass_pattern = system.pattern;
     }
-    IncrementalPotential objective(system, q0, v_tilde, c, w, q_target, m_mass_values);
+    IncrementalPotential objective(system, q0, v_tilde, c, w, q_target, m_mass_entries);
     // The step starts where the last one ended, which is feasible, unless an obstacle moves
     // into it during this step: then the vertices in its way ride along with it first. The
     // predicted positions v_guess leads to are tried only when reachable from there without

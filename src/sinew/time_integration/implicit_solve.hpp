@@ -14,16 +14,12 @@
 /// with Newmark's predictors x̂ = qₙ + h vₙ + h²(½ − β)aₙ, v̂ = vₙ + h(1 − γ)aₙ. The Minimizer
 /// lives here, so the symbolic factorization is shared by all the steps of a run.
 
-#include <vector>
-
 #include <sinew/optimization/minimizer.hpp>
+#include <sinew/time_integration/incremental_potential.hpp>
 #include <sinew/time_integration/state.hpp>
 #include <sinew/time_integration/mechanical_system.hpp>
 
 namespace sinew::time_integration {
-
-/// M's free-DOF entries laid out as the nonzeros of pattern.make_matrix().
-std::vector<double> mass_hessian_values(const MechanicalSystem& system);
 
 /// The minimizer v* of one step's incremental potential and where it leads.
 struct ImplicitResult {
@@ -51,7 +47,7 @@ public:
 
 private:
     optimization::Minimizer m_minimizer;
-    std::vector<double> m_mass_values;  // computed once per pattern
+    MassEntries m_mass_entries;  // computed once per pattern
     const fem::HessianPattern* m_mass_pattern = nullptr;
 };
 

@@ -1,15 +1,40 @@
 #include <sinew/time_integration/incremental_potential.hpp>
 
+#include <algorithm>
 #include <cmath>
 
+#include <sinew/common/error.hpp>
 #include <sinew/time_integration/rayleigh_damping.hpp>
 
 namespace sinew::time_integration {
 
+MassEntries mass_hessian_entries(const MechanicalSystem& system)
+{
+    std::vector<double> values(static_cast<std::size_t>(system.pattern->num_nonzeros()), 0.0);
+    system.mass->add_to_hessian(*system.pattern, 1.0, values);
+    MassEntries mass;
+    for (std::size_t k = 0; k < values.size(); ++k)
+        if (values[k] != 0.0) {
+            mass.positions.push_back(static_cast<int>(k));
+            mass.values.push_back(values[k]);
+        }
+    return mass;
+}
+
+void MassEntries::assign_to(std::span<double> hessian_values) const
+{
+    if (!positions.empty() && static_cast<std::size_t>(positions.back()) >= hessian_values.size())
+        fail("MassEntries: entry {} of a matrix of {} nonzeros (another pattern's mass)", positions.back(),
+             hessian_values.size());
+    std::fill(hessian_values.begin(), hessian_values.end(), 0.0);
+    for (std::size_t k = 0; k < positions.size(); ++k)
+        hessian_values[static_cast<std::size_t>(positions[k])] = values[k];
+}
+
 IncrementalPotential::IncrementalPotential(const MechanicalSystem& system, const VecX& q0,
                                            const VecX& v_tilde, double c, double w,
-                                           const VecX& q_target, std::span<const double> mass_values)
-    : m_system(system), m_q0(q0), m_v_tilde(v_tilde), m_c(c), m_w(w), m_mass_values(mass_values),
+                                           const VecX& q_target, const MassEntries& mass)
+    : m_system(system), m_q0(q0), m_v_tilde(v_tilde), m_c(c), m_w(w), m_mass(mass),
       m_v(v_tilde)
 {
     // Fixed DOFs reach their targets exactly: v = (q_target − q₀)/c there.
@@ -65,7 +90,7 @@ void IncrementalPotential::assemble(const VecX& v_free, VecX& g, optimization::S
     const fem::HessianPattern& pattern = *m_system.pattern;
     if (H.rows() != num_variables() || H.nonZeros() != pattern.num_nonzeros()) H = pattern.make_matrix();
     std::span<double> values(H.valuePtr(), static_cast<std::size_t>(H.nonZeros()));
-    std::copy(m_mass_values.begin(), m_mass_values.end(), values.begin());
+    m_mass.assign_to(values);
 
     const VecX& v = full_velocity(v_free);
     m_x = m_q0 + m_c * v;

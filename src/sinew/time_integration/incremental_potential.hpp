@@ -14,11 +14,26 @@
 /// C = αM + βK(qₙ) fixed during the step: a quadratic, so E stays one convex-plus-V function.
 
 #include <span>
+#include <vector>
 
 #include <sinew/optimization/objective.hpp>
 #include <sinew/time_integration/mechanical_system.hpp>
 
 namespace sinew::time_integration {
+
+/// M's free-DOF entries among the nonzeros of pattern.make_matrix(): only those M fills, as
+/// (position, value) pairs. A lumped mass fills one entry per free DOF and a consistent one the
+/// diagonals of its 3×3 blocks, a small part of a pattern that also holds every elastic
+/// coupling, so the pairs cost a fraction of a value per nonzero, which every Newton iteration
+/// would copy and a distributed rank would hold for its share.
+struct MassEntries {
+    std::vector<int> positions;  ///< increasing indices into the nonzeros
+    std::vector<double> values;  ///< M's entry at each
+
+    /// Sets `hessian_values` (the nonzeros of the pattern's matrix) to M's entries, zero elsewhere.
+    void assign_to(std::span<double> hessian_values) const;
+};
+MassEntries mass_hessian_entries(const MechanicalSystem& system);
 
 class IncrementalPotential final : public optimization::Objective {
 public:
@@ -26,9 +41,9 @@ public:
     /// @param q0  3#V base positions;  @param v_tilde  3#V predicted velocities ṽ
     /// @param c  dx/dv (s), > 0;  @param w  weight of the potential, > 0
     /// @param q_target  3#V positions whose fixed entries are prescribed at the step's end
-    /// @param mass_values  M's free-DOF entries in the pattern's layout (cached by the caller)
+    /// @param mass  M's free-DOF entries in the pattern's layout (cached by the caller; outlives this)
     IncrementalPotential(const MechanicalSystem& system, const VecX& q0, const VecX& v_tilde, double c,
-                         double w, const VecX& q_target, std::span<const double> mass_values);
+                         double w, const VecX& q_target, const MassEntries& mass);
 
     int num_variables() const override { return m_system.dofs().num_free(); }
     double value(const VecX& v_free) override;
@@ -52,7 +67,7 @@ private:
     const VecX& m_v_tilde;
     double m_c;
     double m_w;
-    std::span<const double> m_mass_values;
+    const MassEntries& m_mass;
     VecX m_v;  // full velocity work vector, fixed entries prescribed
     VecX m_x;  // full positions work vector
 };
