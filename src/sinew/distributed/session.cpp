@@ -6,7 +6,10 @@
 #include <cstdlib>
 #include <exception>
 #include <numeric>
+#include <string>
+#include <vector>
 
+#include <petsclog.h>
 #include <petscsys.h>
 
 #include <sinew/common/error.hpp>
@@ -26,6 +29,41 @@ std::vector<int> displacements_of(const std::vector<int>& counts)
     return displacements;
 }
 
+/// Options PETSc acts on only while it initializes (PetscInitialize's own checks): diagnostics,
+/// debugging and error handling.
+const std::vector<std::string>& initialization_options()
+{
+    static const std::vector<std::string> options{"-info", "-malloc_debug", "-malloc_view", "-malloc_test",
+                                                  "-log_trace", "-on_error_attach_debugger", "-start_in_debugger",
+                                                  "-on_error_abort", "-fp_trap"};
+    return options;
+}
+
+/// Those of `options` PETSc's option database holds.
+std::vector<std::string> present(const std::vector<std::string>& options)
+{
+    std::vector<std::string> found;
+    for (const std::string& option : options) {
+        PetscBool has = PETSC_FALSE;
+        check(PetscOptionsHasName(nullptr, nullptr, option.c_str(), &has), "PetscOptionsHasName");
+        if (has) found.push_back(option);
+    }
+    return found;
+}
+
+/// Adds `options` (from `source`) to PETSc's database; throws, naming the source, when PETSc
+/// cannot read them or they hold an option PETSc reads only while it starts (`already`: those
+/// present before, from PETSC_OPTIONS, which did take effect).
+void insert_options(const std::string& options, const std::string& source, const std::vector<std::string>& already)
+{
+    check(PetscOptionsInsertString(nullptr, options.c_str()), ("reading " + source).c_str());
+    for (const std::string& option : present(initialization_options()))
+        if (std::find(already.begin(), already.end(), option) == already.end())
+            fail("{}: PETSc reads {} only while it starts, before the scene's and the command line's options; "
+                 "give it in the environment instead: PETSC_OPTIONS='{}' mpirun …",
+                 source, option, option);
+}
+
 }  // namespace
 
 Session::Session(const std::string& scene_options, const std::string& command_line_options)
@@ -35,8 +73,19 @@ Session::Session(const std::string& scene_options, const std::string& command_li
     if (initialized) fail("PETSc is already initialized: one distributed session per process");
     check(PetscInitializeNoArguments(), "PetscInitialize");
     // PETSc prints its own error traces; keep them, but turn no error into an abort.
-    check(PetscOptionsInsertString(nullptr, scene_options.c_str()), "reading solver.petsc_options");
-    check(PetscOptionsInsertString(nullptr, command_line_options.c_str()), "reading --petsc-options");
+    // PETSc reads some options only while it initializes, from PETSC_OPTIONS and its rc files,
+    // before the scene's and the command line's are in. -log_view is started here, or
+    // PetscFinalize would fail ("Must use -log_view or PetscLogDefaultBegin()") and take the
+    // job down after the run instead of printing its performance summary; the others would
+    // silently do nothing, so they are refused, saying where they work.
+    const std::vector<std::string> only_at_start = present(initialization_options());
+    insert_options(scene_options, "solver.petsc_options", only_at_start);
+    insert_options(command_line_options, "--petsc-options", only_at_start);
+    PetscBool log_view = PETSC_FALSE;
+    PetscBool logging = PETSC_FALSE;
+    check(PetscOptionsHasName(nullptr, nullptr, "-log_view", &log_view), "PetscOptionsHasName");
+    check(PetscLogIsActive(&logging), "PetscLogIsActive");
+    if (log_view && !logging) check(PetscLogDefaultBegin(), "PetscLogDefaultBegin");
     check(MPI_Comm_rank(PETSC_COMM_WORLD, &m_rank), "MPI_Comm_rank");
     check(MPI_Comm_size(PETSC_COMM_WORLD, &m_size), "MPI_Comm_size");
 }

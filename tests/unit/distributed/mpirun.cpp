@@ -8,11 +8,16 @@
 namespace sinew::testing {
 
 ProcessResult run_sinew_on_ranks(int ranks, const std::vector<std::string>& arguments,
-                                 std::chrono::milliseconds timeout)
+                                 std::chrono::milliseconds timeout, const std::vector<std::string>& environment)
 {
-    std::vector<std::string> command = {SINEW_MPIEXEC, "-n", std::to_string(ranks), "--allow-run-as-root",
+    std::vector<std::string> command;
+    if (!environment.empty()) {
+        command.push_back("env");
+        command.insert(command.end(), environment.begin(), environment.end());
+    }
+    command.insert(command.end(), {SINEW_MPIEXEC, "-n", std::to_string(ranks), "--allow-run-as-root",
                                         "--oversubscribe", "--bind-to", "none", "--mca", "btl", "self,vader", "--mca",
-                                        "mpi_yield_when_idle", "1", sinew_cli().string()};
+                                        "mpi_yield_when_idle", "1", sinew_cli().string()});
     command.insert(command.end(), arguments.begin(), arguments.end());
     return run_process(command, timeout);
 }

@@ -21,9 +21,11 @@ inline constexpr double TWO_RANK_POSITION_TOLERANCE = 1e-8;
 
 /// `sinew ARGUMENTS…` on `ranks` ranks, with the mpiexec PETSc was found with: loopback only,
 /// as root in containers too, on however many cores there are, and waiting ranks yield their
-/// core (busy polling on a loaded machine made runs 10× slower).
+/// core (busy polling on a loaded machine made runs 10× slower). `environment`: NAME=VALUE
+/// settings added to the launcher's environment, which the ranks inherit.
 ProcessResult run_sinew_on_ranks(int ranks, const std::vector<std::string>& arguments,
-                                 std::chrono::milliseconds timeout = std::chrono::seconds(120));
+                                 std::chrono::milliseconds timeout = std::chrono::seconds(120),
+                                 const std::vector<std::string>& environment = {});
 
 /// Every scalar cell array and the elastic forces of a distributed run's frame (or joined
 /// pieces) equal the serial frame's, each to `relative` of its largest magnitude, where the

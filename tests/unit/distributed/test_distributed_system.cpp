@@ -578,6 +578,54 @@ TEST(DistributedSystem, BoomerAmgChosenByAPetscOptionMatchesTheSerialRun)
               testing::TWO_RANK_POSITION_TOLERANCE);
 }
 
+TEST(DistributedSystem, PetscOptionsReadOnlyAtStartAreStartedOrRefusedNamingWhereTheyWork)
+{
+    // PETSc reads -log_view, -info and the like while it initializes, before Sinew hands it the
+    // scene's and the command line's options. -log_view is started afterwards (before, it made
+    // PetscFinalize fail and the job end with status 1 after a complete run); the others would
+    // do nothing, so they are refused, naming where they came from and where they work.
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_start_options");
+    const auto expect_summary = [](const testing::ProcessResult& run) {
+        ASSERT_EQ(run.exit_code, 0) << run.describe();
+        const std::string printed = run.out + run.err;
+        EXPECT_THAT(printed, HasSubstr("PETSc Performance Summary")) << "-log_view's table at the end";
+        EXPECT_THAT(printed, HasSubstr("KSPSolve")) << "the solves are logged";
+        EXPECT_THAT(printed, ::testing::Not(HasSubstr("PETSC ERROR"))) << run.describe();
+    };
+    expect_summary(run_on_two_ranks({"run", cantilever().string(), "-o", (tmp / "command_line").string(), "--steps",
+                                     "1", "--petsc-options", "-log_view"}));
+
+    nlohmann::json scene = nlohmann::json::parse(std::ifstream(cantilever()));
+    scene["solver"]["petsc_options"] = "-log_view";
+    const fs::path log_view_scene = tmp / "log_view.json";
+    std::ofstream(log_view_scene) << scene.dump();
+    expect_summary(run_on_two_ranks({"run", log_view_scene.string(), "-o", (tmp / "scene").string(), "--steps", "1"}));
+
+    const testing::ProcessResult info = run_on_two_ranks(
+        {"run", cantilever().string(), "-o", (tmp / "info").string(), "--steps", "1", "--petsc-options", "-info :pc"});
+    EXPECT_EQ(info.exit_code, 1) << info.describe();
+    EXPECT_THAT(info.err, HasSubstr("--petsc-options: PETSc reads -info only while it starts")) << info.describe();
+    EXPECT_THAT(info.err, HasSubstr("PETSC_OPTIONS='-info'"));
+    EXPECT_FALSE(fs::exists(tmp / "info" / "frame_00001.vtu")) << "refused before the run";
+
+    scene["solver"]["petsc_options"] = "-ksp_rtol 1e-12 -malloc_debug";
+    const fs::path malloc_scene = tmp / "malloc_debug.json";
+    std::ofstream(malloc_scene) << scene.dump();
+    const testing::ProcessResult malloc_debug =
+        run_on_two_ranks({"run", malloc_scene.string(), "-o", (tmp / "malloc").string(), "--steps", "1"});
+    EXPECT_EQ(malloc_debug.exit_code, 1) << malloc_debug.describe();
+    EXPECT_THAT(malloc_debug.err, HasSubstr("solver.petsc_options: PETSc reads -malloc_debug only while it starts"));
+
+    // Where it works: in the environment, read at PetscInitialize.
+    const testing::ProcessResult from_environment = testing::run_sinew_on_ranks(
+        2, {"run", cantilever().string(), "-o", (tmp / "environment").string(), "--steps", "1"},
+        std::chrono::seconds(60), {"PETSC_OPTIONS=-info :pc"});
+    ASSERT_EQ(from_environment.exit_code, 0) << from_environment.describe();
+    EXPECT_THAT(from_environment.out + from_environment.err, HasSubstr("PCSetUp_GAMG"))
+        << "-info :pc prints GAMG's levels";
+}
+
 TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
 {
     const scene::Scene base = scene::load_scene(cantilever());
