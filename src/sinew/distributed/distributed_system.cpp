@@ -71,8 +71,10 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
     if (o.method != optimization::DescentMethod::NEWTON)
         throw SceneError("/solver/method", where + "runs Newton's method only");
     if (o.reuse_factorization)
-        throw SceneError("/solver/reuse_factorization", where + "solves with PETSc's KSP, which has no "
-                                                                "factorization to reuse: set it to false");
+        throw SceneError("/solver/reuse_factorization",
+                         where + "solves with PETSc's KSP, which has no factorization to reuse: set it to false "
+                                 "(to keep GAMG's first hierarchy for the whole run instead, pass "
+                                 "-ksp_reuse_preconditioner in solver.petsc_options; docs/distributed.md)");
     // Whatever the scene names for serial runs, the ranks solve together through PETSc.
     o.linear_solver = "petsc";
     // CG needs a positive (semi-)definite matrix: project every element Hessian, as the serial
