@@ -111,11 +111,12 @@ int run_command(const RunArguments& arguments)
         fail("--petsc-options applies to the distributed path only: run under mpirun with several ranks, or "
              "set solver.linear_solver to \"petsc\" (docs/distributed.md)");
     std::unique_ptr<distributed::Session> session;
+    distributed::DistributedSettings distributed_settings;
     if (distributed) {
         session = std::make_unique<distributed::Session>(scene.petsc_options, arguments.petsc_options);
         if (session->rank() != 0) set_log_level(LogLevel::WARNING);
         try {
-            distributed::prepare_scene(scene, session->size());
+            distributed_settings = distributed::prepare_scene(scene, session->size());
         } catch (const SceneError& e) {
             throw e.with_source(arguments.scene.string());
         }
@@ -145,7 +146,8 @@ int run_command(const RunArguments& arguments)
 #ifdef SINEW_HAVE_PETSC
     std::unique_ptr<distributed::DistributedSystem> body;
     if (session) {
-        body = std::make_unique<distributed::DistributedSystem>(*session, simulation.model(), *split);
+        body = std::make_unique<distributed::DistributedSystem>(*session, simulation.model(), *split,
+                                                                distributed_settings);
         simulation.use_system(&body->system());
         simulation.set_frame_piece(distributed::frame_piece(*session, *body));
         simulation.set_element_exchange(body->element_exchange());

@@ -1,6 +1,7 @@
 #include <sinew/distributed/distributed_hessian.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <vector>
 
 #include <sinew/common/error.hpp>
@@ -48,8 +49,9 @@ PetscErrorCode add_both_triangles(Mat A, const optimization::SparseMatrix& share
 }  // namespace
 
 DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
-                                       const DofOwnership& ownership, const VecX* rest_positions)
-    : m_session(session), m_ownership(ownership)
+                                       const DofOwnership& ownership, const VecX* rest_positions,
+                                       bool reuse_preconditioner)
+    : m_session(session), m_ownership(ownership), m_reuse(reuse_preconditioner)
 {
     const int rank = session.rank();
     m_begin = ownership.ranges[static_cast<std::size_t>(rank)];
@@ -147,7 +149,30 @@ void DistributedHessian::prepare(const optimization::SparseMatrix& share)
     MatSetOption(m_H, MAT_SYMMETRIC, PETSC_TRUE);
     MatSetOption(m_H, MAT_SPD, PETSC_TRUE);
     check(KSPSetOperators(m_ksp, m_H, m_H), "KSPSetOperators");
+    m_kept = m_reuse && m_fresh_iterations > 0 &&
+             static_cast<double>(m_last_iterations) <= REUSE_GROWTH * static_cast<double>(m_fresh_iterations);
+    check(KSPSetReusePreconditioner(m_ksp, m_kept ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
     m_statistics.setup_seconds += seconds_since(setup_start);
+}
+
+KSPConvergedReason DistributedHessian::solve_once(PetscInt max_iterations, bool from_x, PetscInt& iterations)
+{
+    PetscReal rtol = 0, abstol = 0, dtol = 0;
+    PetscInt max_it = 0;
+    PetscBool nonzero_guess = PETSC_FALSE;
+    check(KSPGetTolerances(m_ksp, &rtol, &abstol, &dtol, &max_it), "KSPGetTolerances");
+    check(KSPGetInitialGuessNonzero(m_ksp, &nonzero_guess), "KSPGetInitialGuessNonzero");
+    if (max_iterations > 0 && max_iterations < max_it)
+        check(KSPSetTolerances(m_ksp, rtol, abstol, dtol, max_iterations), "KSPSetTolerances");
+    if (from_x) check(KSPSetInitialGuessNonzero(m_ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
+    check(KSPSolve(m_ksp, m_b, m_x), "KSPSolve");
+    check(KSPSetTolerances(m_ksp, rtol, abstol, dtol, max_it), "KSPSetTolerances");
+    check(KSPSetInitialGuessNonzero(m_ksp, nonzero_guess), "KSPSetInitialGuessNonzero");
+    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+    check(KSPGetConvergedReason(m_ksp, &reason), "KSPGetConvergedReason");
+    check(KSPGetIterationNumber(m_ksp, &iterations), "KSPGetIterationNumber");
+    m_statistics.ksp_iterations += iterations;
+    return reason;
 }
 
 VecX DistributedHessian::solve(const VecX& b)
@@ -159,13 +184,29 @@ VecX DistributedHessian::solve(const VecX& b)
     for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = b[free_of_global[static_cast<std::size_t>(g)]];
     check(VecRestoreArray(m_b, &owned), "VecRestoreArray");
 
-    check(KSPSolve(m_ksp, m_b, m_x), "KSPSolve");
-    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
     PetscInt iterations = 0;
-    check(KSPGetConvergedReason(m_ksp, &reason), "KSPGetConvergedReason");
-    check(KSPGetIterationNumber(m_ksp, &iterations), "KSPGetIterationNumber");
+    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+    bool from_x = false;
+    if (m_kept) {
+        // An earlier matrix's preconditioner: CG may need more iterations, and stops at a cap
+        // or where the preconditioner breaks down on this matrix. Then this matrix gets its own
+        // and the solve goes on from CG's last iterate (from zero after a breakdown).
+        const auto cap = static_cast<PetscInt>(std::ceil(REUSE_CAP * static_cast<double>(m_fresh_iterations)));
+        reason = solve_once(cap, false, iterations);
+        if (reason < 0) {
+            m_kept = false;
+            from_x = reason == KSP_DIVERGED_ITS;
+            ++m_statistics.reuse_failures;
+            check(KSPSetReusePreconditioner(m_ksp, PETSC_FALSE), "KSPSetReusePreconditioner");
+        }
+    }
+    if (!m_kept) {
+        reason = solve_once(0, from_x, iterations);
+        ++m_statistics.preconditioner_setups;
+        m_fresh_iterations = iterations;
+    }
+    m_last_iterations = iterations;
     ++m_statistics.solves;
-    m_statistics.ksp_iterations += iterations;
 
     const auto scatter_start = Clock::now();
     check(VecScatterBegin(m_to_all, m_x, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");

@@ -25,11 +25,21 @@ namespace sinew::distributed {
 /// KSP defaults of the distributed path (PETSc options override them).
 inline constexpr double DEFAULT_KSP_RTOL = 1e-10;  ///< ‖b − H d‖₂ ≤ rtol·‖b‖₂ (unpreconditioned norm)
 inline constexpr int DEFAULT_KSP_MAX_ITERATIONS = 10000;
+/// With the preconditioner reused (/solver/reuse_factorization): an earlier matrix's is kept for
+/// the next matrix while CG, preconditioned by it, needed at most REUSE_GROWTH × the iterations
+/// of the last solve with a fresh one. GAMG's set-up costs about one solve's iterations, so a
+/// kept preconditioner pays while it costs fewer than about twice a fresh one's iterations.
+inline constexpr double REUSE_GROWTH = 1.5;
+/// A solve with a kept preconditioner stops at REUSE_CAP × a fresh solve's iterations (or when
+/// CG breaks down) and is redone with a preconditioner of its own matrix.
+inline constexpr double REUSE_CAP = 3.0;
 
 /// Counters for the scaling study.
 struct SolveStatistics {
     int solves = 0;
-    long ksp_iterations = 0;
+    long ksp_iterations = 0;  ///< every KSP iteration, a solve redone after a kept preconditioner's included
+    int preconditioner_setups = 0;  ///< solves with a preconditioner of their own matrix
+    int reuse_failures = 0;  ///< solves with a kept preconditioner that had to be redone
     double setup_seconds = 0;  ///< zeroing the matrix, KSPSetOperators
     double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup) and the scatter below
     double scatter_seconds = 0;  ///< the solution scattered to every rank (VecScatterCreateToAll)
@@ -42,8 +52,10 @@ public:
     /// @param pattern  the rank's share pattern (hessian_share(); its DofMap is the whole body's)
     /// @param ownership  the free DOFs' owners and distributed numbering
     /// @param rest_positions  3#V rest positions, for GAMG's rigid-body modes (null: none)
+    /// @param reuse_preconditioner  keep an earlier matrix's preconditioner while it serves
+    /// (REUSE_GROWTH, REUSE_CAP); otherwise each matrix gets its own
     DistributedHessian(const Session& session, const fem::HessianPattern& pattern, const DofOwnership& ownership,
-                       const VecX* rest_positions = nullptr);
+                       const VecX* rest_positions = nullptr, bool reuse_preconditioner = false);
     ~DistributedHessian();
     DistributedHessian(const DistributedHessian&) = delete;
     DistributedHessian& operator=(const DistributedHessian&) = delete;
@@ -63,8 +75,13 @@ public:
     VecX solve(const VecX& b);
 
     const SolveStatistics& statistics() const { return m_statistics; }
+    bool reuses_preconditioner() const { return m_reuse; }
 
 private:
+    /// KSPSolve of m_b into m_x, at most `max_iterations` (≤ 0: KSP's own limit) from zero or,
+    /// with `from_x`, from m_x. Returns the reason; `iterations` is set.
+    KSPConvergedReason solve_once(PetscInt max_iterations, bool from_x, PetscInt& iterations);
+
     const Session& m_session;
     const DofOwnership& m_ownership;
     PetscInt m_begin = 0;  // owned rows [m_begin, m_end) in the distributed numbering
@@ -76,6 +93,10 @@ private:
     Vec m_x_all = nullptr;  // every entry, on every rank
     VecScatter m_to_all = nullptr;
     bool m_warned = false;
+    bool m_reuse = false;  // keep earlier matrices' preconditioners while they serve
+    bool m_kept = false;  // the next solve uses an earlier matrix's preconditioner
+    PetscInt m_fresh_iterations = 0;  // CG iterations of the last solve with its own preconditioner
+    PetscInt m_last_iterations = 0;  // CG iterations of the last solve
     SolveStatistics m_statistics;
 };
 

@@ -40,8 +40,9 @@ private:
 
 }  // namespace
 
-void prepare_scene(scene::Scene& scene, int num_ranks)
+DistributedSettings prepare_scene(scene::Scene& scene, int num_ranks)
 {
+    DistributedSettings settings;
     const std::string where = fmt::format("the distributed path ({} rank{}, docs/distributed.md) ", num_ranks,
                                           num_ranks == 1 ? "" : "s");
     // The implicit schemes are all a minimization per step (docs/solver.md), whose Newton
@@ -65,16 +66,15 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
     // time.max_wall_seconds needs nothing either: the ranks agree after each step whether any
     // is past it (RunOptions::any_process).
     if (scene.threads == 0) scene.threads = 1;
-    if (is_explicit) return;  // no Newton system: the solver settings below do not apply
+    if (is_explicit) return settings;  // no Newton system: the solver settings below do not apply
 
     optimization::OptimizerSettings& o = scene.integrator_options.optimizer;
     if (o.method != optimization::DescentMethod::NEWTON)
         throw SceneError("/solver/method", where + "runs Newton's method only");
-    if (o.reuse_factorization)
-        throw SceneError("/solver/reuse_factorization",
-                         where + "solves with PETSc's KSP, which has no factorization to reuse: set it to false "
-                                 "(to keep GAMG's first hierarchy for the whole run instead, pass "
-                                 "-ksp_reuse_preconditioner in solver.petsc_options; docs/distributed.md)");
+    // There is no factorization to reuse: KSP keeps the preconditioner instead, while CG still
+    // converges quickly with it, and the minimizer solves every Newton system afresh.
+    settings.reuse_preconditioner = o.reuse_factorization;
+    o.reuse_factorization = false;
     // Whatever the scene names for serial runs, the ranks solve together through PETSc.
     o.linear_solver = "petsc";
     // CG needs a positive (semi-)definite matrix: project every element Hessian, as the serial
@@ -83,9 +83,11 @@ void prepare_scene(scene::Scene& scene, int num_ranks)
     if (scene.projection == materials::PsdProjection::NONE)
         throw SceneError("/solver/psd_projection", where + "solves with conjugate gradients, which need PSD "
                                                            "Hessians: use clamp or abs");
+    return settings;
 }
 
-DistributedSystem::DistributedSystem(const Session& session, simulation::Model& model, const BodySplit& split)
+DistributedSystem::DistributedSystem(const Session& session, simulation::Model& model, const BodySplit& split,
+                                     const DistributedSettings& settings)
     : m_session(session), m_split(split), m_system(model.system())
 {
     // The model was built keeping the rank's elements alone (BodySplit::choose): it holds their
@@ -101,7 +103,8 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), model.dofs(),
                                                       hessian_share(partition, ownership, session.rank()));
     m_system.pattern = m_pattern.get();
-    m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions());
+    m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions(),
+                                                     settings.reuse_preconditioner);
     for (const auto& term : model.potential().terms()) {
         if (term.get() == &model.elastic())
             m_elastic =
@@ -172,7 +175,9 @@ std::string DistributedSystem::rank_report() const
                              static_cast<double>(m_split.vertex_sum().calls()),
                              m_split.vertex_sum().seconds(),
                              m_split.vertex_sum().doubles_received() * sizeof(double) / 1e6,
-                             s.scatter_seconds};
+                             s.scatter_seconds,
+                             static_cast<double>(s.preconditioner_setups),
+                             static_cast<double>(s.reuse_failures)};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -183,6 +188,10 @@ std::string DistributedSystem::rank_report() const
                               "matrix assembly {:.3f} s, operator setup {:.3f} s, KSP {:.3f} s ({:.0f} solves, "
                               "{:.1f} iterations each)",
                               r, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[7] > 0 ? v[8] / v[7] : 0.0);
+        if (m_hessian->reuses_preconditioner())
+            report += fmt::format("; preconditioner set up for {:.0f} of the solves ({:.0f} redone after a kept one "
+                                  "served too slowly)",
+                                  v[16], v[17]);
         if (m_damping != nullptr) report += fmt::format("; damping K {:.3f} s", v[9]);
         report += fmt::format("; replicated vectors: {:.0f} gradient sums {:.3f} s ({:.1f} MB received), "
                               "direction scatters {:.3f} s",

@@ -13,10 +13,11 @@
 ///
 /// Example (on every rank, docs/distributed.md):
 ///     distributed::Session session(scene.petsc_options, "");
-///     distributed::prepare_scene(scene, session.size());   // throws for what is not distributed
+///     const auto settings = distributed::prepare_scene(scene, session.size());  // throws for what
+///                                                                              // is not distributed
 ///     distributed::BodySplit split(session, scene.partitioner);
 ///     simulation::Simulation sim(scene, split.across_ranks());  // keeps the rank's elements
-///     distributed::DistributedSystem body(session, sim.model(), split);
+///     distributed::DistributedSystem body(session, sim.model(), split, settings);
 ///     sim.use_system(&body.system());
 ///     sim.set_element_exchange(body.element_exchange());
 ///     sim.run({.write_outputs = session.rank() == 0});
@@ -37,15 +38,23 @@ class DistributedDamping;
 class DistributedElastic;
 class DistributedHessian;
 
+/// What prepare_scene() takes out of a scene for the DistributedSystem itself.
+struct DistributedSettings {
+    /// /solver/reuse_factorization: keep an earlier Newton matrix's preconditioner while CG
+    /// still converges quickly with it (DistributedHessian; there is no factorization to reuse).
+    bool reuse_preconditioner = false;
+};
+
 /// Checks that `scene` uses only what the distributed path supports (every integrator: the
 /// implicit backward_euler, bdf2, newmark, implicit_midpoint and quasi_static, and the explicit
 /// forward_euler and symplectic_euler; elastic energy of any material, gravity, nodal forces,
 /// springs, obstacle contact with friction, Rayleigh damping, fixed and prescribed vertices) and
 /// sets it up for it: for the implicit integrators the "petsc" linear solver and every Hessian
 /// PSD-projected (so CG applies); one thread per rank unless scene.threads says otherwise.
-/// Throws SceneError naming the key of the first unsupported feature.
+/// Throws SceneError naming the key of the first unsupported feature. Returns what the
+/// DistributedSystem itself takes from the scene.
 /// @param num_ranks  ranks of the run (the message says so)
-void prepare_scene(scene::Scene& scene, int num_ranks);
+DistributedSettings prepare_scene(scene::Scene& scene, int num_ranks);
 
 class DistributedSystem {
 public:
@@ -53,7 +62,8 @@ public:
     /// split.across_ranks(), so it keeps the elastic energy of the rank's elements alone (Error
     /// otherwise), and its simulation needs element_exchange() for its frames. Registers the
     /// "petsc" linear solver for the lifetime of this object. Collective.
-    DistributedSystem(const Session& session, simulation::Model& model, const BodySplit& split);
+    DistributedSystem(const Session& session, simulation::Model& model, const BodySplit& split,
+                      const DistributedSettings& settings = {});
     ~DistributedSystem();
     DistributedSystem(const DistributedSystem&) = delete;
     DistributedSystem& operator=(const DistributedSystem&) = delete;

@@ -351,7 +351,10 @@ Spec build_scene_spec()
                                     .default_value(solver.linear_solver))
         .field("reuse_factorization", Spec::boolean("Direct solvers: solve with CG preconditioned by the last "
                                                     "factorization, factorizing anew only when CG needs more than "
-                                                    "`reuse_max_cg_iterations`.").default_value(solver.reuse_factorization))
+                                                    "`reuse_max_cg_iterations`. The distributed path (`petsc`): keep "
+                                                    "an earlier matrix's preconditioner while CG needs at most 1.5× "
+                                                    "the iterations of a fresh one (docs/distributed.md).")
+                                        .default_value(solver.reuse_factorization))
         .field("reuse_max_cg_iterations", Spec::integer("CG iterations allowed before a reused factorization is "
                                                         "replaced.").default_value(solver.reuse_max_cg_iterations).minimum(1))
         .field("forcing_max", Spec::number("Inexact Newton: CG stops at ‖Hd + g‖ ≤ η‖g‖, η = min(forcing_max, "

@@ -3,11 +3,13 @@
 // does not distribute yet is refused with the scene key named.
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <regex>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -27,6 +29,7 @@
 #include <sinew/output/vtu_writer.hpp>
 #include <sinew/scene/load_scene.hpp>
 #include <sinew/simulation/simulation.hpp>
+#include <sinew/time_integration/incremental_potential.hpp>
 
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
@@ -110,6 +113,61 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     outside.insert(0, n - 1) = 1.0;  // the first and last free DOFs share no element
     outside.makeCompressed();
     EXPECT_THROW(petsc->factorize(outside), Error);
+}
+
+TEST(DistributedSystem, AKeptPreconditionerThatServesTooSlowlyIsReplacedAndTheSolveRedone)
+{
+    // One rank in this process: the cantilever's Newton matrix, then the same matrix slightly
+    // changed (its preconditioner is kept) and then much stiffer on half its DOFs, as a barrier
+    // stiffens (the kept preconditioner needs too many iterations, so the matrix gets its own
+    // and the solve is redone). Every direction solves its own matrix to KSP's tolerance.
+    setenv("OMPI_MCA_btl", "self,vader", 0);
+    scene::Scene scene = scene::load_scene(cantilever());
+    scene.threads = 1;
+    scene.integrator_options.optimizer.reuse_factorization = true;
+    const Session session("", "");
+    const DistributedSettings settings = prepare_scene(scene, session.size());
+    ASSERT_TRUE(settings.reuse_preconditioner);
+    BodySplit split(session, "rcb");
+    simulation::Simulation simulation(scene, split.across_ranks());
+    const DistributedSystem body(session, simulation.model(), split, settings);
+    const time_integration::MechanicalSystem& system = body.system();
+
+    const VecX& q = simulation.state().q;
+    const VecX v = VecX::Zero(q.size());
+    const time_integration::MassEntries mass = time_integration::mass_hessian_entries(system);
+    time_integration::IncrementalPotential objective(system, q, v, scene.time.dt, 1.0, q, mass);
+    VecX g;
+    optimization::SparseMatrix H;
+    objective.gradient_hessian(system.dofs().restrict_to_free(v), g, H);
+    const VecX b = -g;
+    ASSERT_GT(b.norm(), 0) << "gravity pulls";
+
+    const std::unique_ptr<optimization::LinearSolver> petsc = optimization::make_linear_solver("petsc");
+    const auto solves_its_matrix = [&](const optimization::SparseMatrix& A) {
+        EXPECT_TRUE(petsc->factorize(A));
+        const VecX d = petsc->solve(b);
+        return (A.selfadjointView<Eigen::Upper>() * d - b).norm() / b.norm();
+    };
+    const auto setups = [&] {
+        std::smatch match;
+        const std::string report = body.rank_report();
+        const std::regex counts(R"(\((\d+) solves.*preconditioner set up for (\d+) of the solves \((\d+) redone)");
+        EXPECT_TRUE(std::regex_search(report, match, counts)) << report;
+        return std::array<int, 3>{std::stoi(match[1]), std::stoi(match[2]), std::stoi(match[3])};
+    };
+    EXPECT_LT(solves_its_matrix(H), 1e-9);
+    EXPECT_EQ(setups(), (std::array<int, 3>{1, 1, 0}));
+
+    const optimization::SparseMatrix slightly_changed = 1.02 * H;
+    EXPECT_LT(solves_its_matrix(slightly_changed), 1e-9);
+    EXPECT_EQ(setups(), (std::array<int, 3>{2, 1, 0})) << "the preconditioner was kept";
+
+    optimization::SparseMatrix stiffened = H;
+    const double diagonal = H.diagonal().maxCoeff();
+    for (Eigen::Index i = 0; i < H.rows() / 2; ++i) stiffened.coeffRef(i, i) += 1e6 * diagonal;
+    EXPECT_LT(solves_its_matrix(stiffened), 1e-9);
+    EXPECT_EQ(setups(), (std::array<int, 3>{3, 2, 1})) << "kept, served too slowly, replaced and redone";
 }
 
 TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
@@ -626,6 +684,64 @@ TEST(DistributedSystem, PetscOptionsReadOnlyAtStartAreStartedOrRefusedNamingWher
         << "-info :pc prints GAMG's levels";
 }
 
+/// From a rank report: how many solves rank `rank` ran and for how many it set up a
+/// preconditioner of their own matrix.
+std::pair<int, int> solves_and_setups(const std::string& report, int rank)
+{
+    const std::regex line("rank " + std::to_string(rank) +
+                          R"(:[^\n]*\((\d+) solves[^\n]*preconditioner set up for (\d+) of the solves)");
+    std::smatch match;
+    if (!std::regex_search(report, match, line)) return {-1, -1};
+    return {std::stoi(match[1]), std::stoi(match[2])};
+}
+
+TEST(DistributedSystem, AKeptPreconditionerGivesTheSerialRunsStepsWithFewerSetUps)
+{
+    // /solver/reuse_factorization keeps GAMG's hierarchy of an earlier Newton matrix while CG
+    // still converges quickly with it. The directions are still solved to KSP's tolerance, so the
+    // run is the serial one's, with fewer set-ups: all but the first on the sagging cantilever,
+    // whose matrix changes little; on the contact scene, whose barrier stiffens as the bodies
+    // close, some kept hierarchies serve too slowly and are replaced.
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_kept_preconditioner");
+    for (const fs::path& scene_path : {cantilever(), testing::test_data("distributed/contact.json")}) {
+        const std::string name = scene_path.stem().string();
+        const testing::ProcessResult serial = testing::run_sinew(
+            {"run", scene_path.string(), "-o", (tmp / (name + "_serial")).string(), "--threads", "1"});
+        ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+
+        nlohmann::json scene = nlohmann::json::parse(std::ifstream(scene_path));
+        scene["solver"]["reuse_factorization"] = true;
+        const fs::path reusing = tmp / (name + ".json");  // both scenes name no files
+        std::ofstream(reusing) << scene.dump();
+        const testing::ProcessResult mpi =
+            run_on_two_ranks({"run", reusing.string(), "-o", (tmp / (name + "_mpi")).string()});
+        ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+
+        const auto rows_serial = read_csv(tmp / (name + "_serial") / "stats.csv");
+        const auto rows_mpi = read_csv(tmp / (name + "_mpi") / "stats.csv");
+        ASSERT_EQ(rows_mpi.size(), rows_serial.size()) << name;
+        const auto column = std::find(rows_serial[0].begin(), rows_serial[0].end(), "iterations") - rows_serial[0].begin();
+        for (std::size_t k = 1; k < rows_serial.size(); ++k)
+            EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << name << ": Newton iterations of step " << k;
+        const std::string last = fmt::format("frame_{:05d}.vtu", rows_serial.size() - 1);
+        EXPECT_LT(max_difference(mesh::read_vtu(tmp / (name + "_serial") / last).X,
+                                 mesh::read_vtu(tmp / (name + "_mpi") / last).X),
+                  testing::TWO_RANK_POSITION_TOLERANCE)
+            << name;
+
+        for (int rank : {0, 1}) {
+            const auto [solves, setups] = solves_and_setups(mpi.out + mpi.err, rank);
+            ASSERT_GT(solves, 0) << name << ": the rank report names the set-ups\n" << mpi.describe();
+            EXPECT_GE(setups, 1) << name;
+            EXPECT_LT(setups, solves) << name << ": a preconditioner was kept";
+            if (name == "cantilever") {
+                EXPECT_EQ(setups, 1) << "the cantilever's matrix changes little";
+            }
+        }
+    }
+}
+
 TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
 {
     const scene::Scene base = scene::load_scene(cantilever());
@@ -659,7 +775,7 @@ TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.damping.mass = 1; s.damping.stiffness = 1e-3; }), "accepted");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.time.max_wall_seconds = 60; }), "accepted");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.integrator_options.optimizer.reuse_factorization = true; }),
-              "/solver/reuse_factorization");
+              "accepted");
     EXPECT_EQ(refused_key([](scene::Scene& s) { s.projection = materials::PsdProjection::NONE; }),
               "/solver/psd_projection");
     EXPECT_EQ(refused_key([](scene::Scene& s) {
@@ -668,10 +784,17 @@ TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
               "/solver/method");
 
     scene::Scene accepted = base;
-    prepare_scene(accepted, 2);
+    EXPECT_FALSE(prepare_scene(accepted, 2).reuse_preconditioner);
     EXPECT_EQ(accepted.integrator_options.optimizer.linear_solver, "petsc");
     EXPECT_FALSE(accepted.project_on_demand);
     EXPECT_EQ(accepted.threads, 1);
+
+    // There is no factorization to reuse: KSP keeps the preconditioner instead, and the
+    // minimizer's own reuse (CG on the last factorization) stays off.
+    scene::Scene reusing = base;
+    reusing.integrator_options.optimizer.reuse_factorization = true;
+    EXPECT_TRUE(prepare_scene(reusing, 2).reuse_preconditioner);
+    EXPECT_FALSE(reusing.integrator_options.optimizer.reuse_factorization);
 }
 
 }  // namespace
