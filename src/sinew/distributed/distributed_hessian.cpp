@@ -149,9 +149,12 @@ void DistributedHessian::prepare(const optimization::SparseMatrix& share)
     MatSetOption(m_H, MAT_SYMMETRIC, PETSC_TRUE);
     MatSetOption(m_H, MAT_SPD, PETSC_TRUE);
     check(KSPSetOperators(m_ksp, m_H, m_H), "KSPSetOperators");
-    m_kept = m_reuse && m_fresh_iterations > 0 &&
-             static_cast<double>(m_last_iterations) <= REUSE_GROWTH * static_cast<double>(m_fresh_iterations);
-    check(KSPSetReusePreconditioner(m_ksp, m_kept ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
+    // Without reuse, KSP's own setting stands (-ksp_reuse_preconditioner keeps the first one).
+    if (m_reuse) {
+        m_kept = m_fresh_iterations > 0 &&
+                 static_cast<double>(m_last_iterations) <= REUSE_GROWTH * static_cast<double>(m_fresh_iterations);
+        check(KSPSetReusePreconditioner(m_ksp, m_kept ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
+    }
     m_statistics.setup_seconds += seconds_since(setup_start);
 }
 

@@ -740,6 +740,20 @@ TEST(DistributedSystem, AKeptPreconditionerGivesTheSerialRunsStepsWithFewerSetUp
             }
         }
     }
+
+    // Without the key PETSc's own setting stands: -ksp_reuse_preconditioner keeps the first
+    // preconditioner for the whole run (PETSc's log counts fewer set-ups).
+    const auto logged_setups = [&](const std::string& options) {
+        const testing::ProcessResult run = run_on_two_ranks(
+            {"run", cantilever().string(), "-o", (tmp / "petsc_reuse").string(), "--petsc-options", options});
+        EXPECT_EQ(run.exit_code, 0) << run.describe();
+        std::smatch match;
+        const std::string printed = run.out + run.err;
+        EXPECT_TRUE(std::regex_search(printed, match, std::regex(R"(\nPCSetUp +(\d+) )"))) << run.describe();
+        return match.empty() ? -1 : std::stoi(match[1]);
+    };
+    const int fresh = logged_setups("-log_view");
+    EXPECT_LT(logged_setups("-log_view -ksp_reuse_preconditioner"), fresh) << "set-ups logged without it";
 }
 
 TEST(DistributedScene, RefusesWhatIsNotDistributedNamingTheKey)
