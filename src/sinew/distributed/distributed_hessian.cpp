@@ -206,7 +206,7 @@ VecX DistributedHessian::solve(const VecX& b)
     if (!m_kept) {
         reason = solve_once(0, from_x, iterations);
         ++m_statistics.preconditioner_setups;
-        m_fresh_iterations = iterations;
+        m_fresh_iterations = iterations;  // fewer after a warm start: the next kept one is judged stricter
     }
     m_last_iterations = iterations;
     ++m_statistics.solves;
