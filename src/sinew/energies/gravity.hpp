@@ -23,7 +23,12 @@ public:
     void set_scale(double scale) { m_scale = scale; }
 
 private:
-    VecX m_force;  // 3#V nodal gravity forces mᵢ g
+    /// The force on DOF k, m_{k/3} g_{k%3}: formed where it is used instead of stored as a 3#V
+    /// vector, which every distributed rank would hold for the whole body.
+    double force(Eigen::Index k) const { return m_vertex_masses[k / 3] * m_g[k % 3]; }
+
+    VecX m_vertex_masses;  // #V
+    Vec3 m_g;
     double m_scale = 1.0;
 };
 

@@ -263,9 +263,14 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
             m_density[k] = density_of_tet[e];
         }
 
-    // Without the whole body's Hessian (a distributed run) the pattern has no elements: it
-    // holds the DOF map, and stepping this model's own system fails, naming the pattern.
-    m_pattern = std::make_unique<fem::HessianPattern>(scene.whole_body_hessian ? m_mesh.T : Tets(), nv, std::move(dofs));
+    // Without the whole body's Hessian (a distributed run) the pattern is a share of nothing:
+    // it holds the DOF map and no entries (not even the vertices' diagonal blocks, which every
+    // rank would hold for the whole body), and stepping this model's own system fails, naming
+    // the pattern.
+    m_pattern = scene.whole_body_hessian
+                    ? std::make_unique<fem::HessianPattern>(m_mesh.T, nv, std::move(dofs))
+                    : std::make_unique<fem::HessianPattern>(Tets(), nv, std::move(dofs),
+                                                            fem::HessianShare{{}, std::vector<char>(nv, 0)});
 
     m_elastic = &m_potential.add(std::make_unique<energies::ElasticEnergy>(
         m_mesh.X, m_elastic_is_whole ? m_mesh.T : kept_tets, std::move(rest), std::move(blocks)));

@@ -13,6 +13,10 @@ MassEntries mass_hessian_entries(const MechanicalSystem& system)
     std::vector<double> values(static_cast<std::size_t>(system.pattern->num_nonzeros()), 0.0);
     system.mass->add_to_hessian(*system.pattern, 1.0, values);
     MassEntries mass;
+    const auto filled =
+        static_cast<std::size_t>(std::count_if(values.begin(), values.end(), [](double v) { return v != 0.0; }));
+    mass.positions.reserve(filled);  // held for the run: exactly the entries
+    mass.values.reserve(filled);
     for (std::size_t k = 0; k < values.size(); ++k)
         if (values[k] != 0.0) {
             mass.positions.push_back(static_cast<int>(k));
