@@ -55,6 +55,27 @@ int ContactPotential::add_obstacle(std::unique_ptr<Obstacle> obstacle, double fr
     return static_cast<int>(m_obstacles.size()) - 1;
 }
 
+void ContactPotential::keep_terms_of(std::vector<int> vertices)
+{
+    std::vector<int> surface = m_vertices, kept = vertices;
+    std::sort(surface.begin(), surface.end());
+    std::sort(kept.begin(), kept.end());
+    if (std::adjacent_find(kept.begin(), kept.end()) != kept.end())
+        fail("contact: the vertices to keep name vertex {} twice", *std::adjacent_find(kept.begin(), kept.end()));
+    for (int v : kept)
+        if (!std::binary_search(surface.begin(), surface.end(), v))
+            fail("contact: vertex {} to keep is not a surface vertex", v);
+    m_term_vertices = std::move(vertices);
+    m_kept = true;
+}
+
+void ContactPotential::adopt_records(double min_distance_seen, long infeasible_evaluations) const
+{
+    std::lock_guard lock(record_mutex());
+    m_min_seen = min_distance_seen;
+    m_infeasible = infeasible_evaluations;
+}
+
 void ContactPotential::record(double distance) const
 {
     std::lock_guard lock(record_mutex());
@@ -63,10 +84,11 @@ void ContactPotential::record(double distance) const
 
 double ContactPotential::value(const VecX& x) const
 {
+    const std::vector<int>& terms = term_vertices();
     if (m_obstacles.empty()) return 0;
     bool infeasible = false;
-    const double sum = deterministic_sum(m_vertices.size(), [&](std::size_t i) {
-        const Vec3 p = x.segment<3>(3 * m_vertices[i]);
+    const double sum = deterministic_sum(terms.size(), [&](std::size_t i) {
+        const Vec3 p = x.segment<3>(3 * terms[i]);
         double vertex_sum = 0;
         for (const ContactObstacle& o : m_obstacles) {
             Proximity near;
@@ -105,10 +127,11 @@ bool ContactPotential::vertex_terms(const Vec3& p, Vec3& g, Mat3* H) const
 
 void ContactPotential::add_gradient(const VecX& x, double weight, VecX& gradient) const
 {
+    const std::vector<int>& terms = term_vertices();
     if (m_obstacles.empty()) return;
     // Each surface vertex is distinct, so the writes never collide.
-    parallel_for(m_vertices.size(), [&](std::size_t i) {
-        const int v = m_vertices[i];
+    parallel_for(terms.size(), [&](std::size_t i) {
+        const int v = terms[i];
         Vec3 g;
         if (vertex_terms(x.segment<3>(3 * v), g, nullptr)) gradient.segment<3>(3 * v) += weight * g;
     });
@@ -118,9 +141,10 @@ void ContactPotential::add_gradient_hessian(const VecX& x, double weight, VecX& 
                                             const fem::HessianPattern& pattern, std::span<double> values,
                                             PsdProjection projection) const
 {
+    const std::vector<int>& terms = term_vertices();
     if (m_obstacles.empty()) return;
-    parallel_for(m_vertices.size(), [&](std::size_t i) {
-        const int v = m_vertices[i];
+    parallel_for(terms.size(), [&](std::size_t i) {
+        const int v = terms[i];
         Vec3 g;
         Mat3 H;
         if (!vertex_terms(x.segment<3>(3 * v), g, &H)) return;
@@ -132,10 +156,11 @@ void ContactPotential::add_gradient_hessian(const VecX& x, double weight, VecX& 
 
 double ContactPotential::max_step_size(const VecX& x, const VecX& dx) const
 {
-    if (m_obstacles.empty()) return 1.0;
-    std::vector<double> per_vertex(m_vertices.size(), 1.0);
-    parallel_for(m_vertices.size(), [&](std::size_t i) {
-        const int v = m_vertices[i];
+    const std::vector<int>& terms = term_vertices();
+    if (m_obstacles.empty() || terms.empty()) return 1.0;
+    std::vector<double> per_vertex(terms.size(), 1.0);
+    parallel_for(terms.size(), [&](std::size_t i) {
+        const int v = terms[i];
         const Vec3 p = x.segment<3>(3 * v), dp = dx.segment<3>(3 * v);
         if (dp.squaredNorm() == 0) return;
         double toi = 1;

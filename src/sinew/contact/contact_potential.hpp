@@ -45,7 +45,18 @@ public:
     int add_obstacle(std::unique_ptr<Obstacle> obstacle, double friction);
     std::vector<ContactObstacle>& obstacles() { return m_obstacles; }
     const std::vector<ContactObstacle>& obstacles() const { return m_obstacles; }
+    /// Every vertex that can touch; the per-step queries below (min_distance, active_pairs,
+    /// obstacle_forces) cover them all.
     const std::vector<int>& surface_vertices() const { return m_vertices; }
+
+    /// Restricts value, gradients, Hessian and max_step_size (the terms evaluated at every
+    /// iterate) to `vertices`, a subset of surface_vertices(): a rank of a distributed run
+    /// evaluates the vertices it owns, and the ranks' parts sum to the whole body's
+    /// (distributed/surface_share.hpp). Throws Error for a vertex off the surface or repeated.
+    void keep_terms_of(std::vector<int> vertices);
+    /// The vertices the terms cover: surface_vertices() unless keep_terms_of() chose some.
+    const std::vector<int>& term_vertices() const { return m_kept ? m_term_vertices : m_vertices; }
+    bool keeps_all_terms() const { return !m_kept; }
 
     double dhat() const { return m_dhat; }
     double stiffness() const { return m_kappa; }
@@ -58,6 +69,9 @@ public:
     /// the collision check prevents it).
     double min_distance_seen() const { return m_min_seen; }
     long infeasible_evaluations() const { return m_infeasible; }
+    /// Replaces both records by the whole body's, where processes that each evaluate some
+    /// vertices (keep_terms_of) have combined theirs.
+    void adopt_records(double min_distance_seen, long infeasible_evaluations) const;
 
     /// The force each obstacle's barrier exerts on the body at x, summed over its vertices
     /// (−κ b′(d) ∇d per pair): the contact force a measuring plate or the ground would feel,
@@ -79,6 +93,8 @@ private:
     void record(double distance) const;
 
     std::vector<int> m_vertices;
+    std::vector<int> m_term_vertices;  // keep_terms_of()'s choice
+    bool m_kept = false;
     double m_dhat;
     double m_kappa;
     std::vector<ContactObstacle> m_obstacles;

@@ -40,7 +40,7 @@ void FrictionPotential::lag(const ContactPotential& contact, const std::vector<C
     for (std::size_t k = 0; k < pairs.size(); ++k) {
         const ContactPotential::Pair& p = pairs[k];
         const double mu = contact.obstacles()[p.obstacle].friction;
-        if (mu <= 0) continue;
+        if (mu <= 0 || (m_keeps && !m_keeps(p.vertex))) continue;
         const double lambda = contact.stiffness() * std::abs(barrier_first_derivative(p.proximity.distance, contact.dhat()));
         const Vec3 n = p.proximity.gradient;
         // Any orthonormal tangent pair works: the friction force depends only on the plane.

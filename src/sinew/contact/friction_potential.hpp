@@ -9,6 +9,7 @@
 ///     f₀(y) = −y³/(3ε²) + y²/ε + ε/3 for y < ε = ε_v h,  y otherwise.
 /// Its force −∇D is at most μλ in magnitude and opposes the tangential displacement.
 
+#include <functional>
 #include <vector>
 
 #include <sinew/contact/contact_potential.hpp>
@@ -39,10 +40,15 @@ public:
     void lag(const ContactPotential& contact, const std::vector<ContactPotential::Pair>& pairs,
              const std::vector<Vec3>& obstacle_motion, const VecX& x_start, double h);
     const std::vector<Pair>& pairs() const { return m_pairs; }
+    /// From the next lag() on, keeps only the pairs whose vertex `keeps` accepts: a rank of a
+    /// distributed run keeps the vertices it owns, and the ranks' parts sum to the whole
+    /// body's friction (distributed/surface_share.hpp). Empty: every pair (the default).
+    void keep_pairs_of(std::function<bool(int vertex)> keeps) { m_keeps = std::move(keeps); }
     double epsilon_v() const { return m_epsilon_v; }
 
 private:
     std::vector<Pair> m_pairs;
+    std::function<bool(int vertex)> m_keeps;
     double m_epsilon_v;
     double m_epsilon = 1;  // ε_v h
 };

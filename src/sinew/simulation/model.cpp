@@ -415,7 +415,16 @@ void Model::begin_step(const time_integration::State& state, double h)
             for (const auto& term : m_potential.terms())
                 if (term.get() != m_contact && term.get() != m_friction && term.get() != m_elastic)
                     term->add_gradient(state.q, 1.0, g_other);
-            m_contact->add_gradient(state.q, 1.0 / kappa, g_barrier);
+            if (m_contact->keeps_all_terms()) {
+                m_contact->add_gradient(state.q, 1.0 / kappa, g_barrier);
+            } else {
+                // The contact term evaluates some surface vertices (a rank's): sum the parts.
+                if (!m_sum_over_processes)
+                    fail("Model: a contact term that keeps some vertices needs a model built across processes");
+                VecX own = VecX::Zero(state.q.size());
+                m_contact->add_gradient(state.q, 1.0 / kappa, own);
+                m_sum_over_processes(own, g_barrier);
+            }
             const VecX a = dofs().restrict_to_free(g_barrier), b = dofs().restrict_to_free(g_other);
             if (a.squaredNorm() > 0) kappa = std::max(kappa, -a.dot(b) / a.squaredNorm());
         } else if (min_distance < 1e-2 * m_contact->dhat() && min_distance < m_previous_min_distance) {

@@ -180,6 +180,7 @@ public:
     /// The contact terms (null without obstacles).
     contact::ContactPotential* contact() { return m_contact; }
     const contact::ContactPotential* contact() const { return m_contact; }
+    contact::FrictionPotential* friction() { return m_friction; }
     const contact::FrictionPotential* friction() const { return m_friction; }
     /// The view integrators advance. Valid while the model lives.
     const time_integration::MechanicalSystem& system() const { return m_system; }

@@ -1,5 +1,6 @@
 #include <sinew/contact/contact_potential.hpp>
 
+#include <algorithm>
 #include <numeric>
 #include <random>
 
@@ -7,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sinew/common/error.hpp>
 #include <sinew/contact/barrier.hpp>
 #include <sinew/contact/friction_potential.hpp>
 #include <sinew/fem/hessian_pattern.hpp>
@@ -174,6 +176,113 @@ TEST(ContactPotential, GradientAndHessianMatchFiniteDifferencesAndStepsStayFeasi
         ASSERT_GT(alpha, 0);
         EXPECT_GT(contact.min_distance(x + alpha * dx), 0) << "trial " << trial;
     }
+}
+
+// A distributed run gives each rank the surface vertices it owns (keep_terms_of,
+// keep_pairs_of) and sums the parts (distributed/surface_share.hpp): for any split of the
+// surface, the parts' values, gradients and Hessians must sum to the whole body's, each
+// gradient block must come from one part alone, and the step bound must be the smallest part's.
+TEST(ContactPotential, PartsKeepingSomeVerticesSumToTheWhole)
+{
+    auto mesh = testing::jittered_block(2, 2, 2, 0.1, 5);
+    mesh.X.rowwise() += Eigen::RowVector3d(0.3, 0.0, 0.2);  // near all four obstacles
+    const int nv = static_cast<int>(mesh.X.rows());
+    std::vector<int> surface;
+    {
+        const auto obstacles = test_obstacles();
+        for (int v = 0; v < nv; ++v) {
+            bool outside = true;
+            for (const auto& o : obstacles) {
+                Proximity near;
+                if (o->proximity(mesh.X.row(v).transpose(), 10.0, near) && near.distance < 0.005) outside = false;
+            }
+            if (outside) surface.push_back(v);
+        }
+    }
+    const auto make_contact = [&] {
+        auto contact = std::make_unique<ContactPotential>(surface, 0.05, 30.0);
+        for (auto& o : test_obstacles()) contact->add_obstacle(std::move(o), 0.3);
+        return contact;
+    };
+    const auto whole = make_contact();
+    const VecX x = flatten(mesh.X);
+    ASSERT_GE(whole->active_pairs(x).size(), 4u) << "the fixture must have active pairs";
+
+    // Three parts, the vertices dealt out in turn (so each part has active ones).
+    constexpr int parts = 3;
+    std::vector<std::unique_ptr<ContactPotential>> part;
+    std::vector<FrictionPotential> friction(parts + 1, FrictionPotential(0.01));
+    for (int p = 0; p < parts; ++p) {
+        std::vector<int> kept;
+        for (std::size_t i = static_cast<std::size_t>(p); i < surface.size(); i += parts) kept.push_back(surface[i]);
+        part.push_back(make_contact());
+        part.back()->keep_terms_of(kept);
+        EXPECT_FALSE(part.back()->keeps_all_terms());
+        EXPECT_EQ(part.back()->term_vertices(), kept);
+        EXPECT_EQ(part.back()->surface_vertices(), surface) << "the per-step queries still cover the surface";
+        friction[static_cast<std::size_t>(p)].keep_pairs_of([p](int v) { return v % parts == p; });
+    }
+    const auto pairs = whole->active_pairs(x);
+    const std::vector<Vec3> motion(pairs.size(), Vec3::Zero());
+    for (FrictionPotential& f : friction) f.lag(*whole, pairs, motion, x, 0.01);
+    FrictionPotential& whole_friction = friction.back();  // keeps every pair
+
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-2e-3, 2e-3);
+    const VecX y = x + VecX::NullaryExpr(x.size(), [&] { return u(rng); });
+    const fem::HessianPattern pattern(mesh.T, nv, fem::DofMap(std::vector<bool>(x.size(), false)));
+    const auto gradient_hessian = [&](const energies::PotentialTerm& term, VecX& g) {
+        Eigen::SparseMatrix<double> H = pattern.make_matrix();
+        g = VecX::Zero(y.size());
+        term.add_gradient_hessian(y, 1.0, g, pattern, std::span<double>(H.valuePtr(), H.nonZeros()),
+                                  PsdProjection::CLAMP);
+        return H;
+    };
+    std::mt19937 direction_rng(12);
+    std::normal_distribution<double> n(0, 0.3);
+    const VecX dx = VecX::NullaryExpr(x.size(), [&] { return n(direction_rng); });
+    for (const bool is_friction : {false, true}) {
+        const energies::PotentialTerm& whole_term =
+            is_friction ? static_cast<const energies::PotentialTerm&>(whole_friction) : *whole;
+        VecX g_whole;
+        const Eigen::SparseMatrix<double> H_whole = gradient_hessian(whole_term, g_whole);
+        double value = 0, step = 1;
+        VecX g_sum = VecX::Zero(y.size());
+        Eigen::SparseMatrix<double> H_sum = 0 * H_whole;
+        std::vector<int> blocks_from(static_cast<std::size_t>(nv), 0);
+        for (int p = 0; p < parts; ++p) {
+            const energies::PotentialTerm& term =
+                is_friction ? static_cast<const energies::PotentialTerm&>(friction[static_cast<std::size_t>(p)])
+                            : *part[static_cast<std::size_t>(p)];
+            value += term.value(y);
+            step = std::min(step, term.max_step_size(y, dx));
+            VecX g;
+            H_sum += gradient_hessian(term, g);
+            g_sum += g;
+            for (int v = 0; v < nv; ++v) blocks_from[static_cast<std::size_t>(v)] += g.segment<3>(3 * v) != Vec3::Zero();
+        }
+        const char* name = is_friction ? "friction" : "contact";
+        ASSERT_GT(g_whole.norm(), 0) << name;
+        EXPECT_NEAR(value, whole_term.value(y), 1e-12 * std::abs(whole_term.value(y))) << name;
+        EXPECT_EQ(g_sum, g_whole) << name << ": each block is one part's, so the sum is exact";
+        EXPECT_LT((dense_symmetric(H_sum) - dense_symmetric(H_whole)).norm(), 1e-12 * dense_symmetric(H_whole).norm())
+            << name;
+        EXPECT_EQ(step, whole_term.max_step_size(y, dx)) << name;
+        EXPECT_LE(*std::max_element(blocks_from.begin(), blocks_from.end()), 1) << name;
+    }
+    // A bound stricter than 1 comes from the part that holds the vertex closing in.
+    EXPECT_LT(whole->max_step_size(y, dx), 1.0);
+
+    const std::vector<int> but_last(surface.begin(), surface.end() - 1);
+    ContactPotential bad(but_last, 0.05, 30.0);
+    EXPECT_THROW(bad.keep_terms_of({surface[0], surface[0]}), Error) << "a vertex named twice";
+    EXPECT_THROW(bad.keep_terms_of({surface.back()}), Error) << "a vertex off its surface";
+    EXPECT_TRUE(bad.keeps_all_terms()) << "a refused choice changes nothing";
+    ContactPotential none(surface, 0.05, 30.0);
+    for (auto& o : test_obstacles()) none.add_obstacle(std::move(o), 0.3);
+    none.keep_terms_of({});
+    EXPECT_EQ(none.value(y), 0);
+    EXPECT_EQ(none.max_step_size(y, dx), 1.0) << "a part with no vertices bounds nothing";
 }
 
 TEST(FrictionPotential, GradientAndHessianMatchFiniteDifferencesAndForceIsBounded)
