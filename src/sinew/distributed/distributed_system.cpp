@@ -8,6 +8,7 @@
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
 #include <sinew/distributed/graph_partition.hpp>
+#include <sinew/distributed/surface_share.hpp>
 
 namespace sinew::distributed {
 namespace {
@@ -15,9 +16,9 @@ namespace {
 /// A term of the model's potential used as it is: every rank evaluates it on the whole body,
 /// alike (the same code on the same bit-identical positions, so the same bits). Its Hessian
 /// goes into the rank's share (the rank's share pattern), where every such term adds only
-/// 3×3 blocks on a vertex's own DOFs (springs, contact, friction: HessianPattern::
+/// 3×3 blocks on a vertex's own DOFs (springs, nodal forces: HessianPattern::
 /// add_vertex_block), which the share pattern keeps for the vertices the rank owns: each block,
-/// computed alike on every rank, counts once, wherever the active set moves.
+/// computed alike on every rank, counts once.
 class ReplicatedTerm final : public energies::PotentialTerm {
 public:
     explicit ReplicatedTerm(const energies::PotentialTerm& term) : m_term(term) {}
@@ -105,10 +106,25 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     m_system.pattern = m_pattern.get();
     m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions(),
                                                      settings.reuse_preconditioner);
+    // Contact and friction are evaluated by each rank on the surface vertices it owns.
+    std::vector<int> own_surface;
+    if (contact::ContactPotential* contact = model.contact()) {
+        for (int v : contact->surface_vertices())
+            if (ownership.owner_of_vertex[static_cast<std::size_t>(v)] == session.rank()) own_surface.push_back(v);
+        contact->keep_terms_of(own_surface);
+        m_surface_vertices = static_cast<long>(contact->surface_vertices().size());
+    }
+    if (contact::FrictionPotential* friction = model.friction())
+        friction->keep_pairs_of([&owner = ownership.owner_of_vertex, rank = session.rank()](int v) {
+            return owner[static_cast<std::size_t>(v)] == rank;
+        });
     for (const auto& term : model.potential().terms()) {
         if (term.get() == &model.elastic())
             m_elastic =
                 &m_potential.add(std::make_unique<DistributedElastic>(session, model.elastic(), *m_pattern, split.vertex_sum()));
+        else if (term.get() == model.contact() || term.get() == model.friction())
+            m_surface_terms.push_back(&m_potential.add(std::make_unique<SurfaceShare>(
+                session, *term, own_surface, term.get() == model.contact() ? model.contact() : nullptr)));
         else
             m_potential.add(std::make_unique<ReplicatedTerm>(*term));
     }
@@ -159,6 +175,11 @@ std::string DistributedSystem::rank_report() const
     const int rank = m_session.rank();
     const SolveStatistics& s = m_hessian->statistics();
     const DofOwnership& ownership = m_split.ownership();
+    const auto surface_seconds = [this](double (SurfaceShare::*seconds)() const) {
+        double total = 0;
+        for (const SurfaceShare* term : m_surface_terms) total += (term->*seconds)();
+        return total;
+    };
     const double values[] = {static_cast<double>(m_split.own_elements().size()),
                              static_cast<double>(ownership.ranges[static_cast<std::size_t>(rank + 1)] -
                                                  ownership.ranges[static_cast<std::size_t>(rank)]),
@@ -177,7 +198,10 @@ std::string DistributedSystem::rank_report() const
                              m_split.vertex_sum().doubles_received() * sizeof(double) / 1e6,
                              s.scatter_seconds,
                              static_cast<double>(s.preconditioner_setups),
-                             static_cast<double>(s.reuse_failures)};
+                             static_cast<double>(s.reuse_failures),
+                             static_cast<double>(m_surface_terms.empty() ? 0 : m_surface_terms.front()->own_vertices()),
+                             surface_seconds(&SurfaceShare::evaluation_seconds),
+                             surface_seconds(&SurfaceShare::exchange_seconds)};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -193,6 +217,10 @@ std::string DistributedSystem::rank_report() const
                                   "served too slowly)",
                                   v[16], v[17]);
         if (m_damping != nullptr) report += fmt::format("; damping K {:.3f} s", v[9]);
+        if (!m_surface_terms.empty())
+            report += fmt::format("; contact and friction on {:.0f} of the {} surface vertices {:.3f} s (exchanges "
+                                  "{:.3f} s)",
+                                  v[18], m_surface_vertices, v[19], v[20]);
         report += fmt::format("; replicated vectors: {:.0f} gradient sums {:.3f} s ({:.1f} MB received), "
                               "direction scatters {:.3f} s",
                               v[12], v[13], v[14], v[15]);

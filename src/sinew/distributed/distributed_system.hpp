@@ -2,9 +2,10 @@
 /// @file
 /// A Model's body spread over the ranks of a Session: the element partition, DOF ownership, the
 /// distributed Hessian and a MechanicalSystem whose potential has the rank's elastic elements
-/// (summed over the ranks) and the model's other terms replicated (gravity, nodal forces,
-/// springs, contact, friction; the mass too), and Rayleigh damping whose stiffness part is
-/// spread over the ranks like the elastic energy (DistributedDamping). A Simulation stepping this
+/// (summed over the ranks), contact and friction on the surface vertices the rank owns
+/// (SurfaceShare, summed over the ranks), the model's other terms replicated (gravity, nodal
+/// forces, springs; the mass too), and Rayleigh damping whose stiffness part is spread over the
+/// ranks like the elastic energy (DistributedDamping). A Simulation stepping this
 /// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
 /// stopping test unchanged: every value and gradient they see is the whole body's, the same on
 /// every rank; the Hessian they assemble, on the system's pattern, is the rank's share (its
@@ -37,6 +38,7 @@ namespace sinew::distributed {
 class DistributedDamping;
 class DistributedElastic;
 class DistributedHessian;
+class SurfaceShare;
 
 /// What prepare_scene() takes out of a scene for the DistributedSystem itself.
 struct DistributedSettings {
@@ -91,6 +93,8 @@ private:
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;
     std::unique_ptr<DistributedDamping> m_damping;
+    std::vector<const SurfaceShare*> m_surface_terms;  // contact, friction
+    long m_surface_vertices = 0;                       // the whole contact surface's
     time_integration::MechanicalSystem m_system;
     double m_set_up_peak_bytes = 0;  // the process's peak resident memory once this was built
 };

@@ -106,6 +106,13 @@ double Session::sum(double value) const
     return total;
 }
 
+double Session::min(double value) const
+{
+    double smallest = value;
+    MPI_Allreduce(&value, &smallest, 1, MPI_DOUBLE, MPI_MIN, PETSC_COMM_WORLD);
+    return smallest;
+}
+
 std::vector<double> Session::gather_all(std::span<const double> values, const std::vector<int>& counts) const
 {
     const std::vector<int> displacements = displacements_of(counts);

@@ -35,6 +35,8 @@ public:
 
     /// Σ over ranks of `value`, summed in rank order (identical on every rank).
     double sum(double value) const;
+    /// The smallest of the ranks' `value` (exact: the same on every rank). Collective.
+    double min(double value) const;
     /// Each rank's `value`, in rank order.
     std::vector<double> gather_all(double value) const;
     /// Concatenation over ranks (in rank order) of each rank's `values`; counts[r] entries from

@@ -319,6 +319,27 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
         }
     }
     EXPECT_TRUE(active) << c.active_column << " is zero at the last step: the scene does not test its term";
+
+    if (std::string(c.scene) != "contact.json") return;
+    // Each rank evaluated contact and friction on the surface vertices it owns, which together
+    // are the surface, each once; the records of those evaluations are still the whole body's.
+    const std::string report = mpi.err + mpi.out;
+    const std::regex share(R"(contact and friction on (\d+) of the (\d+) surface vertices)");
+    std::vector<int> own;
+    int surface = 0;
+    for (auto it = std::sregex_iterator(report.begin(), report.end(), share); it != std::sregex_iterator(); ++it) {
+        own.push_back(std::stoi((*it)[1]));
+        surface = std::stoi((*it)[2]);
+    }
+    ASSERT_EQ(own.size(), 2u) << report;
+    EXPECT_EQ(own[0] + own[1], surface);
+    EXPECT_GT(own[0], 0);
+    EXPECT_GT(own[1], 0);
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(tmp / "serial" / "summary.json"));
+    const nlohmann::json summary_mpi = nlohmann::json::parse(std::ifstream(tmp / "mpi" / "summary.json"));
+    EXPECT_EQ(summary_mpi["contact_infeasible_evaluations"], summary["contact_infeasible_evaluations"]);
+    const double seen = summary["contact_distance_seen"], seen_mpi = summary_mpi["contact_distance_seen"];
+    EXPECT_NEAR(seen_mpi, seen, 1e-6 * seen) << "the smallest gap any Newton iterate had, over both ranks' vertices";
 }
 
 INSTANTIATE_TEST_SUITE_P(TermsAndIntegrators, DistributedTerms,

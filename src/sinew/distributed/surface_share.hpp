@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// A term of the potential that lives on surface vertices (contact, friction), evaluated by
+/// each rank on the surface vertices it owns instead of by every rank on the whole surface:
+/// the term's per-iterate work (proximity queries, the collision check) is then divided over
+/// the ranks like the elements' is. The model's term, restricted to the rank's vertices
+/// (ContactPotential::keep_terms_of, FrictionPotential::keep_pairs_of), does the evaluation;
+/// this wrapper combines the ranks' parts, so every rank still sees the whole body's value,
+/// gradient and step bound, bit-identical:
+/// - value: the ranks' values summed in rank order;
+/// - gradient: only the vertices within reach of an obstacle carry one, so each rank sends
+///   those blocks alone (vertex, 3 values) to every rank, which adds them in rank order. A
+///   vertex's block comes from its owner alone, so the whole gradient is the serial run's sum;
+/// - Hessian: the rank's vertex blocks go into its share (it owns them: hessian_share());
+/// - max_step_size: the smallest of the ranks' bounds.
+/// For the contact term, the records of its evaluations (the smallest distance seen, the
+/// infeasible trial points) are combined at every value, so the stats are the whole body's.
+
+#include <vector>
+
+#include <sinew/contact/contact_potential.hpp>
+#include <sinew/distributed/session.hpp>
+#include <sinew/energies/potential_term.hpp>
+
+namespace sinew::distributed {
+
+class SurfaceShare final : public energies::PotentialTerm {
+public:
+    /// @param session  the run's session
+    /// @param term  the model's term, restricted to the rank's vertices
+    /// @param own_vertices  the surface vertices this rank owns: the only ones where the
+    ///        term's part of the gradient may be nonzero
+    /// @param contact  `term` itself when it is the contact term (its records are combined),
+    ///        else null
+    /// The references must outlive the term.
+    SurfaceShare(const Session& session, const energies::PotentialTerm& term, std::vector<int> own_vertices,
+                 const contact::ContactPotential* contact);
+
+    std::string_view name() const override { return m_term.name(); }
+    /// Σ over ranks. Collective.
+    double value(const VecX& x) const override;
+    /// gradient += weight·∇(term), the whole body's on every rank. Collective.
+    void add_gradient(const VecX& x, double weight, VecX& gradient) const override;
+    /// As add_gradient; the rank's vertex blocks go into `values`. Collective.
+    void add_gradient_hessian(const VecX& x, double weight, VecX& gradient, const fem::HessianPattern& pattern,
+                              std::span<double> values, materials::PsdProjection projection) const override;
+    /// The smallest of the ranks' bounds. Collective.
+    double max_step_size(const VecX& x, const VecX& dx) const override;
+
+    /// The surface vertices this rank evaluates.
+    std::size_t own_vertices() const { return m_own.size(); }
+    /// Seconds this rank spent evaluating its part (no communication), and in the exchanges.
+    double evaluation_seconds() const { return m_evaluation_seconds; }
+    double exchange_seconds() const { return m_exchange_seconds; }
+    /// Gradient blocks this rank received from the others so far.
+    long blocks_received() const { return m_blocks_received; }
+
+private:
+    /// Zeroes the own vertices' entries of `gradient` (kept in m_saved), so that the term's
+    /// part lands on zeros and is exact.
+    void clear_own(VecX& gradient) const;
+    /// Sends this rank's nonzero blocks of `gradient` (its part) to every rank, puts back the
+    /// saved entries and adds every rank's blocks, in rank order.
+    void add_every_ranks_part(VecX& gradient) const;
+
+    const Session& m_session;
+    const energies::PotentialTerm& m_term;
+    std::vector<int> m_own;
+    const contact::ContactPotential* m_contact;
+    mutable std::vector<double> m_saved;  // 3 per own vertex
+    mutable double m_evaluation_seconds = 0;
+    mutable double m_exchange_seconds = 0;
+    mutable long m_blocks_received = 0;
+};
+
+}  // namespace sinew::distributed
