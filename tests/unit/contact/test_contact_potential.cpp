@@ -57,6 +57,23 @@ std::vector<std::unique_ptr<Obstacle>> test_obstacles()
     return list;
 }
 
+/// The vertices clearly outside every test obstacle (the fixtures overlap some): those that
+/// take part in the contact tests.
+std::vector<int> clear_of_obstacles(const Points& X)
+{
+    const auto obstacles = test_obstacles();
+    std::vector<int> vertices;
+    for (int v = 0; v < static_cast<int>(X.rows()); ++v) {
+        bool outside = true;
+        for (const auto& o : obstacles) {
+            Proximity near;
+            if (o->proximity(X.row(v).transpose(), 10.0, near) && near.distance < 0.005) outside = false;
+        }
+        if (outside) vertices.push_back(v);
+    }
+    return vertices;
+}
+
 TEST(Obstacles, DistanceDerivativesMatchFiniteDifferencesInEveryRegion)
 {
     const auto obstacles = test_obstacles();
@@ -132,16 +149,7 @@ TEST(ContactPotential, GradientAndHessianMatchFiniteDifferencesAndStepsStayFeasi
     mesh.X.rowwise() += Eigen::RowVector3d(0.3, 0.0, 0.2);  // near all four obstacles
     const int nv = static_cast<int>(mesh.X.rows());
     auto obstacles = test_obstacles();
-    // Only vertices clearly outside every obstacle take part (the fixture overlaps some).
-    std::vector<int> vertices;
-    for (int v = 0; v < nv; ++v) {
-        bool outside = true;
-        for (const auto& o : obstacles) {
-            Proximity near;
-            if (o->proximity(mesh.X.row(v).transpose(), 10.0, near) && near.distance < 0.005) outside = false;
-        }
-        if (outside) vertices.push_back(v);
-    }
+    const std::vector<int> vertices = clear_of_obstacles(mesh.X);
     ContactPotential contact(vertices, 0.05, 30.0);
     for (auto& o : obstacles) contact.add_obstacle(std::move(o), 0.3);
     VecX x = flatten(mesh.X);
@@ -187,18 +195,7 @@ TEST(ContactPotential, PartsKeepingSomeVerticesSumToTheWhole)
     auto mesh = testing::jittered_block(2, 2, 2, 0.1, 5);
     mesh.X.rowwise() += Eigen::RowVector3d(0.3, 0.0, 0.2);  // near all four obstacles
     const int nv = static_cast<int>(mesh.X.rows());
-    std::vector<int> surface;
-    {
-        const auto obstacles = test_obstacles();
-        for (int v = 0; v < nv; ++v) {
-            bool outside = true;
-            for (const auto& o : obstacles) {
-                Proximity near;
-                if (o->proximity(mesh.X.row(v).transpose(), 10.0, near) && near.distance < 0.005) outside = false;
-            }
-            if (outside) surface.push_back(v);
-        }
-    }
+    const std::vector<int> surface = clear_of_obstacles(mesh.X);
     const auto make_contact = [&] {
         auto contact = std::make_unique<ContactPotential>(surface, 0.05, 30.0);
         for (auto& o : test_obstacles()) contact->add_obstacle(std::move(o), 0.3);
