@@ -120,10 +120,9 @@ Simulation::Simulation(const scene::Scene& scene, const AcrossProcesses& process
     }
 }
 
-time_integration::StepReport Simulation::advance(double h, int depth)
+time_integration::StepReport Simulation::advance(double h, int depth, const time_integration::State& before)
 {
     using time_integration::StepStatus;
-    const time_integration::State before = m_state;
     m_model->begin_step(m_state, h);
     const time_integration::MechanicalSystem& system =
         m_system_override != nullptr ? *m_system_override : m_model->system();
@@ -138,12 +137,13 @@ time_integration::StepReport Simulation::advance(double h, int depth)
     // Redo as two half steps. The failed attempt's work is kept in the report's counts.
     const time_integration::StepReport failed = report;
     m_state = before;
-    time_integration::StepReport first = advance(h / 2, depth + 1);
+    time_integration::StepReport first = advance(h / 2, depth + 1, before);
     if (first.status == StepStatus::DIVERGED) {
         m_state = before;
         return failed.status == StepStatus::DIVERGED ? failed : first;
     }
-    time_integration::StepReport second = advance(h / 2, depth + 1);
+    const time_integration::State middle = m_state;
+    time_integration::StepReport second = advance(h / 2, depth + 1, middle);
     report = second;
     report.substeps = first.substeps + second.substeps;
     report.wall_seconds = failed.wall_seconds + first.wall_seconds + second.wall_seconds;
@@ -178,7 +178,7 @@ time_integration::StepReport Simulation::step()
     // resumes exactly. advance() restores the state but not the history of a half step.
     const time_integration::State before = m_state;
     const std::string history_before = m_integrator->save_history();
-    time_integration::StepReport report = advance(m_scene.time.dt, 0);
+    time_integration::StepReport report = advance(m_scene.time.dt, 0, before);
     const bool refused =
         report.status == StepStatus::NOT_CONVERGED && m_scene.time.on_not_converged == "stop";
     if (refused || report.status == StepStatus::DIVERGED) {

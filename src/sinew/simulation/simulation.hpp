@@ -174,8 +174,10 @@ private:
     /// The diagnosis of the elements at q, on the process writing the summary (collective
     /// when the model keeps some elements only).
     FailureDiagnostic diagnose(const VecX& q) const;
-    /// One step of size h, split recursively while it fails (depth: splits so far).
-    time_integration::StepReport advance(double h, int depth);
+    /// One step of size h from `before` (the current state: the caller's copy, which a failed
+    /// step returns to; one copy for the whole recursion, not one per call), split
+    /// recursively while it fails (depth: splits so far).
+    time_integration::StepReport advance(double h, int depth, const time_integration::State& before);
 
     scene::Scene m_scene;
     std::unique_ptr<ThreadLimit> m_threads;

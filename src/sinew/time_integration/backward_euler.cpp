@@ -20,7 +20,7 @@ StepReport BackwardEuler::step(const MechanicalSystem& system, State& state, dou
     VecX q_target = state.q;
     if (system.prescribe) system.prescribe(state.t + h, q_target);
     ImplicitResult result;
-    m_solver.solve(system, state.q, state.v, h, 1.0, q_target,
+    m_solver.solve(system, state.q, state.v, h, 1.0, std::move(q_target),
                    m_zero_guess ? VecX::Zero(state.v.size()) : state.v, state.q, result, report);
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.status == StepStatus::DIVERGED) return report;

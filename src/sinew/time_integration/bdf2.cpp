@@ -17,10 +17,10 @@ StepReport Bdf2::step(const MechanicalSystem& system, State& state, double h)
     if (system.prescribe) system.prescribe(state.t + h, q_target);
     ImplicitResult result;
     if (m_history == 0)  // start with Backward Euler
-        m_solver.solve(system, state.q, state.v, h, 1.0, q_target, state.v, state.q, result, report);
+        m_solver.solve(system, state.q, state.v, h, 1.0, std::move(q_target), state.v, state.q, result, report);
     else
         m_solver.solve(system, (4 * state.q - m_previous.q) / 3, (4 * state.v - m_previous.v) / 3, 2 * h / 3, 1.0,
-                       q_target, state.v, state.q, result, report);
+                       std::move(q_target), state.v, state.q, result, report);
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.status == StepStatus::DIVERGED) return report;
     State next{std::move(result.x), std::move(result.v), state.t + h};

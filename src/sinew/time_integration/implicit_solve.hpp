@@ -38,10 +38,11 @@ public:
     ///                  element inverted), since the start of a step is feasible by construction
     /// Fills report.solve and report.status (OK, NOT_CONVERGED; DIVERGED when the objective
     /// is not finite at the guess nor at q_start, or the result is not sane). `result` is
-    /// valid unless DIVERGED.
+    /// valid unless DIVERGED. q_target and v_guess are taken by value (move them in) and freed
+    /// once the objective and its start are set up: no copy of them lives through the
+    /// minimization, where a step's memory peaks (the factorization or the KSP solve).
     void solve(const MechanicalSystem& system, const VecX& q0, const VecX& v_tilde, double c, double w,
-               const VecX& q_target, const VecX& v_guess, const VecX& q_start, ImplicitResult& result,
-               StepReport& report);
+               VecX q_target, VecX v_guess, const VecX& q_start, ImplicitResult& result, StepReport& report);
 
     optimization::Minimizer& minimizer() { return m_minimizer; }
 

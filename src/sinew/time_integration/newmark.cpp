@@ -28,7 +28,8 @@ StepReport Newmark::step(const MechanicalSystem& system, State& state, double h)
     VecX q_target = state.q;
     if (system.prescribe) system.prescribe(state.t + h, q_target);
     ImplicitResult result;
-    m_solver.solve(system, x_hat - c * v_hat, v_hat, c, gamma * gamma / beta, q_target, v_hat, state.q, result, report);
+    m_solver.solve(system, x_hat - c * v_hat, v_hat, c, gamma * gamma / beta, std::move(q_target), v_hat, state.q,
+                   result, report);
     report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (report.status == StepStatus::DIVERGED) return report;
     State next{std::move(result.x), std::move(result.v), state.t + h};
