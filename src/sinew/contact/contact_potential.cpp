@@ -158,17 +158,19 @@ double ContactPotential::max_step_size(const VecX& x, const VecX& dx) const
 {
     const std::vector<int>& terms = term_vertices();
     if (m_obstacles.empty() || terms.empty()) return 1.0;
-    std::vector<double> per_vertex(terms.size(), 1.0);
+    const double no_impact = std::numeric_limits<double>::infinity();
+    std::vector<double> per_vertex(terms.size(), no_impact);
     parallel_for(terms.size(), [&](std::size_t i) {
         const int v = terms[i];
         const Vec3 p = x.segment<3>(3 * v), dp = dx.segment<3>(3 * v);
         if (dp.squaredNorm() == 0) return;
-        double toi = 1;
+        double toi = no_impact;
         for (const ContactObstacle& o : m_obstacles) toi = std::min(toi, o.obstacle->time_of_impact(p, dp));
         per_vertex[i] = toi;
     });
+    // A segment that ends on an obstacle (toi = 1) is bounded too: its end is infeasible.
     const double toi = *std::min_element(per_vertex.begin(), per_vertex.end());
-    return toi >= 1 ? 1.0 : CCD_SAFETY * toi;
+    return toi > 1 ? 1.0 : CCD_SAFETY * toi;
 }
 
 double ContactPotential::min_distance(const VecX& x) const

@@ -12,6 +12,16 @@
 #include <sinew/common/error.hpp>
 
 namespace sinew::contact {
+namespace {
+
+/// What time_of_impact() returns for a segment that never touches the obstacle.
+constexpr double NO_IMPACT = std::numeric_limits<double>::infinity();
+
+/// s as a time of impact along a segment: s itself within it (s ≤ 1, the end included),
+/// NO_IMPACT beyond it.
+double within_segment(double s) { return s <= 1 ? s : NO_IMPACT; }
+
+}  // namespace
 
 bool Obstacle::proximity(const Vec3& p, double cutoff, Proximity& out) const
 {
@@ -51,8 +61,8 @@ protected:
         const double d = m_normal.dot(p - m_point);
         const double approach = -m_normal.dot(dp);
         if (d <= 0) return 0;
-        if (approach <= 0) return 1;
-        return std::min(1.0, d / approach);
+        if (approach <= 0) return NO_IMPACT;
+        return within_segment(d / approach);
     }
 
 private:
@@ -89,11 +99,11 @@ protected:
         if (c <= 0) return 0;
         const double a = dp.squaredNorm();
         const double b = r.dot(dp);
-        if (a == 0 || b >= 0) return 1;
+        if (a == 0 || b >= 0) return NO_IMPACT;
         const double discriminant = b * b - a * c;
-        if (discriminant < 0) return 1;
+        if (discriminant < 0) return NO_IMPACT;
         const double s = (-b - std::sqrt(discriminant)) / a;
-        return std::clamp(s, 0.0, 1.0);
+        return within_segment(std::max(s, 0.0));
     }
 
 private:
@@ -150,7 +160,7 @@ protected:
         double enter = 0, exit = 1;
         for (int i = 0; i < 3; ++i) {
             if (dp[i] == 0) {
-                if (std::abs(q[i]) > m_half[i]) return 1;
+                if (std::abs(q[i]) > m_half[i]) return NO_IMPACT;
                 continue;
             }
             double s0 = (-m_half[i] - q[i]) / dp[i];
@@ -158,7 +168,7 @@ protected:
             if (s0 > s1) std::swap(s0, s1);
             enter = std::max(enter, s0);
             exit = std::min(exit, s1);
-            if (enter > exit) return 1;
+            if (enter > exit) return NO_IMPACT;
         }
         return enter;
     }
@@ -281,12 +291,12 @@ protected:
     }
     double local_time_of_impact(const Vec3& p, const Vec3& dp) const override
     {
-        double first = 1;
+        double first = NO_IMPACT;
         visit_triangles(p.cwiseMin(p + dp), p.cwiseMax(p + dp), [&](int f) {
             first = std::min(first, segment_triangle(p, dp, m_V.row(m_F(f, 0)).transpose(),
                                                      m_V.row(m_F(f, 1)).transpose(), m_V.row(m_F(f, 2)).transpose()));
         });
-        return first;
+        return within_segment(first);
     }
 
 private:

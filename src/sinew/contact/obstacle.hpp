@@ -34,8 +34,10 @@ public:
     /// The proximity of world point p if its distance is below `cutoff`; false otherwise.
     bool proximity(const Vec3& p, double cutoff, Proximity& out) const;
 
-    /// The largest s ∈ [0, 1] such that p + σ·dp has positive distance for every σ < s (the
-    /// first time of impact along the segment; 1 when it never touches). World frame.
+    /// The first time of impact along the segment: the smallest s ∈ [0, 1] where p + s·dp
+    /// touches the obstacle (so p + σ·dp has positive distance for every σ < s), and +∞ when
+    /// the segment never touches it, so that a segment ending on the surface (s = 1) is told
+    /// from one that stays clear. World frame.
     double time_of_impact(const Vec3& p, const Vec3& dp) const;
 
     const Pose& pose() const { return m_pose; }

@@ -1,6 +1,7 @@
 #include <sinew/contact/contact_potential.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -120,14 +121,15 @@ TEST(Obstacles, TimeOfImpactIsTheFirstTouchAlongTheSegment)
             if (o->proximity(p, 10.0, start) && start.distance <= 1e-6) continue;
             const double s = o->time_of_impact(p, dp);
             ASSERT_GE(s, 0);
-            ASSERT_LE(s, 1);
-            // Before the time of impact the point is outside; at it, on the surface.
-            for (double f : {0.0, 0.25, 0.5, 0.9, 0.99}) {
+            ASSERT_TRUE(s <= 1 || s == std::numeric_limits<double>::infinity()) << o->kind() << " s = " << s;
+            // Before the time of impact the point is outside; at it, on the surface. A segment
+            // that never touches stays outside to its end.
+            for (double f : {0.0, 0.25, 0.5, 0.9, 0.99, 1.0}) {
                 Proximity q;
-                o->proximity(p + f * s * dp, 10.0, q);
-                ASSERT_GT(q.distance, -1e-12) << o->kind() << " s = " << s << " f = " << f;
+                o->proximity(p + f * std::min(s, 1.0) * dp, 10.0, q);
+                ASSERT_GT(q.distance, s > 1 ? 0.0 : -1e-12) << o->kind() << " s = " << s << " f = " << f;
             }
-            if (s < 1) {
+            if (s <= 1) {
                 Proximity q;
                 o->proximity(p + s * dp, 10.0, q);
                 EXPECT_NEAR(q.distance, 0, 1e-9) << o->kind();
@@ -136,6 +138,31 @@ TEST(Obstacles, TimeOfImpactIsTheFirstTouchAlongTheSegment)
         }
     }
     EXPECT_GT(hits, 20);
+}
+
+// A segment that ends exactly on an obstacle touches it at s = 1, which is not "never": the
+// contact's step bound must stop short of it (before, both were 1, the full step was allowed
+// and its end evaluated to an infinite barrier).
+TEST(Obstacles, ASegmentEndingOnTheSurfaceTouchesItAtItsEnd)
+{
+    const auto plane = make_half_space(Vec3(0, 0.25, 0), Vec3::UnitY());
+    const auto sphere = make_sphere(Vec3::Zero(), 0.25);
+    const auto box = make_box(Vec3(-1, -1, -1), Vec3(1, 0.25, 1));
+    Points V(3, 3);
+    V << -1, 0.25, -1, 1, 0.25, -1, 0, 0.25, 2;
+    Triangles F(1, 3);
+    F << 0, 1, 2;
+    const auto mesh = make_triangle_mesh(V, F);
+    const Vec3 p(0, 1, 0), dp(0, -0.75, 0);  // from y = 1 to y = 0.25, where every one begins
+    for (const Obstacle* o : {plane.get(), sphere.get(), box.get(), mesh.get()}) {
+        EXPECT_EQ(o->time_of_impact(p, dp), 1.0) << o->kind();
+        EXPECT_EQ(o->time_of_impact(p, 0.5 * dp), std::numeric_limits<double>::infinity()) << o->kind();
+    }
+    ContactPotential contact({0}, 0.05, 1.0);
+    contact.add_obstacle(make_half_space(Vec3(0, 0.25, 0), Vec3::UnitY()), 0);
+    EXPECT_DOUBLE_EQ(contact.max_step_size(p, dp), 0.8) << "the end touches: the bound stops short of it";
+    EXPECT_EQ(contact.max_step_size(p, 0.5 * dp), 1.0) << "clear to the end: no bound";
+    EXPECT_EQ(contact.value(p + dp), std::numeric_limits<double>::infinity());
 }
 
 MatX dense_symmetric(const Eigen::SparseMatrix<double>& H)

@@ -337,7 +337,8 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
     EXPECT_GT(own[1], 0);
     const nlohmann::json summary = nlohmann::json::parse(std::ifstream(tmp / "serial" / "summary.json"));
     const nlohmann::json summary_mpi = nlohmann::json::parse(std::ifstream(tmp / "mpi" / "summary.json"));
-    EXPECT_EQ(summary_mpi["contact_infeasible_evaluations"], summary["contact_infeasible_evaluations"]);
+    EXPECT_EQ(summary["contact_infeasible_evaluations"], 0) << "the collision check keeps every trial point clear";
+    EXPECT_EQ(summary_mpi["contact_infeasible_evaluations"], 0);
     const double seen = summary["contact_distance_seen"], seen_mpi = summary_mpi["contact_distance_seen"];
     EXPECT_NEAR(seen_mpi, seen, 1e-6 * seen) << "the smallest gap any Newton iterate had, over both ranks' vertices";
 }
