@@ -16,8 +16,8 @@ namespace {
 /// A term of the model's potential used as it is: every rank evaluates it on the whole body,
 /// alike (the same code on the same bit-identical positions, so the same bits). Its Hessian
 /// goes into the rank's share (the rank's share pattern), where every such term adds only
-/// 3×3 blocks on a vertex's own DOFs (springs, nodal forces: HessianPattern::
-/// add_vertex_block), which the share pattern keeps for the vertices the rank owns: each block,
+/// 3×3 blocks on a vertex's own DOFs (the springs': HessianPattern::add_vertex_block; nodal
+/// forces have none), which the share pattern keeps for the vertices the rank owns: each block,
 /// computed alike on every rank, counts once.
 class ReplicatedTerm final : public energies::PotentialTerm {
 public:
