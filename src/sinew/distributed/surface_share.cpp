@@ -73,7 +73,6 @@ void SurfaceShare::add_every_ranks_part(VecX& gradient) const
     const std::vector<double> all = m_session.gather_all(blocks, counts);
     for (std::size_t at = 0; at < all.size(); at += 4)
         gradient.segment<3>(3 * static_cast<Eigen::Index>(all[at])) += Vec3(all[at + 1], all[at + 2], all[at + 3]);
-    m_blocks_received += static_cast<long>((all.size() - blocks.size()) / 4);
     m_exchange_seconds += seconds_since(start);
 }
 

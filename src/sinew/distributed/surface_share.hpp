@@ -52,8 +52,6 @@ public:
     /// Seconds this rank spent evaluating its part (no communication), and in the exchanges.
     double evaluation_seconds() const { return m_evaluation_seconds; }
     double exchange_seconds() const { return m_exchange_seconds; }
-    /// Gradient blocks this rank received from the others so far.
-    long blocks_received() const { return m_blocks_received; }
 
 private:
     /// Zeroes the own vertices' entries of `gradient` (kept in m_saved), so that the term's
@@ -70,7 +68,6 @@ private:
     mutable std::vector<double> m_saved;  // 3 per own vertex
     mutable double m_evaluation_seconds = 0;
     mutable double m_exchange_seconds = 0;
-    mutable long m_blocks_received = 0;
 };
 
 }  // namespace sinew::distributed
