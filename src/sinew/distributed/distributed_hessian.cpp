@@ -1,5 +1,6 @@
 #include <sinew/distributed/distributed_hessian.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
@@ -158,6 +159,32 @@ void DistributedHessian::prepare(const optimization::SparseMatrix& share)
     m_statistics.setup_seconds += seconds_since(setup_start);
 }
 
+void DistributedHessian::shift_diagonal(double delta)
+{
+    const auto start = Clock::now();
+    check(MatShift(m_H, delta), "MatShift of the Newton matrix");
+    check(KSPSetOperators(m_ksp, m_H, m_H), "KSPSetOperators");
+    // An earlier matrix's preconditioner is no guide to this one.
+    if (m_reuse) {
+        m_kept = false;
+        check(KSPSetReusePreconditioner(m_ksp, PETSC_FALSE), "KSPSetReusePreconditioner");
+    }
+    m_statistics.setup_seconds += seconds_since(start);
+}
+
+double DistributedHessian::mean_abs_diagonal() const
+{
+    Vec diagonal = nullptr;
+    check(VecDuplicate(m_b, &diagonal), "VecDuplicate");
+    check(MatGetDiagonal(m_H, diagonal), "MatGetDiagonal of the Newton matrix");
+    PetscReal sum = 0;
+    check(VecNorm(diagonal, NORM_1, &sum), "VecNorm");
+    PetscInt size = 0;
+    check(VecGetSize(diagonal, &size), "VecGetSize");
+    VecDestroy(&diagonal);
+    return sum / static_cast<double>(std::max<PetscInt>(1, size));
+}
+
 KSPConvergedReason DistributedHessian::solve_once(PetscInt max_iterations, bool from_x, PetscInt& iterations)
 {
     PetscReal rtol = 0, abstol = 0, dtol = 0;
@@ -210,6 +237,7 @@ VecX DistributedHessian::solve(const VecX& b)
     }
     m_last_iterations = iterations;
     ++m_statistics.solves;
+    m_found_indefinite = reason == KSP_DIVERGED_INDEFINITE_MAT || reason == KSP_DIVERGED_INDEFINITE_PC;
 
     const auto scatter_start = Clock::now();
     check(VecScatterBegin(m_to_all, m_x, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
@@ -225,7 +253,10 @@ VecX DistributedHessian::solve(const VecX& b)
     }
     if (reason < 0 && !m_warned && m_session.rank() == 0) {
         warn("PETSc KSP did not converge ({} after {} iterations){}", KSPConvergedReasons[reason], iterations,
-             reason == KSP_DIVERGED_ITS ? ": its last iterate is used" : ": this Newton step falls back to −g");
+             reason == KSP_DIVERGED_ITS ? ": its last iterate is used"
+             : m_found_indefinite     ? ": the Newton matrix is solved again shifted by δ·I, growing δ, as a "
+                                        "serial factorization's is, or the step falls back to −g"
+                                      : ": this Newton step falls back to −g");
         m_warned = true;
     }
     m_statistics.solve_seconds += seconds_since(start);

@@ -64,15 +64,24 @@ public:
     /// numbering, laid out by the rank's share pattern or a superset of it within the
     /// preallocated structure), ready to solve. Collective. Throws Error naming PETSc's call
     /// when it fails (an entry outside the preallocated structure, on this rank alone perhaps):
-    /// a failure is not the indefinite matrix a serial factorization reports, which the
-    /// minimizer would answer with a diagonal shift of this rank's share alone, and a rank that
-    /// throws ends the job (Session::end_job) instead of leaving the others in the assembly.
+    /// a failure is not the indefinite matrix a serial factorization reports (CG finds that in
+    /// solve(), on every rank alike), and a rank that throws ends the job (Session::end_job)
+    /// instead of leaving the others in the assembly.
     void prepare(const optimization::SparseMatrix& share);
+    /// H ← H + δ·I, ready to solve with a preconditioner of its own. Collective: the shift the
+    /// minimizer tries on a matrix CG found not positive definite, on the assembled matrix (a
+    /// shift of the shares would add δ to an interface DOF's diagonal once per rank).
+    void shift_diagonal(double delta);
+    /// The mean |H_jj| over every free DOF, the same on every rank. Collective.
+    double mean_abs_diagonal() const;
     /// d with H d = b (serial numbering; b the same on every rank); the same d on every rank.
     /// A KSP that stops at its iteration cap returns its last iterate (a descent direction of
-    /// an SPD system); one that breaks down returns zero, which the minimizer replaces by −g.
+    /// an SPD system); one that breaks down returns zero, which the minimizer replaces by −g
+    /// (after shifts of H's diagonal, where CG found it indefinite: found_indefinite()).
     /// Collective.
     VecX solve(const VecX& b);
+    /// Whether the last solve found H or its preconditioner not positive definite.
+    bool found_indefinite() const { return m_found_indefinite; }
 
     const SolveStatistics& statistics() const { return m_statistics; }
     bool reuses_preconditioner() const { return m_reuse; }
@@ -93,6 +102,7 @@ private:
     Vec m_x_all = nullptr;  // every entry, on every rank
     VecScatter m_to_all = nullptr;
     bool m_warned = false;
+    bool m_found_indefinite = false;
     bool m_reuse = false;  // keep earlier matrices' preconditioners while they serve
     bool m_kept = false;  // the next solve uses an earlier matrix's preconditioner
     PetscInt m_fresh_iterations = 0;  // CG iterations of the last solve with its own preconditioner
@@ -101,8 +111,9 @@ private:
 };
 
 /// The optimizer's LinearSolver face of a DistributedHessian ("petsc"): analysis is done once
-/// at construction, factorize() is prepare() (always true: a PETSc failure throws), solve()
-/// is solve().
+/// at construction, factorize() is prepare() (always true: a PETSc failure throws; whether H
+/// is positive definite, CG finds out in solve()), solve() is solve(). A diagonal shift goes
+/// onto the assembled matrix, which the next factorize() then solves with as it is.
 class PetscLinearSolver final : public optimization::LinearSolver {
 public:
     explicit PetscLinearSolver(DistributedHessian& hessian) : m_hessian(hessian) {}
@@ -110,13 +121,25 @@ public:
     void analyze_pattern(const optimization::SparseMatrix& /*A*/) override {}
     bool factorize(const optimization::SparseMatrix& A) override
     {
-        m_hessian.prepare(A);
+        if (!m_shifted) m_hessian.prepare(A);
+        m_shifted = false;
         return true;
     }
     VecX solve(const VecX& b) const override { return m_hessian.solve(b); }
+    bool solve_found_indefinite() const override { return m_hessian.found_indefinite(); }
+    double mean_abs_diagonal(const optimization::SparseMatrix& /*A*/) const override
+    {
+        return m_hessian.mean_abs_diagonal();
+    }
+    void add_to_diagonal(optimization::SparseMatrix& /*A*/, double delta) override
+    {
+        m_hessian.shift_diagonal(delta);
+        m_shifted = true;
+    }
 
 private:
     DistributedHessian& m_hessian;
+    bool m_shifted = false;  // the assembled matrix was shifted since the last factorize()
 };
 
 }  // namespace sinew::distributed

@@ -3,6 +3,8 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 #include <fmt/ranges.h>
@@ -72,6 +74,25 @@ std::map<std::string, LinearSolverFactory>& registered_solvers()
 }
 
 }  // namespace
+
+double LinearSolver::mean_abs_diagonal(const SparseMatrix& A) const
+{
+    double sum = 0;
+    for (Eigen::Index j = 0; j < A.outerSize(); ++j) sum += std::abs(A.coeff(j, j));
+    return sum / static_cast<double>(std::max<Eigen::Index>(1, A.rows()));
+}
+
+// The diagonal is the last stored entry of each column of the upper triangle, where present.
+void LinearSolver::add_to_diagonal(SparseMatrix& A, double delta)
+{
+    for (Eigen::Index j = 0; j < A.outerSize(); ++j) {
+        const int end = A.outerIndexPtr()[j + 1];
+        if (end > A.outerIndexPtr()[j] && A.innerIndexPtr()[end - 1] == j)
+            A.valuePtr()[end - 1] += delta;
+        else
+            A.coeffRef(j, j) += delta;  // rare: inserts and changes the pattern
+    }
+}
 
 std::vector<std::string> available_linear_solvers() { return {"cholmod", "eigen_ldlt", "pcg", "auto"}; }
 

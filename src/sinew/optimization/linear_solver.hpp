@@ -25,6 +25,20 @@ public:
     virtual bool factorize(const SparseMatrix& A) = 0;
     /// x = A⁻¹ b with the last successful factorization.
     virtual VecX solve(const VecX& b) const = 0;
+
+    // Matrices that are not positive definite. A direct solver learns that in factorize(); one
+    // that solves iteratively on a matrix assembled from shares (PETSc's CG across ranks)
+    // learns it only in solve(), and holds the assembled matrix, whose diagonal the minimizer
+    // cannot read or shift through its own share. The defaults are a direct solver's.
+
+    /// Whether the last solve() found A not positive definite (its result is then unusable).
+    virtual bool solve_found_indefinite() const { return false; }
+    /// The mean |A_jj| of the matrix the last factorize() was given: the scale of the shifts δ·I
+    /// tried on a matrix that is not positive definite.
+    virtual double mean_abs_diagonal(const SparseMatrix& A) const;
+    /// Adds δ to every diagonal entry of the matrix the next factorize(A) factors: of A itself
+    /// by default, of the assembled matrix where A is a share of it.
+    virtual void add_to_diagonal(SparseMatrix& A, double delta);
 };
 
 /// The built-in names accepted as OptimizerSettings::linear_solver, preferred first: the direct

@@ -20,19 +20,6 @@ double seconds_since(Clock::time_point start)
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-/// Adds δ to every diagonal entry of an upper-triangular CSC matrix (the diagonal is the last
-/// stored entry of each column when present).
-void add_to_diagonal(SparseMatrix& H, double delta)
-{
-    for (Eigen::Index j = 0; j < H.outerSize(); ++j) {
-        const int end = H.outerIndexPtr()[j + 1];
-        if (end > H.outerIndexPtr()[j] && H.innerIndexPtr()[end - 1] == j)
-            H.valuePtr()[end - 1] += delta;
-        else
-            H.coeffRef(j, j) += delta;  // rare: inserts and changes the pattern
-    }
-}
-
 }  // namespace
 
 const char* to_string(MinimizeStatus status)
@@ -97,12 +84,18 @@ bool Minimizer::factorize_and_solve(Objective& objective, const VecX& x, const V
         m_analyzed_size = m_H.rows();
         m_analyzed_nonzeros = m_H.nonZeros();
     }
-    ++report.factorizations;
-    bool factored = m_solver->factorize(m_H);
+    // Factors m_H and solves with it: a solver may learn only while solving that m_H is not
+    // positive definite.
+    const auto factorize = [&] {
+        ++report.factorizations;
+        if (!m_solver->factorize(m_H)) return false;
+        d = m_solver->solve(-g);
+        return !m_solver->solve_found_indefinite();
+    };
+    bool factored = factorize();
     record.direction = DirectionKind::NEWTON;
     if (!factored && objective.convexified_hessian(x, m_H)) {
-        ++report.factorizations;
-        factored = m_solver->factorize(m_H);
+        factored = factorize();
         record.direction = DirectionKind::CONVEXIFIED_NEWTON;
         ++report.convexified;
     }
@@ -110,16 +103,13 @@ bool Minimizer::factorize_and_solve(Objective& objective, const VecX& x, const V
         // Not positive definite even so (a free rigid mode in a quasi-static solve): shift the
         // spectrum by δ·I, growing δ from a tiny fraction of the mean diagonal until the
         // factorization succeeds.
-        double mean_diagonal = 0;
-        for (Eigen::Index j = 0; j < m_H.outerSize(); ++j) mean_diagonal += std::abs(m_H.coeff(j, j));
-        mean_diagonal = std::max(mean_diagonal / std::max<Eigen::Index>(1, m_H.rows()), 1e-300);
+        const double mean_diagonal = std::max(m_solver->mean_abs_diagonal(m_H), 1e-300);
         double delta = 1e-10 * mean_diagonal;
         double added = 0;
         for (int attempt = 0; attempt < 6 && !factored; ++attempt) {
-            add_to_diagonal(m_H, delta - added);
+            m_solver->add_to_diagonal(m_H, delta - added);
             added = delta;
-            ++report.factorizations;
-            factored = m_solver->factorize(m_H);
+            factored = factorize();
             delta *= 100;
         }
         record.direction = DirectionKind::REGULARIZED_NEWTON;
@@ -127,7 +117,6 @@ bool Minimizer::factorize_and_solve(Objective& objective, const VecX& x, const V
     }
     m_factor_valid = factored;
     if (!factored) return false;
-    d = m_solver->solve(-g);
     return d.allFinite() && d.dot(g) < 0;
 }
 

@@ -12,6 +12,8 @@
 #include <regex>
 #include <sstream>
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -460,6 +462,80 @@ TEST(DistributedSystem, AFailedStepOnTwoRanksIsDiagnosedAsTheSerialRunIs)
                 EXPECT_NEAR(b.at(list)[i].at(value).get<double>(), x, 1e-6 * std::abs(x)) << list << "[" << i << "]." << value;
             }
     }
+}
+
+// The largest distance between b's points and a's moved rigidly onto them (the best rotation
+// and translation, Kabsch's).
+double misfit_after_rigid_motion(const Points& a, const Points& b)
+{
+    const Eigen::RowVector3d centre_a = a.colwise().mean(), centre_b = b.colwise().mean();
+    const Eigen::MatrixX3d A = a.rowwise() - centre_a, B = b.rowwise() - centre_b;
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(A.transpose() * B, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d R = svd.matrixV() * svd.matrixU().transpose();
+    if (R.determinant() < 0) {
+        Eigen::Matrix3d V = svd.matrixV();
+        V.col(2) *= -1;
+        R = V * svd.matrixU().transpose();
+    }
+    return ((A * R.transpose()) - B).cwiseAbs().maxCoeff();
+}
+
+// A block just above the ground, solved quasi-statically: nothing holds it sideways (no
+// friction yet, whose normal forces are lagged from the step before), so its Newton matrix is
+// singular. A serial factorization fails and the minimizer shifts the matrix by δ·I; CG on the
+// ranks finds the matrix indefinite only while solving, and the same shifts must follow there,
+// on the assembled matrix (before, the ranks fell back to −g: 37 iterations to the serial 6,
+// hundreds of backtracks, and another shape). The equilibria form a family, the block slid
+// and turned on the ground: CG with GAMG converges on some of the singular matrices too, to a
+// direction with a component along the sliding that the residual does not see, so the ranks'
+// block may stand elsewhere on the ground than the serial one (1.5 mm away here). Its shape and
+// height are the serial run's.
+TEST(DistributedSystem, ASingularNewtonMatrixIsShiftedOnTwoRanksAsInTheSerialRun)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_singular");
+    std::ofstream(tmp / "scene.json") << R"({
+        "mesh": {"box": {"min": [-0.05, 0.0002, -0.05], "max": [0.05, 0.0402, 0.05], "cells": [5, 2, 5]}},
+        "materials": [{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}],
+        "contact": {"obstacles": [{"plane": {"point": [0, 0, 0], "normal": [0, 1, 0]}, "friction": 0.5}]},
+        "time": {"integrator": "quasi_static", "dt": 0.01, "duration": 0.01},
+        "solver": {"project_on_demand": false, "tolerance": 1e-9},
+        "output": {"obj": false}
+    })";
+    const std::string scene = (tmp / "scene.json").string();
+    const testing::ProcessResult serial =
+        testing::run_sinew({"run", scene, "-o", (tmp / "serial").string(), "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi = run_on_two_ranks({"run", scene, "-o", (tmp / "mpi").string()});
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.err, HasSubstr("DIVERGED_INDEFINITE")) << mpi.describe();
+    EXPECT_THAT(mpi.err, HasSubstr("shifted by δ·I")) << mpi.describe();
+
+    const auto rows_serial = read_csv(tmp / "serial" / "stats.csv");
+    const auto rows_mpi = read_csv(tmp / "mpi" / "stats.csv");
+    ASSERT_EQ(rows_serial.size(), 2u);
+    ASSERT_EQ(rows_mpi.size(), 2u);
+    const std::vector<std::string>& header = rows_serial[0];
+    ASSERT_EQ(rows_mpi[0], header);
+    const auto column = [&header](const std::string& name) {
+        return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+    };
+    ASSERT_LT(column("solve_fallbacks"), header.size());
+    EXPECT_GT(std::stoi(rows_serial[1][column("solve_fallbacks")]), 0) << "the serial matrix needed no shift";
+    EXPECT_EQ(rows_mpi[1][column("iterations")], rows_serial[1][column("iterations")]);
+    EXPECT_EQ(rows_mpi[1][column("backtracks")], rows_serial[1][column("backtracks")]);
+    EXPECT_EQ(rows_mpi[1][column("contact_pairs")], rows_serial[1][column("contact_pairs")]);
+    for (const char* name : {"elastic_energy", "gravity_energy", "contact_energy"}) {
+        const double a = std::stod(rows_serial[1][column(name)]), b = std::stod(rows_mpi[1][column(name)]);
+        EXPECT_NEAR(b, a, 1e-7 * std::abs(a)) << name;
+    }
+    const Points x_serial = mesh::read_vtu(tmp / "serial" / "frame_00001.vtu").X;
+    const Points x_mpi = mesh::read_vtu(tmp / "mpi" / "frame_00001.vtu").X;
+    const Points x_rest = mesh::read_vtu(tmp / "serial" / "frame_00000.vtu").X;
+    EXPECT_LT(misfit_after_rigid_motion(x_serial, x_mpi), testing::TWO_RANK_POSITION_TOLERANCE);
+    EXPECT_GT(misfit_after_rigid_motion(x_serial, x_rest), 1e-5) << "the block did not deform";
+    EXPECT_LT((x_mpi.col(1) - x_serial.col(1)).cwiseAbs().maxCoeff(), testing::TWO_RANK_POSITION_TOLERANCE)
+        << "the ground holds the block's height";
 }
 
 TEST(DistributedSystem, InterruptedAndOutOfTimeRunsResumeOnTwoRanksToTheSerialResult)

@@ -1,9 +1,11 @@
 #include <sinew/optimization/minimizer.hpp>
 
+#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
 #include <sinew/common/error.hpp>
 #include <sinew/optimization/conjugate_gradient.hpp>
+#include <sinew/optimization/linear_solver.hpp>
 
 #include "unit/optimization/analytic_problems.hpp"
 
@@ -168,6 +170,79 @@ TEST(Minimizer, NewtonDirectionsAreDescentDirectionsAndEnergyDecreases)
         EXPECT_LT(report.history[i].energy, report.history[i - 1].energy);
     // Rosenbrock's Hessian is indefinite at the start: the report must say it regularized.
     EXPECT_GT(report.solve_fallbacks, 0);
+}
+
+// A solver that learns only while solving whether the matrix is positive definite, and holds
+// the matrix it solves with apart from the minimizer's (as PETSc's CG on the ranks' assembled
+// shares does): shifts must go to its matrix, through it, and be tried on a failed solve as on
+// a failed factorization.
+class DefiniteOnlyWhenSolvedSolver final : public LinearSolver {
+public:
+    explicit DefiniteOnlyWhenSolvedSolver(int& shifts) : m_shifts(shifts) {}
+    std::string_view name() const override { return "petsc"; }
+    void analyze_pattern(const SparseMatrix& /*A*/) override {}
+    bool factorize(const SparseMatrix& A) override
+    {
+        if (!m_shifted) m_held = MatX(SparseMatrix(A.selfadjointView<Eigen::Upper>()));
+        m_shifted = false;
+        return true;
+    }
+    VecX solve(const VecX& b) const override
+    {
+        const Eigen::LLT<MatX> cholesky(m_held);
+        m_indefinite = cholesky.info() != Eigen::Success;
+        return m_indefinite ? VecX::Zero(b.size()) : VecX(cholesky.solve(b));
+    }
+    bool solve_found_indefinite() const override { return m_indefinite; }
+    double mean_abs_diagonal(const SparseMatrix& /*A*/) const override
+    {
+        return m_held.diagonal().cwiseAbs().mean();
+    }
+    void add_to_diagonal(SparseMatrix& /*A*/, double delta) override
+    {
+        m_held.diagonal().array() += delta;
+        m_shifted = true;
+        ++m_shifts;
+    }
+
+private:
+    int& m_shifts;
+    MatX m_held;
+    bool m_shifted = false;
+    mutable bool m_indefinite = false;
+};
+
+TEST(Minimizer, AMatrixFoundIndefiniteOnlyWhenSolvedIsShiftedAsAFailedFactorizationIs)
+{
+    LambdaObjective problem = testing::rosenbrock_problem(10);
+    problem.start = VecX::NullaryExpr(10, [](Eigen::Index i) { return i % 2 == 0 ? 0.0 : 1.0; });
+    const auto minimize_with = [&problem](const std::string& solver) {
+        OptimizerSettings settings;
+        settings.linear_solver = solver;
+        Minimizer minimizer(settings);
+        VecX x = problem.start;
+        MinimizeReport report = minimizer.minimize(problem, x);
+        EXPECT_TRUE(report.converged()) << solver << ": " << report.message;
+        EXPECT_LT((x - VecX::Ones(x.size())).lpNorm<Eigen::Infinity>(), 1e-6) << solver;
+        return report;
+    };
+    int shifts = 0;
+    register_linear_solver("petsc", [&shifts] { return std::make_unique<DefiniteOnlyWhenSolvedSolver>(shifts); });
+    const MinimizeReport deferred = minimize_with("petsc");
+    register_linear_solver("petsc", nullptr);
+    const MinimizeReport direct = minimize_with("cholmod");
+
+    // Rosenbrock's Hessian is indefinite at the start: both regularize, the same iterations.
+    ASSERT_GT(direct.solve_fallbacks, 0);
+    EXPECT_EQ(deferred.solve_fallbacks, direct.solve_fallbacks);
+    EXPECT_GE(shifts, deferred.solve_fallbacks);
+    EXPECT_EQ(deferred.factorizations, direct.factorizations);
+    ASSERT_EQ(deferred.history.size(), direct.history.size());
+    for (std::size_t i = 0; i < direct.history.size(); ++i) {
+        EXPECT_EQ(deferred.history[i].direction, direct.history[i].direction) << "iteration " << i;
+        EXPECT_NEAR(deferred.history[i].energy, direct.history[i].energy, 1e-9 * (1 + direct.history[i].energy))
+            << "iteration " << i;
+    }
 }
 
 TEST(Minimizer, RoundoffRegimeDoesNotStall)
