@@ -203,6 +203,37 @@ TEST(Contact, BallSqueezedByADescendingPlateStaysApartAndItsForcesBalance)
     EXPECT_NEAR(forces[0].z() + forces[1].z(), 0, 1e-3 * plate_push);
 }
 
+// Newmark's first step needs the acceleration at the start, M⁻¹f(q₀), with the obstacles where
+// they are then. Here the box descends onto the block's top by the end of the first step: at its
+// end-of-step pose it touches the block at q₀, and the barrier's force there made a₀ 10¹⁴ m/s²,
+// the step's energy 10²², and the step took 100 regularized Newton iterations before it was
+// split in two (with one thread; 12 with two, which round differently).
+TEST(Contact, NewmarksFirstAccelerationFeelsTheObstaclesWhereTheyStart)
+{
+    auto sim = simulation_from_text(R"({
+        "mesh": {"box": {"min": [-0.05, 0.0002, -0.05], "max": [0.05, 0.0402, 0.05], "cells": [5, 2, 5]}},
+        "materials": [{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}],
+        "contact": {"obstacles": [
+            {"plane": {"point": [0, 0, 0], "normal": [0, 1, 0]}, "friction": 0.5},
+            {"box": {"min": [-0.03, 0.0412, -0.08], "max": [0.03, 0.06, 0.08]}, "friction": 0.3,
+             "keyframes": [{"time": 0.0, "translation": [0, 0, 0]}, {"time": 0.05, "translation": [0, -0.005, 0]}]}
+        ]},
+        "time": {"integrator": "newmark", "dt": 0.01, "duration": 0.05},
+        "threads": 1
+    })");
+    const time_integration::StepReport first = sim->step();
+    ASSERT_TRUE(first.ok()) << first.message;
+    EXPECT_EQ(first.substeps, 1);
+    EXPECT_EQ(first.solve.solve_fallbacks, 0);
+    EXPECT_LE(first.solve.iterations, 12);
+    EXPECT_LT(first.solve.history.front().energy, 1.0) << "the step's objective starts at a sane energy (J)";
+    for (int s = 1; s < sim->num_steps(); ++s) {
+        const time_integration::StepReport report = sim->step();
+        EXPECT_TRUE(report.ok()) << "step " << s + 1 << ": " << report.message;
+        EXPECT_GT(sim->model().contact()->min_distance(sim->state().q), 0) << "step " << s + 1;
+    }
+}
+
 TEST(Contact, BodyComesToRestOnATriangleMeshObstacleFromASurfaceFile)
 {
     // The unit cube of tests/data/surface as a static STL obstacle; a small block falls on its top.

@@ -308,6 +308,7 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
     m_system.project_on_demand = scene.project_on_demand;
     m_system.prescribe = [this](double t, VecX& q) { prescribe(t, q); };
     m_system.make_feasible_start = [this](VecX& q) { make_feasible_start(q); };
+    m_system.place_obstacles = [this](double t) { place_obstacles(t); };
     m_system.set_load_scale = [this](double scale) {
         if (m_gravity) m_gravity->set_scale(scale);
         m_forces->set_scale(scale);
@@ -399,8 +400,7 @@ void Model::begin_step(const time_integration::State& state, double h)
     m_step_end = t_end;
 
     // Friction pairs and their obstacle motion are lagged at the start of the step.
-    auto& obstacles = m_contact->obstacles();
-    for (std::size_t o = 0; o < obstacles.size(); ++o) obstacles[o].obstacle->set_pose(m_obstacle_motion[o].pose(state.t));
+    place_obstacles(state.t);
     const std::vector<contact::ContactPotential::Pair> pairs = m_contact->active_pairs(state.q);
     const double min_distance = m_contact->min_distance(state.q);
 
@@ -444,7 +444,14 @@ void Model::begin_step(const time_integration::State& state, double h)
         motion[k] = next.R * local + next.t - pairs[k].proximity.closest;
     }
     m_friction->lag(*m_contact, pairs, motion, state.q, h);
-    for (std::size_t o = 0; o < obstacles.size(); ++o) obstacles[o].obstacle->set_pose(m_obstacle_motion[o].pose(t_end));
+    place_obstacles(t_end);
+}
+
+void Model::place_obstacles(double t)
+{
+    if (!m_contact) return;
+    auto& obstacles = m_contact->obstacles();
+    for (std::size_t o = 0; o < obstacles.size(); ++o) obstacles[o].obstacle->set_pose(m_obstacle_motion[o].pose(t));
 }
 
 void Model::make_feasible_start(VecX& q)

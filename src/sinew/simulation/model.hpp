@@ -177,6 +177,9 @@ public:
     /// make_feasible_start.
     void make_feasible_start(VecX& q);
 
+    /// Puts every obstacle at its pose at time t (the system's place_obstacles).
+    void place_obstacles(double t);
+
     /// The contact terms (null without obstacles).
     contact::ContactPotential* contact() { return m_contact; }
     const contact::ContactPotential* contact() const { return m_contact; }

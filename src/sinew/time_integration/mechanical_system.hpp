@@ -49,6 +49,11 @@ struct MechanicalSystem {
     /// them during the step (the vertices in their path ride along with them), so the solve
     /// can start from a feasible point; null or a no-op without moving obstacles.
     std::function<void(VecX& q)> make_feasible_start;
+    /// Puts the moving obstacles where they are at time t (null or a no-op without them). A
+    /// step's potential holds them at the step's end, where its solve must keep the body away
+    /// (Model::begin_step); what belongs to the step's start is evaluated with them at its
+    /// start, and they are then put back.
+    std::function<void(double t)> place_obstacles;
     /// Damping, a dissipation term of the implicit step objectives (null: none). Whoever steps
     /// the system calls its begin_step(qₙ) at the start of every step (Simulation::advance).
     Damping* damping = nullptr;

@@ -18,8 +18,15 @@ StepReport Newmark::step(const MechanicalSystem& system, State& state, double h)
 {
     const auto start = std::chrono::steady_clock::now();
     StepReport report;
-    if (!m_have_history || state.t != m_last.t || state.q != m_last.q || state.v != m_last.v)
+    if (!m_have_history || state.t != m_last.t || state.q != m_last.q || state.v != m_last.v) {
+        // aₙ = M⁻¹f(qₙ) with the obstacles where they are at tₙ. At their end-of-step poses
+        // one that reaches the body by then would be felt now: touching it, the barrier's
+        // force was 10¹¹ N, aₙ 10¹⁴ m/s², and the step needed 100 regularized iterations
+        // before it was split.
+        if (system.place_obstacles) system.place_obstacles(state.t);
         m_a = m_acceleration.acceleration(system, state.q);
+        if (system.place_obstacles) system.place_obstacles(state.t + h);
+    }
 
     const double beta = m_beta, gamma = m_gamma;
     const VecX v_hat = state.v + h * (1 - gamma) * m_a;
