@@ -234,6 +234,54 @@ TEST(Contact, NewmarksFirstAccelerationFeelsTheObstaclesWhereTheyStart)
     }
 }
 
+// The implicit midpoint rule evaluates the elastic forces and gravity at the step's midpoint
+// and contact and friction at its end, so the end stays clear of the obstacles. Before, the
+// barrier kept the midpoint clear and the end, 2 x_mid − qₙ, stood on the box the block is
+// squeezed by: an infinite contact energy after step 1 and no feasible start for step 2. Each
+// step solves M(u − vₙ) + (h/2)∇V(x_mid) + h∇T(qₙ₊₁) = 0, u = (vₙ + vₙ₊₁)/2, T the contact and
+// friction terms (friction lagged from the step's start).
+TEST(Contact, ImplicitMidpointKeepsTheStepsEndsClearAndSolvesItsEquations)
+{
+    auto sim = simulation_from_text(R"({
+        "mesh": {"box": {"min": [-0.05, 0.0002, -0.05], "max": [0.05, 0.0402, 0.05], "cells": [5, 2, 5]}},
+        "materials": [{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}],
+        "contact": {"obstacles": [
+            {"plane": {"point": [0, 0, 0], "normal": [0, 1, 0]}, "friction": 0.5},
+            {"box": {"min": [-0.03, 0.0412, -0.08], "max": [0.03, 0.06, 0.08]}, "friction": 0.3,
+             "keyframes": [{"time": 0.0, "translation": [0, 0, 0]}, {"time": 0.05, "translation": [0, -0.005, 0]}]}
+        ]},
+        "time": {"integrator": "implicit_midpoint", "dt": 0.01, "duration": 0.08},
+        "solver": {"tolerance": 1e-10}
+    })");
+    const simulation::Model& model = sim->model();
+    const double h = 0.01;
+    for (int s = 0; s < sim->num_steps(); ++s) {
+        const VecX q0 = sim->state().q, v0 = sim->state().v;
+        const time_integration::StepReport report = sim->step();
+        ASSERT_TRUE(report.ok()) << "step " << s + 1 << ": " << report.message;
+        const VecX& q1 = sim->state().q;
+        EXPECT_GT(model.contact()->min_distance(q1), 0) << "step " << s + 1;
+        EXPECT_TRUE(std::isfinite(model.contact()->value(q1))) << "step " << s + 1;
+
+        const VecX u = 0.5 * (v0 + sim->state().v), x_mid = 0.5 * (q0 + q1);
+        const VecX inertia = model.mass().multiply(u - v0);
+        VecX at_midpoint = VecX::Zero(q1.size()), at_end = VecX::Zero(q1.size());
+        for (const auto& term : model.potential().terms()) {
+            if (term->acts_on_step_end())
+                term->add_gradient(q1, h, at_end);
+            else
+                term->add_gradient(x_mid, h / 2, at_midpoint);
+        }
+        const VecX residual = model.dofs().restrict_to_free((inertia + at_midpoint + at_end).eval());
+        const double scale = model.dofs().restrict_to_free(at_midpoint).lpNorm<Eigen::Infinity>();
+        EXPECT_LT(residual.lpNorm<Eigen::Infinity>(), 1e-6 * scale) << "step " << s + 1;
+        if (s == 4) {
+            EXPECT_GT(model.dofs().restrict_to_free(at_end).lpNorm<Eigen::Infinity>(), 0.1 * scale)
+                << "the box squeezes the block by step 5";
+        }
+    }
+}
+
 TEST(Contact, BodyComesToRestOnATriangleMeshObstacleFromASurfaceFile)
 {
     // The unit cube of tests/data/surface as a static STL obstacle; a small block falls on its top.

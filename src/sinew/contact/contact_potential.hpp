@@ -40,6 +40,7 @@ public:
     /// 0.8 × the first time of impact of any surface vertex with any obstacle along dx
     /// (1 when none): the barrier then keeps the iterate away from contact.
     double max_step_size(const VecX& x, const VecX& dx) const override;
+    bool acts_on_step_end() const override { return true; }
 
     /// Adds an obstacle; returns its index.
     int add_obstacle(std::unique_ptr<Obstacle> obstacle, double friction);

@@ -27,6 +27,7 @@ public:
     void add_gradient_hessian(const VecX& x, double weight, VecX& gradient,
                               const fem::HessianPattern& pattern, std::span<double> values,
                               PsdProjection projection) const override;
+    bool acts_on_step_end() const override { return true; }
 
     struct Pair {
         int vertex;

@@ -34,6 +34,7 @@ public:
         m_term.add_gradient_hessian(x, weight, gradient, pattern, values, projection);
     }
     double max_step_size(const VecX& x, const VecX& dx) const override { return m_term.max_step_size(x, dx); }
+    bool acts_on_step_end() const override { return m_term.acts_on_step_end(); }
 
 private:
     const energies::PotentialTerm& m_term;

@@ -46,6 +46,7 @@ public:
                               std::span<double> values, materials::PsdProjection projection) const override;
     /// The smallest of the ranks' bounds. Collective.
     double max_step_size(const VecX& x, const VecX& dx) const override;
+    bool acts_on_step_end() const override { return m_term.acts_on_step_end(); }
 
     /// The surface vertices this rank evaluates.
     std::size_t own_vertices() const { return m_own.size(); }

@@ -40,6 +40,12 @@ public:
     /// Largest α ≤ 1 such that x + α·dx stays admissible for this term (contact barriers bound
     /// it with a collision check); 1 for terms with no such constraint.
     virtual double max_step_size(const VecX& /*x*/, const VecX& /*dx*/) const { return 1.0; }
+
+    /// Whether the term belongs to the step's end positions whatever the scheme: a contact
+    /// barrier, which keeps where it is evaluated clear of the obstacles, and lagged friction,
+    /// whose sliding is the step's whole displacement. A scheme that evaluates its forces
+    /// within the step (implicit midpoint) evaluates these at the step's end.
+    virtual bool acts_on_step_end() const { return false; }
 };
 
 }  // namespace sinew::energies

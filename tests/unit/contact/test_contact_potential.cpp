@@ -13,6 +13,7 @@
 #include <sinew/contact/barrier.hpp>
 #include <sinew/contact/friction_potential.hpp>
 #include <sinew/fem/hessian_pattern.hpp>
+#include <sinew/time_integration/implicit_midpoint.hpp>
 
 #include "support/finite_difference.hpp"
 #include "unit/fem/fem_fixtures.hpp"
@@ -210,6 +211,65 @@ TEST(ContactPotential, GradientAndHessianMatchFiniteDifferencesAndStepsStayFeasi
         const double alpha = contact.max_step_size(x, dx);
         ASSERT_GT(alpha, 0);
         EXPECT_GT(contact.min_distance(x + alpha * dx), 0) << "trial " << trial;
+    }
+}
+
+// The implicit midpoint rule evaluates contact and friction at the step's end, 2x − qₙ, as
+// functions of the midpoint x: their derivatives are the chain rule's (2∇, 4∇²), and the step
+// bound keeps the end clear.
+TEST(ContactPotential, AtTheStepEndOfAMidpointStepItsDerivativesAreTheChainRules)
+{
+    auto mesh = testing::jittered_block(2, 2, 2, 0.1, 5);
+    mesh.X.rowwise() += Eigen::RowVector3d(0.3, 0.0, 0.2);  // near all four obstacles
+    const int nv = static_cast<int>(mesh.X.rows());
+    auto obstacles = test_obstacles();
+    ContactPotential contact(clear_of_obstacles(mesh.X), 0.05, 30.0);
+    for (auto& o : obstacles) contact.add_obstacle(std::move(o), 0.3);
+    const VecX end = flatten(mesh.X);
+    std::mt19937 rng(8);
+    std::normal_distribution<double> n(0, 0.002);
+    const VecX start = end - 2 * VecX::NullaryExpr(end.size(), [&] { return n(rng); });
+    const VecX x = 0.5 * (start + end);  // the midpoint whose end is the fixture
+    const fem::HessianPattern pattern(mesh.T, nv, fem::DofMap(std::vector<bool>(x.size(), false)));
+
+    FrictionPotential friction(1e-3);
+    friction.lag(contact, contact.active_pairs(start), std::vector<Vec3>(contact.active_pairs(start).size(), Vec3(0.001, 0, 0)),
+                 start, 0.01);
+    for (const energies::PotentialTerm* term : {static_cast<const energies::PotentialTerm*>(&contact),
+                                                static_cast<const energies::PotentialTerm*>(&friction)}) {
+        SCOPED_TRACE(std::string(term->name()));
+        ASSERT_TRUE(term->acts_on_step_end());
+        const time_integration::TermAtStepEnd at_end(*term, start);
+        EXPECT_NEAR(at_end.value(x), term->value(end), 1e-12 * term->value(end));
+        ASSERT_GT(at_end.value(x), 0) << "the fixture must be in contact";
+
+        VecX g = VecX::Zero(x.size());
+        at_end.add_gradient(x, 1.0, g);
+        const VecX g_fd = testing::fd_gradient([&](const VecX& y) { return at_end.value(y); }, x, 1e-8);
+        EXPECT_LT(testing::relative_error(g, g_fd), 1e-5);
+
+        Eigen::SparseMatrix<double> H = pattern.make_matrix();
+        VecX g2 = VecX::Zero(x.size());
+        at_end.add_gradient_hessian(x, 1.0, g2, pattern, std::span<double>(H.valuePtr(), H.nonZeros()),
+                                    PsdProjection::NONE);
+        EXPECT_LT(testing::relative_error(g2, g), 1e-14);
+        const MatX H_fd = testing::fd_jacobian(
+            [&](const VecX& y) {
+                VecX gy = VecX::Zero(y.size());
+                at_end.add_gradient(y, 1.0, gy);
+                return gy;
+            },
+            x, 1e-8);
+        EXPECT_LT(testing::relative_error(dense_symmetric(H), H_fd), 1e-4);
+    }
+
+    const time_integration::TermAtStepEnd at_end(contact, start);
+    std::normal_distribution<double> direction(0, 0.3);
+    for (int trial = 0; trial < 50; ++trial) {
+        const VecX dx = VecX::NullaryExpr(x.size(), [&] { return direction(rng); });
+        const double alpha = at_end.max_step_size(x, dx);
+        ASSERT_GT(alpha, 0);
+        EXPECT_GT(contact.min_distance(2 * (x + alpha * dx) - start), 0) << "trial " << trial;
     }
 }
 

@@ -347,6 +347,7 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
 
 INSTANTIATE_TEST_SUITE_P(TermsAndIntegrators, DistributedTerms,
                          ::testing::Values(ReplicatedCase{"contact.json", "contact_pairs"},
+                                           ReplicatedCase{"contact_midpoint.json", "contact_pairs"},
                                            ReplicatedCase{"spring.json", "springs_energy"},
                                            ReplicatedCase{"damping.json", nullptr},
                                            ReplicatedCase{"explicit.json", "nodal_forces_energy"}),
