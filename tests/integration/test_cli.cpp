@@ -458,6 +458,34 @@ TEST(Cli, RunReportsWhereTheResultsAre)
     EXPECT_THAT(r.err, HasSubstr("frames.pvd")) << r.describe();
 }
 
+// A quasi-static body that nothing holds sideways has a singular Newton matrix: the run says so
+// once, with what to do, since its equilibrium is not unique. A held body's run says nothing.
+TEST(Cli, AQuasiStaticBodyLeftFreeToSlideIsWarnedAboutOnce)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = temp_dir("free_quasi_static");
+    std::ofstream(tmp / "free.json") << R"({
+        "mesh": {"box": {"min": [-0.05, 0.0002, -0.05], "max": [0.05, 0.0402, 0.05], "cells": [3, 1, 3]}},
+        "materials": [{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}],
+        "contact": {"obstacles": [{"plane": {"point": [0, 0, 0], "normal": [0, 1, 0]}}]},
+        "time": {"integrator": "quasi_static", "dt": 0.01, "duration": 0.03}
+    })";
+    const ProcessResult free =
+        run_sinew({"run", (tmp / "free.json").string(), "-o", (tmp / "free").string(), "-q"}, std::chrono::seconds(30), tmp);
+    ASSERT_EQ(free.exit_code, 0) << free.describe();
+    const std::string warning = "nothing holds the body against some rigid motion";
+    EXPECT_THAT(free.err, HasSubstr("step 1: the Newton matrix was singular")) << free.describe();
+    EXPECT_EQ(free.err.find(warning), free.err.rfind(warning)) << "warned once: " << free.describe();
+    ASSERT_NE(free.err.find(warning), std::string::npos) << free.describe();
+
+    const fs::path held_scene = source_dir() / "examples" / "01_cantilever" / "quasi_static.json";
+    if (!fs::exists(held_scene)) GTEST_SKIP() << held_scene << " is not in this tree";
+    const ProcessResult held =
+        run_sinew({"run", held_scene.string(), "-o", (tmp / "held").string(), "-q"}, std::chrono::seconds(60), tmp);
+    ASSERT_EQ(held.exit_code, 0) << held.describe();
+    EXPECT_EQ(held.err, "") << held.describe();
+}
+
 std::optional<long> count_after(const std::string& text, const std::string& label)
 {
     std::smatch match;

@@ -414,6 +414,9 @@ RunSummary Simulation::run(const RunOptions& options)
     long iterations = 0;
     int warned = 0;
     bool warned_roundoff = false;
+    bool warned_singular = false;
+    // The ranks of a distributed run take the same steps: the first one tells of them.
+    const bool tells = options.write_outputs || !options.any_process;
     const int first_step = m_steps_taken;
     while (m_steps_taken < last_step) {
         const time_integration::StepReport report = step();
@@ -432,14 +435,28 @@ RunSummary Simulation::run(const RunOptions& options)
         iterations += report.solve.iterations;
         summary.max_iterations = std::max(summary.max_iterations, report.solve.iterations);
         summary.total_backtracks += report.solve.backtracks;
-        if (report.solve.status == optimization::MinimizeStatus::ROUNDOFF_LIMITED && !warned_roundoff) {
+        if (report.solve.status == optimization::MinimizeStatus::ROUNDOFF_LIMITED && !warned_roundoff && tells) {
             warned_roundoff = true;
             warn("step {}: {} (the solver tolerance is tighter than this problem resolves; "
                  "later steps like it are not warned about)", m_steps_taken, report.solve.message);
         }
+        // Inertia keeps a dynamic step's matrix positive definite; a quasi-static one is singular
+        // where nothing holds the body against a rigid motion, and the shifted solves pick one
+        // equilibrium of many, which rounding (threads, ranks) may change.
+        const auto shifted = std::count_if(report.solve.history.begin(), report.solve.history.end(), [](const auto& r) {
+            return r.direction == optimization::DirectionKind::REGULARIZED_NEWTON;
+        });
+        if (shifted > 0 && !warned_singular && tells && m_integrator->name() == "quasi_static") {
+            warned_singular = true;
+            warn("step {}: the Newton matrix was singular in {} of {} iterations and was solved shifted by δ·I: "
+                 "nothing holds the body against some rigid motion (fix vertices, or let friction or springs "
+                 "hold it), so its equilibrium is not unique and runs that round differently (threads, ranks) "
+                 "may reach different ones; later steps are not warned about",
+                 m_steps_taken, shifted, report.solve.history.size());
+        }
         if (report.status == time_integration::StepStatus::NOT_CONVERGED) {
             ++summary.not_converged_steps;
-            if (warned++ < 10) warn("step {} (t = {:.6g} s): {}", m_steps_taken, m_state.t, report.message);
+            if (warned++ < 10 && tells) warn("step {} (t = {:.6g} s): {}", m_steps_taken, m_state.t, report.message);
         }
         const bool frame_due = (m_steps_taken % m_steps_per_frame == 0) || m_steps_taken == last_step;
         if (frame_due) {
@@ -473,7 +490,7 @@ RunSummary Simulation::run(const RunOptions& options)
     summary.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
     summary.steps_per_second = summary.wall_seconds > 0 ? summary.steps / summary.wall_seconds : 0;
     summary.mean_iterations = summary.steps > 0 ? double(iterations) / summary.steps : 0;
-    if (summary.not_converged_steps > 10)
+    if (summary.not_converged_steps > 10 && tells)
         warn("{} steps did not converge in all (see stats.csv)", summary.not_converged_steps);
 
     if (options.write_outputs && m_scene.output.stats) {

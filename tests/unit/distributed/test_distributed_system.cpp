@@ -511,6 +511,11 @@ TEST(DistributedSystem, ASingularNewtonMatrixIsShiftedOnTwoRanksAsInTheSerialRun
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
     EXPECT_THAT(mpi.err, HasSubstr("DIVERGED_INDEFINITE")) << mpi.describe();
     EXPECT_THAT(mpi.err, HasSubstr("shifted by δ·I")) << mpi.describe();
+    // The run's warning that the equilibrium is not unique, from the first rank alone.
+    const std::string warning = "nothing holds the body against some rigid motion";
+    EXPECT_THAT(serial.err, HasSubstr(warning)) << serial.describe();
+    ASSERT_NE(mpi.err.find(warning), std::string::npos) << mpi.describe();
+    EXPECT_EQ(mpi.err.find(warning), mpi.err.rfind(warning)) << mpi.describe();
 
     const auto rows_serial = read_csv(tmp / "serial" / "stats.csv");
     const auto rows_mpi = read_csv(tmp / "mpi" / "stats.csv");
