@@ -1,7 +1,7 @@
 // Checkpoint and resume: a run stopped at a step boundary and continued from its checkpoint
 // reaches the bit-identical state of an uninterrupted run, for every integrator (those that keep
-// history between steps included), through the library and through `sinew run --resume` after a
-// real SIGINT.
+// history between steps included) and with contact, through the library and through
+// `sinew run --resume` after a real SIGINT.
 
 #include <sinew/simulation/checkpoint.hpp>
 
@@ -91,6 +91,105 @@ TEST_P(CheckpointTest, ResumedRunIsBitIdenticalToAnUninterruptedOne)
 
 INSTANTIATE_TEST_SUITE_P(EveryIntegrator, CheckpointTest,
                          ::testing::ValuesIn(time_integration::available_integrators()));
+
+// With contact the run carries more than its state from step to step: the barrier stiffness
+// (chosen at the first contact, doubled as gaps keep closing), whether there was contact, the
+// last step's smallest gap, and the records of the smallest gap seen. Without them in the
+// checkpoint, the resumed run chose its stiffness afresh: Backward Euler's elastic energy one step
+// after resuming differed in the fourth digit. The block falls onto the ground and a box
+// descends onto it, so the stiffness is chosen before the interruption.
+std::string contact_scene_json(const std::string& integrator, const fs::path& out)
+{
+    return fmt::format(R"({{
+        "mesh": {{"box": {{"min": [-0.05, 0.0002, -0.05], "max": [0.05, 0.0402, 0.05], "cells": [5, 2, 5]}}}},
+        "materials": [{{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}}],
+        "contact": {{"obstacles": [
+            {{"plane": {{"point": [0, 0, 0], "normal": [0, 1, 0]}}, "friction": 0.5}},
+            {{"box": {{"min": [-0.03, 0.0412, -0.08], "max": [0.03, 0.06, 0.08]}}, "friction": 0.3,
+              "keyframes": [{{"time": 0.0, "translation": [0, 0, 0]}}, {{"time": 0.05, "translation": [0, -0.005, 0]}}]}}
+        ]}},
+        "time": {{"integrator": "{}", "dt": 0.01, "duration": 0.07}},
+        "output": {{"directory": "{}", "obj": false}},
+        "threads": 1
+    }})",
+                       integrator, out.generic_string());
+}
+
+class ContactCheckpointTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ContactCheckpointTest, ResumedContactRunIsBitIdenticalToAnUninterruptedOne)
+{
+    const std::string integrator = GetParam();
+    const fs::path dir = temp_dir("contact_checkpoint_" + integrator);
+    auto straight = simulation_from_text(contact_scene_json(integrator, dir / "straight"));
+    straight->run({});
+
+    auto first = simulation_from_text(contact_scene_json(integrator, dir / "split"));
+    simulation::RunOptions stop_after_3;
+    int steps = 0;
+    stop_after_3.should_stop = [&] { return ++steps == 3; };
+    ASSERT_TRUE(first->run(stop_after_3).interrupted);
+    const double stiffness_then = first->model().contact()->stiffness();
+    first.reset();
+
+    auto second = simulation_from_text(contact_scene_json(integrator, dir / "split"));
+    second->resume(dir / "split" / "checkpoint.bin", dir / "split");
+    EXPECT_EQ(second->model().contact()->stiffness(), stiffness_then);
+    second->run({});
+    EXPECT_TRUE(second->state().q == straight->state().q) << "positions differ after resuming";
+    EXPECT_TRUE(second->state().v == straight->state().v) << "velocities differ after resuming";
+    EXPECT_EQ(timeless(second->stats()), timeless(straight->stats()));
+    EXPECT_EQ(second->model().contact()->min_distance_seen(), straight->model().contact()->min_distance_seen());
+    EXPECT_GT(straight->model().contact()->active_pairs(straight->state().q).size(), 0u) << "the scene has no contact";
+}
+
+INSTANTIATE_TEST_SUITE_P(ImplicitIntegrators, ContactCheckpointTest,
+                         ::testing::Values("backward_euler", "bdf2", "newmark", "implicit_midpoint", "quasi_static"));
+
+// Checkpoints of format version 1 (before the contact state) still resume.
+TEST(Checkpoint, AVersion1CheckpointStillResumes)
+{
+    const fs::path dir = temp_dir("checkpoint_version_1");
+    auto straight = simulation_from_text(scene_json("newmark", dir / "straight"));
+    straight->run({});
+    auto first = simulation_from_text(scene_json("newmark", dir / "split"));
+    simulation::RunOptions stop_after_3;
+    int steps = 0;
+    stop_after_3.should_stop = [&] { return ++steps == 3; };
+    ASSERT_TRUE(first->run(stop_after_3).interrupted);
+    first.reset();
+
+    // Version 2 without contact ends its fields with a 0 byte (no contact state); version 1
+    // ends before it. The checksum is FNV-1a (64 bits) of everything before it.
+    std::string bytes;
+    {
+        std::ifstream in(dir / "split" / "checkpoint.bin", std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    ASSERT_GT(bytes.size(), 21u);
+    std::string body = bytes.substr(0, bytes.size() - 8);
+    ASSERT_EQ(body.back(), '\0');
+    body.pop_back();
+    const std::uint32_t version = 1;
+    body.replace(8, sizeof version, reinterpret_cast<const char*>(&version), sizeof version);
+    std::uint64_t hash = 14695981039346656037ULL;
+    for (const char c : body) {
+        hash ^= static_cast<unsigned char>(c);
+        hash *= 1099511628211ULL;
+    }
+    body.append(reinterpret_cast<const char*>(&hash), sizeof hash);
+    {
+        std::ofstream out(dir / "split" / "checkpoint.bin", std::ios::binary | std::ios::trunc);
+        out << body;
+    }
+    EXPECT_FALSE(simulation::read_checkpoint(dir / "split" / "checkpoint.bin").contact.has_value());
+
+    auto second = simulation_from_text(scene_json("newmark", dir / "split"));
+    second->resume(dir / "split" / "checkpoint.bin", dir / "split");
+    second->run({});
+    EXPECT_TRUE(second->state().q == straight->state().q) << "positions differ after resuming";
+    EXPECT_EQ(timeless(second->stats()), timeless(straight->stats()));
+}
 
 // A distributed run stops when any process asks (RunOptions::any_process): here the stand-in
 // for the other ranks asks after step 2 though this process never does, and then the wall-time

@@ -135,6 +135,14 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c)
         w.put<double>(handle.stiffness);
     }
     w.text(c.integrator_history);
+    w.put<std::uint8_t>(c.contact ? 1 : 0);
+    if (c.contact) {
+        w.put<double>(c.contact->barrier_stiffness);
+        w.put<std::uint8_t>(c.contact->had_contact ? 1 : 0);
+        w.put<double>(c.contact->previous_min_distance);
+        w.put<double>(c.contact->min_distance_seen);
+        w.put<std::int64_t>(c.contact->infeasible_evaluations);
+    }
     w.put<std::uint64_t>(fnv1a(w.bytes()));
     write_file_atomically(path, w.bytes());
 }
@@ -153,9 +161,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& path)
 
     Reader r(path, std::string_view(bytes).substr(sizeof MAGIC, bytes.size() - sizeof MAGIC - 8));
     const auto version = r.get<std::uint32_t>("the version");
-    if (version != Checkpoint::VERSION)
-        throw InputError(path, 0, fmt::format("checkpoint format version {} (this Sinew reads version {})", version,
-                                              Checkpoint::VERSION));
+    if (version != Checkpoint::VERSION && version != 1)
+        throw InputError(path, 0, fmt::format("checkpoint format version {} (this Sinew reads versions 1 to {})",
+                                              version, Checkpoint::VERSION));
     Checkpoint c;
     c.integrator = r.text("the integrator name");
     c.num_vertices = r.get<std::int64_t>("the vertex count");
@@ -183,6 +191,15 @@ Checkpoint read_checkpoint(const std::filesystem::path& path)
         c.handles[id] = h;
     }
     c.integrator_history = r.text("the integrator history");
+    if (version >= 2 && r.get<std::uint8_t>("whether there is a contact state") != 0) {
+        Model::ContactState contact;
+        contact.barrier_stiffness = r.get<double>("the barrier stiffness");
+        contact.had_contact = r.get<std::uint8_t>("whether there was contact") != 0;
+        contact.previous_min_distance = r.get<double>("the last step's smallest gap");
+        contact.min_distance_seen = r.get<double>("the smallest gap seen");
+        contact.infeasible_evaluations = static_cast<long>(r.get<std::int64_t>("the infeasible evaluations"));
+        c.contact = contact;
+    }
     if (c.q.size() != 3 * c.num_vertices || c.v.size() != c.q.size())
         r.fail(fmt::format("{} positions and {} velocities for {} vertices", c.q.size(), c.v.size(), c.num_vertices));
     return c;

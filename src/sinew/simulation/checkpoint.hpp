@@ -6,19 +6,22 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <sinew/common/types.hpp>
 #include <sinew/energies/spring_handles.hpp>
+#include <sinew/simulation/model.hpp>
 
 namespace sinew::simulation {
 
 /// What a checkpoint holds.
 struct Checkpoint {
-    /// Format version; read_checkpoint rejects others.
-    static constexpr std::uint32_t VERSION = 1;
+    /// Format version written; read_checkpoint reads it and version 1 (which has no contact
+    /// state) and rejects others.
+    static constexpr std::uint32_t VERSION = 2;
 
     std::string integrator;      ///< the scheme's name (must match on resume)
     std::int64_t num_vertices = 0;
@@ -32,6 +35,7 @@ struct Checkpoint {
     std::vector<std::vector<std::string>> stats_rows;
     std::map<int, energies::SpringHandles::Handle> handles;  ///< spring handles by id
     std::string integrator_history;  ///< TimeIntegrator::save_history()
+    std::optional<Model::ContactState> contact;  ///< the model's, where it has contact terms (version 2)
 };
 
 /// Writes `checkpoint` to `path` atomically: magic "SINEWCKP", the version, the fields in

@@ -447,6 +447,22 @@ void Model::begin_step(const time_integration::State& state, double h)
     place_obstacles(t_end);
 }
 
+std::optional<Model::ContactState> Model::contact_state() const
+{
+    if (!m_contact) return std::nullopt;
+    return ContactState{m_contact->stiffness(), m_had_contact, m_previous_min_distance, m_contact->min_distance_seen(),
+                        m_contact->infeasible_evaluations()};
+}
+
+void Model::restore_contact_state(const ContactState& state)
+{
+    if (!m_contact) fail("Model: a contact state for a model without contact terms");
+    m_contact->set_stiffness(state.barrier_stiffness);
+    m_had_contact = state.had_contact;
+    m_previous_min_distance = state.previous_min_distance;
+    m_contact->adopt_records(state.min_distance_seen, state.infeasible_evaluations);
+}
+
 void Model::place_obstacles(double t)
 {
     if (!m_contact) return;

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <sinew/energies/elastic_energy.hpp>
@@ -179,6 +180,22 @@ public:
 
     /// Puts every obstacle at its pose at time t (the system's place_obstacles).
     void place_obstacles(double t);
+
+    /// What the contact terms carry from step to step, beyond the state: the barrier stiffness
+    /// (adapted at the first contact and as gaps close), whether there was contact, the last
+    /// step's smallest gap, and the records of the smallest gap seen and of infeasible
+    /// evaluations. A checkpoint holds it, so a resumed run takes the same steps.
+    struct ContactState {
+        double barrier_stiffness = 0;
+        bool had_contact = false;
+        double previous_min_distance = 0;
+        double min_distance_seen = 0;
+        long infeasible_evaluations = 0;
+    };
+    /// Without contact terms: nothing to keep.
+    std::optional<ContactState> contact_state() const;
+    /// Throws Error where the model has no contact terms.
+    void restore_contact_state(const ContactState& state);
 
     /// The contact terms (null without obstacles).
     contact::ContactPotential* contact() { return m_contact; }

@@ -545,6 +545,7 @@ void Simulation::save_checkpoint(const std::filesystem::path& path) const
     c.stats_rows = m_stats.rows();
     c.handles = m_model->handles().handles();
     c.integrator_history = m_integrator->save_history();
+    c.contact = m_model->contact_state();
     write_checkpoint(path, c);
 }
 
@@ -592,6 +593,15 @@ void Simulation::resume(const std::filesystem::path& checkpoint, const std::file
         m_integrator->load_history(c.integrator_history);
     } catch (const Error& e) {
         throw InputError(checkpoint, 0, e.what());
+    }
+    // After the begin_step above, which adapts the barrier stiffness as a step would.
+    if (c.contact && !m_model->contact()) mismatch("it has a contact state, the scene has no obstacles");
+    if (c.contact) {
+        m_model->restore_contact_state(*c.contact);
+    } else if (m_model->contact()) {
+        warn("{}: the checkpoint (format version 1) has no contact state: the run resumes with the barrier "
+             "stiffness chosen afresh, close to but not exactly on the uninterrupted trajectory",
+             checkpoint.string());
     }
 
     // Point caches: the frames up to the checkpoint (the killed run may have written more).
