@@ -100,19 +100,7 @@ INSTANTIATE_TEST_SUITE_P(EveryIntegrator, CheckpointTest,
 // descends onto it, so the stiffness is chosen before the interruption.
 std::string contact_scene_json(const std::string& integrator, const fs::path& out)
 {
-    return fmt::format(R"({{
-        "mesh": {{"box": {{"min": [-0.05, 0.0002, -0.05], "max": [0.05, 0.0402, 0.05], "cells": [5, 2, 5]}}}},
-        "materials": [{{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}}],
-        "contact": {{"obstacles": [
-            {{"plane": {{"point": [0, 0, 0], "normal": [0, 1, 0]}}, "friction": 0.5}},
-            {{"box": {{"min": [-0.03, 0.0412, -0.08], "max": [0.03, 0.06, 0.08]}}, "friction": 0.3,
-              "keyframes": [{{"time": 0.0, "translation": [0, 0, 0]}}, {{"time": 0.05, "translation": [0, -0.005, 0]}}]}}
-        ]}},
-        "time": {{"integrator": "{}", "dt": 0.01, "duration": 0.07}},
-        "output": {{"directory": "{}", "obj": false}},
-        "threads": 1
-    }})",
-                       integrator, out.generic_string());
+    return squeezed_block_scene(integrator, {{"output", {{"directory", out.generic_string()}}}, {"threads", 1}});
 }
 
 class ContactCheckpointTest : public ::testing::TestWithParam<std::string> {};

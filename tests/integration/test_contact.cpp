@@ -210,17 +210,7 @@ TEST(Contact, BallSqueezedByADescendingPlateStaysApartAndItsForcesBalance)
 // split in two (with one thread; 12 with two, which round differently).
 TEST(Contact, NewmarksFirstAccelerationFeelsTheObstaclesWhereTheyStart)
 {
-    auto sim = simulation_from_text(R"({
-        "mesh": {"box": {"min": [-0.05, 0.0002, -0.05], "max": [0.05, 0.0402, 0.05], "cells": [5, 2, 5]}},
-        "materials": [{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}],
-        "contact": {"obstacles": [
-            {"plane": {"point": [0, 0, 0], "normal": [0, 1, 0]}, "friction": 0.5},
-            {"box": {"min": [-0.03, 0.0412, -0.08], "max": [0.03, 0.06, 0.08]}, "friction": 0.3,
-             "keyframes": [{"time": 0.0, "translation": [0, 0, 0]}, {"time": 0.05, "translation": [0, -0.005, 0]}]}
-        ]},
-        "time": {"integrator": "newmark", "dt": 0.01, "duration": 0.05},
-        "threads": 1
-    })");
+    auto sim = simulation_from_text(squeezed_block_scene("newmark", {{"threads", 1}}));
     const time_integration::StepReport first = sim->step();
     ASSERT_TRUE(first.ok()) << first.message;
     EXPECT_EQ(first.substeps, 1);
@@ -242,17 +232,7 @@ TEST(Contact, NewmarksFirstAccelerationFeelsTheObstaclesWhereTheyStart)
 // friction terms (friction lagged from the step's start).
 TEST(Contact, ImplicitMidpointKeepsTheStepsEndsClearAndSolvesItsEquations)
 {
-    auto sim = simulation_from_text(R"({
-        "mesh": {"box": {"min": [-0.05, 0.0002, -0.05], "max": [0.05, 0.0402, 0.05], "cells": [5, 2, 5]}},
-        "materials": [{"model": "stable_neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4, "density": 1000}],
-        "contact": {"obstacles": [
-            {"plane": {"point": [0, 0, 0], "normal": [0, 1, 0]}, "friction": 0.5},
-            {"box": {"min": [-0.03, 0.0412, -0.08], "max": [0.03, 0.06, 0.08]}, "friction": 0.3,
-             "keyframes": [{"time": 0.0, "translation": [0, 0, 0]}, {"time": 0.05, "translation": [0, -0.005, 0]}]}
-        ]},
-        "time": {"integrator": "implicit_midpoint", "dt": 0.01, "duration": 0.08},
-        "solver": {"tolerance": 1e-10}
-    })");
+    auto sim = simulation_from_text(squeezed_block_scene("implicit_midpoint", {{"solver", {{"tolerance", 1e-10}}}}));
     const simulation::Model& model = sim->model();
     const double h = 0.01;
     for (int s = 0; s < sim->num_steps(); ++s) {

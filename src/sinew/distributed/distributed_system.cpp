@@ -9,38 +9,9 @@
 #include <sinew/distributed/distributed_hessian.hpp>
 #include <sinew/distributed/graph_partition.hpp>
 #include <sinew/distributed/surface_share.hpp>
+#include <sinew/energies/term_view.hpp>
 
 namespace sinew::distributed {
-namespace {
-
-/// A term of the model's potential used as it is: every rank evaluates it on the whole body,
-/// alike (the same code on the same bit-identical positions, so the same bits). Its Hessian
-/// goes into the rank's share (the rank's share pattern), where every such term adds only
-/// 3×3 blocks on a vertex's own DOFs (the springs': HessianPattern::add_vertex_block; nodal
-/// forces have none), which the share pattern keeps for the vertices the rank owns: each block,
-/// computed alike on every rank, counts once.
-class ReplicatedTerm final : public energies::PotentialTerm {
-public:
-    explicit ReplicatedTerm(const energies::PotentialTerm& term) : m_term(term) {}
-    std::string_view name() const override { return m_term.name(); }
-    double value(const VecX& x) const override { return m_term.value(x); }
-    void add_gradient(const VecX& x, double weight, VecX& gradient) const override
-    {
-        m_term.add_gradient(x, weight, gradient);
-    }
-    void add_gradient_hessian(const VecX& x, double weight, VecX& gradient, const fem::HessianPattern& pattern,
-                              std::span<double> values, materials::PsdProjection projection) const override
-    {
-        m_term.add_gradient_hessian(x, weight, gradient, pattern, values, projection);
-    }
-    double max_step_size(const VecX& x, const VecX& dx) const override { return m_term.max_step_size(x, dx); }
-    bool acts_on_step_end() const override { return m_term.acts_on_step_end(); }
-
-private:
-    const energies::PotentialTerm& m_term;
-};
-
-}  // namespace
 
 DistributedSettings prepare_scene(scene::Scene& scene, int num_ranks)
 {
@@ -127,7 +98,12 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
             m_surface_terms.push_back(&m_potential.add(std::make_unique<SurfaceShare>(
                 session, *term, own_surface, term.get() == model.contact() ? model.contact() : nullptr)));
         else
-            m_potential.add(std::make_unique<ReplicatedTerm>(*term));
+            // Springs and nodal forces: every rank evaluates them on the whole body, alike (the
+            // same code on bit-identical positions, so the same bits). Their Hessians are 3×3
+            // blocks on a vertex's own DOFs (springs: HessianPattern::add_vertex_block; nodal
+            // forces have none), which the share pattern keeps for the vertices the rank owns:
+            // each block, computed alike on every rank, counts once.
+            m_potential.add(std::make_unique<energies::TermView>(*term));
     }
     m_system.potential = &m_potential;
     // Damping's value and gradient: αM replicated like the mass, βK the ranks' elements' (no

@@ -4,31 +4,9 @@
 #include <chrono>
 #include <memory>
 
+#include <sinew/energies/term_view.hpp>
+
 namespace sinew::time_integration {
-namespace {
-
-/// A term of the system's potential, evaluated at the midpoint as it is.
-class TermAsItIs final : public energies::PotentialTerm {
-public:
-    explicit TermAsItIs(const energies::PotentialTerm& term) : m_term(term) {}
-    std::string_view name() const override { return m_term.name(); }
-    double value(const VecX& x) const override { return m_term.value(x); }
-    void add_gradient(const VecX& x, double weight, VecX& gradient) const override
-    {
-        m_term.add_gradient(x, weight, gradient);
-    }
-    void add_gradient_hessian(const VecX& x, double weight, VecX& gradient, const fem::HessianPattern& pattern,
-                              std::span<double> values, materials::PsdProjection projection) const override
-    {
-        m_term.add_gradient_hessian(x, weight, gradient, pattern, values, projection);
-    }
-    double max_step_size(const VecX& x, const VecX& dx) const override { return m_term.max_step_size(x, dx); }
-
-private:
-    const energies::PotentialTerm& m_term;
-};
-
-}  // namespace
 
 double TermAtStepEnd::value(const VecX& x) const { return m_term.value(end(x)); }
 
@@ -75,7 +53,7 @@ StepReport ImplicitMidpoint::step(const MechanicalSystem& system, State& state, 
             if (term->acts_on_step_end())
                 potential.add(std::make_unique<TermAtStepEnd>(*term, state.q));
             else
-                potential.add(std::make_unique<TermAsItIs>(*term));
+                potential.add(std::make_unique<energies::TermView>(*term));
         }
         at_midpoint.potential = &potential;
         // The feasible start is one for the end, moved to the midpoint.
