@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -52,35 +53,52 @@ std::vector<std::vector<std::string>> timeless(const output::StatsTable& stats)
     return rows;
 }
 
+/// A run straight through, and the same run stopped after step 3 and resumed from its checkpoint
+/// in a new Simulation, as a restarted process would. `scene` makes the scene text for an
+/// output folder; `at_stop` sees the stopped run before it is gone.
+struct StraightAndResumed {
+    std::unique_ptr<simulation::Simulation> straight, resumed;
+};
+
+StraightAndResumed run_straight_and_resumed(const std::function<std::string(const fs::path&)>& scene,
+                                            const fs::path& dir,
+                                            const std::function<void(const simulation::Simulation&)>& at_stop = {})
+{
+    StraightAndResumed runs;
+    runs.straight = simulation_from_text(scene(dir / "straight"));
+    runs.straight->run({});
+
+    auto first = simulation_from_text(scene(dir / "split"));
+    simulation::RunOptions stop_after_3;
+    int steps = 0;
+    stop_after_3.should_stop = [&] { return ++steps == 3; };
+    const simulation::RunSummary interrupted = first->run(stop_after_3);
+    EXPECT_TRUE(interrupted.interrupted);
+    EXPECT_EQ(interrupted.checkpoint, dir / "split" / "checkpoint.bin");
+    if (at_stop) at_stop(*first);
+    first.reset();  // the process that ran it is gone
+
+    runs.resumed = simulation_from_text(scene(dir / "split"));
+    runs.resumed->resume(dir / "split" / "checkpoint.bin", dir / "split");
+    EXPECT_EQ(runs.resumed->steps_taken(), 3);
+    EXPECT_FALSE(runs.resumed->run({}).interrupted);
+
+    EXPECT_EQ(runs.resumed->steps_taken(), runs.straight->steps_taken());
+    EXPECT_TRUE(runs.resumed->state().q == runs.straight->state().q) << "positions differ after resuming";
+    EXPECT_TRUE(runs.resumed->state().v == runs.straight->state().v) << "velocities differ after resuming";
+    EXPECT_EQ(runs.resumed->state().t, runs.straight->state().t);
+    EXPECT_EQ(timeless(runs.resumed->stats()), timeless(runs.straight->stats()));
+    return runs;
+}
+
 class CheckpointTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(CheckpointTest, ResumedRunIsBitIdenticalToAnUninterruptedOne)
 {
     const std::string integrator = GetParam();
     const fs::path dir = temp_dir("checkpoint_" + integrator);
-    auto straight = simulation_from_text(scene_json(integrator, dir / "straight"));
-    straight->run({});
-
-    auto first = simulation_from_text(scene_json(integrator, dir / "split"));
-    simulation::RunOptions stop_after_3;
-    int steps = 0;
-    stop_after_3.should_stop = [&] { return ++steps == 3; };  // between frames 1 and 2
-    const simulation::RunSummary interrupted = first->run(stop_after_3);
-    ASSERT_TRUE(interrupted.interrupted);
-    ASSERT_EQ(interrupted.checkpoint, dir / "split" / "checkpoint.bin");
-    first.reset();  // the process that ran it is gone
-
-    auto second = simulation_from_text(scene_json(integrator, dir / "split"));
-    second->resume(dir / "split" / "checkpoint.bin", dir / "split");
-    EXPECT_EQ(second->steps_taken(), 3);
-    const simulation::RunSummary rest = second->run({});
-    EXPECT_FALSE(rest.interrupted);
-
-    EXPECT_EQ(second->steps_taken(), straight->steps_taken());
-    EXPECT_TRUE(second->state().q == straight->state().q) << "positions differ after resuming";
-    EXPECT_TRUE(second->state().v == straight->state().v) << "velocities differ after resuming";
-    EXPECT_EQ(second->state().t, straight->state().t);
-    EXPECT_EQ(timeless(second->stats()), timeless(straight->stats()));
+    // Stopped between frames 1 and 2.
+    run_straight_and_resumed([&](const fs::path& out) { return scene_json(integrator, out); }, dir);
     for (const char* file : {"frame_00004.vtu", "frames.pvd", "surface.pc2", "surface_00004.obj"}) {
         std::ifstream a(dir / "straight" / file, std::ios::binary), b(dir / "split" / file, std::ios::binary);
         const std::string x{std::istreambuf_iterator<char>(a), {}}, y{std::istreambuf_iterator<char>(b), {}};
@@ -108,27 +126,16 @@ class ContactCheckpointTest : public ::testing::TestWithParam<std::string> {};
 TEST_P(ContactCheckpointTest, ResumedContactRunIsBitIdenticalToAnUninterruptedOne)
 {
     const std::string integrator = GetParam();
-    const fs::path dir = temp_dir("contact_checkpoint_" + integrator);
-    auto straight = simulation_from_text(contact_scene_json(integrator, dir / "straight"));
-    straight->run({});
-
-    auto first = simulation_from_text(contact_scene_json(integrator, dir / "split"));
-    simulation::RunOptions stop_after_3;
-    int steps = 0;
-    stop_after_3.should_stop = [&] { return ++steps == 3; };
-    ASSERT_TRUE(first->run(stop_after_3).interrupted);
-    const double stiffness_then = first->model().contact()->stiffness();
-    first.reset();
-
-    auto second = simulation_from_text(contact_scene_json(integrator, dir / "split"));
-    second->resume(dir / "split" / "checkpoint.bin", dir / "split");
-    EXPECT_EQ(second->model().contact()->stiffness(), stiffness_then);
-    second->run({});
-    EXPECT_TRUE(second->state().q == straight->state().q) << "positions differ after resuming";
-    EXPECT_TRUE(second->state().v == straight->state().v) << "velocities differ after resuming";
-    EXPECT_EQ(timeless(second->stats()), timeless(straight->stats()));
-    EXPECT_EQ(second->model().contact()->min_distance_seen(), straight->model().contact()->min_distance_seen());
-    EXPECT_GT(straight->model().contact()->active_pairs(straight->state().q).size(), 0u) << "the scene has no contact";
+    double stiffness_at_stop = 0;
+    const StraightAndResumed runs = run_straight_and_resumed(
+        [&](const fs::path& out) { return contact_scene_json(integrator, out); },
+        temp_dir("contact_checkpoint_" + integrator),
+        [&](const simulation::Simulation& stopped) { stiffness_at_stop = stopped.model().contact()->stiffness(); });
+    const contact::ContactPotential& straight = *runs.straight->model().contact();
+    EXPECT_GT(straight.active_pairs(runs.straight->state().q).size(), 0u) << "the scene has no contact";
+    EXPECT_EQ(runs.resumed->model().contact()->min_distance_seen(), straight.min_distance_seen());
+    EXPECT_GT(stiffness_at_stop, 0);
+    EXPECT_EQ(runs.resumed->model().contact()->stiffness(), straight.stiffness());
 }
 
 INSTANTIATE_TEST_SUITE_P(ImplicitIntegrators, ContactCheckpointTest,
@@ -138,45 +145,34 @@ INSTANTIATE_TEST_SUITE_P(ImplicitIntegrators, ContactCheckpointTest,
 TEST(Checkpoint, AVersion1CheckpointStillResumes)
 {
     const fs::path dir = temp_dir("checkpoint_version_1");
-    auto straight = simulation_from_text(scene_json("newmark", dir / "straight"));
-    straight->run({});
-    auto first = simulation_from_text(scene_json("newmark", dir / "split"));
-    simulation::RunOptions stop_after_3;
-    int steps = 0;
-    stop_after_3.should_stop = [&] { return ++steps == 3; };
-    ASSERT_TRUE(first->run(stop_after_3).interrupted);
-    first.reset();
-
     // Version 2 without contact ends its fields with a 0 byte (no contact state); version 1
     // ends before it. The checksum is FNV-1a (64 bits) of everything before it.
-    std::string bytes;
-    {
-        std::ifstream in(dir / "split" / "checkpoint.bin", std::ios::binary);
-        bytes.assign(std::istreambuf_iterator<char>(in), {});
-    }
-    ASSERT_GT(bytes.size(), 21u);
-    std::string body = bytes.substr(0, bytes.size() - 8);
-    ASSERT_EQ(body.back(), '\0');
-    body.pop_back();
-    const std::uint32_t version = 1;
-    body.replace(8, sizeof version, reinterpret_cast<const char*>(&version), sizeof version);
-    std::uint64_t hash = 14695981039346656037ULL;
-    for (const char c : body) {
-        hash ^= static_cast<unsigned char>(c);
-        hash *= 1099511628211ULL;
-    }
-    body.append(reinterpret_cast<const char*>(&hash), sizeof hash);
-    {
-        std::ofstream out(dir / "split" / "checkpoint.bin", std::ios::binary | std::ios::trunc);
-        out << body;
-    }
-    EXPECT_FALSE(simulation::read_checkpoint(dir / "split" / "checkpoint.bin").contact.has_value());
-
-    auto second = simulation_from_text(scene_json("newmark", dir / "split"));
-    second->resume(dir / "split" / "checkpoint.bin", dir / "split");
-    second->run({});
-    EXPECT_TRUE(second->state().q == straight->state().q) << "positions differ after resuming";
-    EXPECT_EQ(timeless(second->stats()), timeless(straight->stats()));
+    const auto make_version_1 = [&dir](const simulation::Simulation&) {
+        const fs::path path = dir / "split" / "checkpoint.bin";
+        std::string bytes;
+        {
+            std::ifstream in(path, std::ios::binary);
+            bytes.assign(std::istreambuf_iterator<char>(in), {});
+        }
+        ASSERT_GT(bytes.size(), 21u);
+        std::string body = bytes.substr(0, bytes.size() - 8);
+        ASSERT_EQ(body.back(), '\0');
+        body.pop_back();
+        const std::uint32_t version = 1;
+        body.replace(8, sizeof version, reinterpret_cast<const char*>(&version), sizeof version);
+        std::uint64_t hash = 14695981039346656037ULL;
+        for (const char c : body) {
+            hash ^= static_cast<unsigned char>(c);
+            hash *= 1099511628211ULL;
+        }
+        body.append(reinterpret_cast<const char*>(&hash), sizeof hash);
+        {
+            std::ofstream out(path, std::ios::binary | std::ios::trunc);
+            out << body;
+        }
+        EXPECT_FALSE(simulation::read_checkpoint(path).contact.has_value());
+    };
+    run_straight_and_resumed([](const fs::path& out) { return scene_json("newmark", out); }, dir, make_version_1);
 }
 
 // A distributed run stops when any process asks (RunOptions::any_process): here the stand-in
