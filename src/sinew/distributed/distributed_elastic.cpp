@@ -10,9 +10,8 @@ namespace sinew::distributed {
 using detail::seconds_since;
 using Clock = std::chrono::steady_clock;
 
-DistributedElastic::DistributedElastic(const Session& session, const energies::ElasticEnergy& own,
-                                       const fem::HessianPattern& pattern, const VertexSum& vertex_sum)
-    : m_session(session), m_vertex_sum(vertex_sum), m_pattern(pattern), m_local(own)
+DistributedElastic::DistributedElastic(const energies::ElasticEnergy& own, const fem::HessianPattern& pattern)
+    : m_pattern(pattern), m_local(own)
 {
     if (own.rest_shape().volume.size() != pattern.tets().rows())
         fail("DistributedElastic: {} elements in the rank's elastic energy, {} in its Hessian share",
@@ -24,16 +23,14 @@ double DistributedElastic::value(const VecX& x) const
     const auto start = Clock::now();
     const double local = m_local.value(x);
     m_element_seconds += seconds_since(start);
-    return m_session.sum(local);
+    return local;
 }
 
 void DistributedElastic::add_gradient(const VecX& x, double weight, VecX& gradient) const
 {
     const auto start = Clock::now();
-    VecX local = VecX::Zero(gradient.size());
-    m_local.add_gradient(x, weight, local);
+    m_local.add_gradient(x, weight, gradient);
     m_element_seconds += seconds_since(start);
-    m_vertex_sum.add(local, gradient);
 }
 
 void DistributedElastic::add_gradient_hessian(const VecX& x, double weight, VecX& gradient,
@@ -43,10 +40,8 @@ void DistributedElastic::add_gradient_hessian(const VecX& x, double weight, VecX
     if (&pattern != &m_pattern)
         fail("DistributedElastic: its Hessian goes into the rank's share pattern, not another one");
     const auto start = Clock::now();
-    VecX local = VecX::Zero(gradient.size());
-    m_local.add_gradient_hessian(x, weight, local, m_pattern, values, projection);
+    m_local.add_gradient_hessian(x, weight, gradient, m_pattern, values, projection);
     m_element_seconds += seconds_since(start);
-    m_vertex_sum.add(local, gradient);
 }
 
 }  // namespace sinew::distributed

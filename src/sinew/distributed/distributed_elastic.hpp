@@ -1,39 +1,33 @@
 #pragma once
 /// @file
-/// The elastic energy of a rank's own elements, as a term of the serial potential: value and
-/// gradient are summed over the ranks (every rank gets the whole, bit-identical), the Hessian
-/// is the rank's share (the rank's Hessian pattern, hessian_share()), which the distributed
-/// matrix sums over the ranks (DistributedHessian::prepare). The serial ElasticEnergy of the
+/// The elastic energy of a rank's own elements, as a term of the rank's part of the potential:
+/// its value and gradient are the rank's part, which the potential sums over the ranks with
+/// its other terms' (energies::PartSums: every rank gets the whole, bit-identical), and its
+/// Hessian is the rank's share (the rank's Hessian pattern, hessian_share()), which the
+/// distributed matrix sums over the ranks (DistributedHessian::prepare). The serial ElasticEnergy of the
 /// rank's elements (the model's, built to keep only those: BodySplit::across_ranks) does
 /// the element work (material batches, kinematics, PSD projection), so every material works as
 /// in a serial run.
 
-#include <sinew/distributed/partition.hpp>
-#include <sinew/distributed/session.hpp>
-#include <sinew/distributed/vertex_sum.hpp>
 #include <sinew/energies/elastic_energy.hpp>
 
 namespace sinew::distributed {
 
 class DistributedElastic final : public energies::PotentialTerm {
 public:
-    /// @param session  the run's session
     /// @param own  the elastic energy of the rank's elements, in the order of the pattern's
     /// @param pattern  the rank's share of the Hessian pattern (its elements: hessian_share())
-    /// @param vertex_sum  the split's sum over the ranks (BodySplit::vertex_sum)
-    /// All references must outlive the term. Throws Error when `own` and `pattern` have
-    /// different numbers of elements.
-    DistributedElastic(const Session& session, const energies::ElasticEnergy& own, const fem::HessianPattern& pattern,
-                       const VertexSum& vertex_sum);
+    /// Both must outlive the term. Throws Error when they have different numbers of elements.
+    DistributedElastic(const energies::ElasticEnergy& own, const fem::HessianPattern& pattern);
 
     std::string_view name() const override { return "elastic"; }
-    /// Σ over ranks. Collective.
+    /// The rank's elements' energy.
     double value(const VecX& x) const override;
-    /// gradient += weight·∇V_el(x), the whole gradient on every rank. Collective.
+    /// gradient += weight·∇ of the rank's elements' energy (on their vertices).
     void add_gradient(const VecX& x, double weight, VecX& gradient) const override;
     /// As add_gradient; the weighted Hessian of the rank's elements is added into `values`,
     /// which must be laid out by the rank's share pattern (the one given at construction; any
-    /// other is refused). Collective.
+    /// other is refused).
     void add_gradient_hessian(const VecX& x, double weight, VecX& gradient, const fem::HessianPattern& pattern,
                               std::span<double> values, materials::PsdProjection projection) const override;
 
@@ -47,8 +41,6 @@ public:
     double element_seconds() const { return m_element_seconds; }
 
 private:
-    const Session& m_session;
-    const VertexSum& m_vertex_sum;
     const fem::HessianPattern& m_pattern;
     const energies::ElasticEnergy& m_local;
     mutable double m_element_seconds = 0;

@@ -8,10 +8,36 @@
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
 #include <sinew/distributed/graph_partition.hpp>
+#include <sinew/distributed/replicated_part.hpp>
 #include <sinew/distributed/surface_share.hpp>
-#include <sinew/energies/term_view.hpp>
 
 namespace sinew::distributed {
+
+/// The ranks' parts of the stepped potential made whole: values summed in rank order,
+/// gradients on the vertices' owners and sent to every rank (VertexSum), step bounds the
+/// ranks' smallest. One exchange per evaluation of the potential, whatever its terms.
+class DistributedSystem::RankParts final : public energies::PartSums {
+public:
+    RankParts(const Session& session, const VertexSum& vertex_sum) : m_session(session), m_vertex_sum(vertex_sum) {}
+
+    void sum(std::span<double> values) const override
+    {
+        const std::size_t n = values.size();
+        const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), static_cast<int>(n));
+        const std::vector<double> all = m_session.gather_all(values, counts);
+        for (std::size_t i = 0; i < n; ++i) {
+            double total = 0;
+            for (std::size_t r = 0; r < static_cast<std::size_t>(m_session.size()); ++r) total += all[r * n + i];
+            values[i] = total;
+        }
+    }
+    void add(const VecX& part, VecX& total) const override { m_vertex_sum.add(part, total); }
+    double min(double value) const override { return m_session.min(value); }
+
+private:
+    const Session& m_session;
+    const VertexSum& m_vertex_sum;
+};
 
 DistributedSettings prepare_scene(scene::Scene& scene, int num_ranks)
 {
@@ -90,21 +116,23 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
         friction->keep_pairs_of([&owner = ownership.owner_of_vertex, rank = session.rank()](int v) {
             return owner[static_cast<std::size_t>(v)] == rank;
         });
+    // Every term gives the rank's part, and the potential sums the parts once per evaluation.
+    std::vector<int> own_vertices;
+    for (int v = 0; v < mesh.num_vertices(); ++v)
+        if (ownership.owner_of_vertex[static_cast<std::size_t>(v)] == session.rank()) own_vertices.push_back(v);
     for (const auto& term : model.potential().terms()) {
         if (term.get() == &model.elastic())
-            m_elastic =
-                &m_potential.add(std::make_unique<DistributedElastic>(session, model.elastic(), *m_pattern, split.vertex_sum()));
+            m_elastic = &m_potential.add(std::make_unique<DistributedElastic>(model.elastic(), *m_pattern));
         else if (term.get() == model.contact() || term.get() == model.friction())
             m_surface_terms.push_back(&m_potential.add(std::make_unique<SurfaceShare>(
                 session, *term, own_surface, term.get() == model.contact() ? model.contact() : nullptr)));
         else
-            // Springs and nodal forces: every rank evaluates them on the whole body, alike (the
-            // same code on bit-identical positions, so the same bits). Their Hessians are 3×3
-            // blocks on a vertex's own DOFs (springs: HessianPattern::add_vertex_block; nodal
-            // forces have none), which the share pattern keeps for the vertices the rank owns:
-            // each block, computed alike on every rank, counts once.
-            m_potential.add(std::make_unique<energies::TermView>(*term));
+            // Springs, nodal forces, gravity: every rank evaluates them on the whole body, alike
+            // (the same code on bit-identical positions), and each counts the vertices it owns.
+            m_potential.add(std::make_unique<ReplicatedPart>(*term, session.rank() == 0, own_vertices));
     }
+    m_part_sums = std::make_unique<RankParts>(session, split.vertex_sum());
+    m_potential.sum_parts_with(m_part_sums.get());
     m_system.potential = &m_potential;
     // Damping's value and gradient: αM replicated like the mass, βK the ranks' elements' (no
     // rank assembles the whole body's K, which the model's own damping would do every step).

@@ -1,10 +1,11 @@
 #pragma once
 /// @file
 /// A Model's body spread over the ranks of a Session: the element partition, DOF ownership, the
-/// distributed Hessian and a MechanicalSystem whose potential has the rank's elastic elements
-/// (summed over the ranks), contact and friction on the surface vertices the rank owns
-/// (SurfaceShare, summed over the ranks), the model's other terms replicated (gravity, nodal
-/// forces, springs; the mass too), and Rayleigh damping whose stiffness part is spread over the
+/// distributed Hessian and a MechanicalSystem whose potential is the rank's part of the body's,
+/// summed over the ranks once per evaluation (energies::PartSums): its elastic elements,
+/// contact and friction on the surface vertices the rank owns (SurfaceShare), and the model's
+/// other terms (gravity, nodal forces, springs) evaluated whole on every rank and counted on
+/// the vertices it owns (ReplicatedPart); the mass replicated; and Rayleigh damping whose stiffness part is spread over the
 /// ranks like the elastic energy (DistributedDamping). A Simulation stepping this
 /// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
 /// stopping test unchanged: every value and gradient they see is the whole body's, the same on
@@ -90,6 +91,8 @@ private:
     const BodySplit& m_split;
     std::unique_ptr<fem::HessianPattern> m_pattern;  // the rank's share (the system's pattern)
     std::unique_ptr<DistributedHessian> m_hessian;
+    class RankParts;
+    std::unique_ptr<RankParts> m_part_sums;  // the sums of m_potential's parts
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;
     std::unique_ptr<DistributedDamping> m_damping;

@@ -85,8 +85,19 @@ DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartiti
             owner = std::min(owner, r);
         }
     }
+    // A vertex of no element (a mesh file's spare node) is rank 0's, and one of its vertices, so
+    // that the vertex terms' gradients there (gravity, a spring) reach the sums (VertexSum).
+    // Rank 0 owns every vertex of its elements (the lowest rank), so its vertices are then
+    // those it owns.
+    bool spare = false;
     for (int& owner : own.owner_of_vertex)
-        if (owner == P) owner = 0;
+        if (owner == P) owner = 0, spare = true;
+    if (spare && P > 0) {
+        std::vector<int>& first = own.vertices.front();
+        first.clear();
+        for (int v = 0; v < num_vertices; ++v)
+            if (own.owner_of_vertex[static_cast<std::size_t>(v)] == 0) first.push_back(v);
+    }
 
     // Rank by rank, the owned vertices in increasing index: contiguous ranges.
     const int nf = dofs.num_free();

@@ -5,14 +5,12 @@
 /// the term's per-iterate work (proximity queries, the collision check) is then divided over
 /// the ranks like the elements' is. The model's term, restricted to the rank's vertices
 /// (ContactPotential::keep_terms_of, FrictionPotential::keep_pairs_of), does the evaluation;
-/// this wrapper combines the ranks' parts, so every rank still sees the whole body's value,
+/// what this wrapper gives is the rank's part, which the potential sums over the ranks with
+/// its other terms' (energies::PartSums), so every rank still sees the whole body's value,
 /// gradient and step bound, bit-identical:
-/// - value: the ranks' values summed in rank order;
-/// - gradient: only the vertices within reach of an obstacle carry one, so each rank sends
-///   those blocks alone (vertex, 3 values) to every rank, which adds them in rank order. A
-///   vertex's block comes from its owner alone, so the whole gradient is the serial run's sum;
+/// - value and gradient: the rank's vertices' (a vertex's block comes from its owner alone);
 /// - Hessian: the rank's vertex blocks go into its share (it owns them: hessian_share());
-/// - max_step_size: the smallest of the ranks' bounds.
+/// - max_step_size: the rank's bound, of which the potential takes the ranks' smallest.
 /// For the contact term, the records of its evaluations (the smallest distance seen, the
 /// infeasible trial points) are combined at every value, so the stats are the whole body's.
 
@@ -37,36 +35,29 @@ public:
                  const contact::ContactPotential* contact);
 
     std::string_view name() const override { return m_term.name(); }
-    /// Σ over ranks. Collective.
+    /// The rank's vertices' part. Collective for the contact term (its records).
     double value(const VecX& x) const override;
-    /// gradient += weight·∇(term), the whole body's on every rank. Collective.
+    /// gradient += weight·∇(term) on the rank's vertices.
     void add_gradient(const VecX& x, double weight, VecX& gradient) const override;
-    /// As add_gradient; the rank's vertex blocks go into `values`. Collective.
+    /// As add_gradient; the rank's vertex blocks go into `values`.
     void add_gradient_hessian(const VecX& x, double weight, VecX& gradient, const fem::HessianPattern& pattern,
                               std::span<double> values, materials::PsdProjection projection) const override;
-    /// The smallest of the ranks' bounds. Collective.
+    /// The bound of the rank's vertices' motion.
     double max_step_size(const VecX& x, const VecX& dx) const override;
     bool acts_on_step_end() const override { return m_term.acts_on_step_end(); }
 
     /// The surface vertices this rank evaluates.
     std::size_t own_vertices() const { return m_own.size(); }
-    /// Seconds this rank spent evaluating its part (no communication), and in the exchanges.
+    /// Seconds this rank spent evaluating its part (no communication), and in the exchanges of
+    /// the contact records.
     double evaluation_seconds() const { return m_evaluation_seconds; }
     double exchange_seconds() const { return m_exchange_seconds; }
 
 private:
-    /// Zeroes the own vertices' entries of `gradient` (kept in m_saved), so that the term's
-    /// part lands on zeros and is exact.
-    void clear_own(VecX& gradient) const;
-    /// Sends this rank's nonzero blocks of `gradient` (its part) to every rank, puts back the
-    /// saved entries and adds every rank's blocks, in rank order.
-    void add_every_ranks_part(VecX& gradient) const;
-
     const Session& m_session;
     const energies::PotentialTerm& m_term;
     std::vector<int> m_own;
     const contact::ContactPotential* m_contact;
-    mutable std::vector<double> m_saved;  // 3 per own vertex
     mutable double m_evaluation_seconds = 0;
     mutable double m_exchange_seconds = 0;
 };

@@ -20,6 +20,7 @@ double Potential::value(const VecX& x) const
 {
     double sum = 0;
     for (const auto& term : m_terms) sum += term->value(x);
+    if (m_part_sums != nullptr) m_part_sums->sum(std::span(&sum, 1));
     return sum;
 }
 
@@ -28,27 +29,42 @@ std::vector<double> Potential::term_values(const VecX& x) const
     std::vector<double> values;
     values.reserve(m_terms.size());
     for (const auto& term : m_terms) values.push_back(term->value(x));
+    if (m_part_sums != nullptr) m_part_sums->sum(values);
     return values;
 }
 
 void Potential::add_gradient(const VecX& x, double weight, VecX& gradient) const
 {
-    for (const auto& term : m_terms) term->add_gradient(x, weight, gradient);
+    if (m_part_sums == nullptr) {
+        for (const auto& term : m_terms) term->add_gradient(x, weight, gradient);
+        return;
+    }
+    // The terms' parts land on zeros, so the sum adds each contribution once.
+    VecX part = VecX::Zero(gradient.size());
+    for (const auto& term : m_terms) term->add_gradient(x, weight, part);
+    m_part_sums->add(part, gradient);
 }
 
 void Potential::add_gradient_hessian(const VecX& x, double weight, VecX& gradient,
                                      const fem::HessianPattern& pattern, std::span<double> values,
                                      PsdProjection projection) const
 {
-    for (const auto& term : m_terms)
-        term->add_gradient_hessian(x, weight, gradient, pattern, values, projection);
+    if (m_part_sums == nullptr) {
+        for (const auto& term : m_terms)
+            term->add_gradient_hessian(x, weight, gradient, pattern, values, projection);
+        return;
+    }
+    // The Hessian stays this process's part: the linear solver sums the processes' matrices.
+    VecX part = VecX::Zero(gradient.size());
+    for (const auto& term : m_terms) term->add_gradient_hessian(x, weight, part, pattern, values, projection);
+    m_part_sums->add(part, gradient);
 }
 
 double Potential::max_step_size(const VecX& x, const VecX& dx) const
 {
     double alpha = 1.0;
     for (const auto& term : m_terms) alpha = std::min(alpha, term->max_step_size(x, dx));
-    return alpha;
+    return m_part_sums != nullptr ? m_part_sums->min(alpha) : alpha;
 }
 
 }  // namespace sinew::energies

@@ -1,13 +1,31 @@
 #pragma once
 /// @file
-/// The total potential V(x) = Σ terms, with per-term values for the stats.
+/// The total potential V(x) = Σ terms, with per-term values for the stats. A body spread over
+/// processes has a potential whose terms each process evaluates in part (its elements, the
+/// vertices it owns); PartSums then makes the potential's values, gradients and step bounds
+/// the whole body's, with one exchange per evaluation whatever the number of terms.
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <sinew/energies/potential_term.hpp>
 
 namespace sinew::energies {
+
+/// How the processes' parts of a potential become the whole: every result the same bits on
+/// every process, so that each takes the same line-search and stopping decisions. All
+/// collective.
+class PartSums {
+public:
+    virtual ~PartSums() = default;
+    /// Each entry of `values` replaced by its sum over the processes.
+    virtual void sum(std::span<double> values) const = 0;
+    /// total += Σ over the processes of each one's `part` (3#V, a gradient's contributions).
+    virtual void add(const VecX& part, VecX& total) const = 0;
+    /// The smallest of the processes' `value`s.
+    virtual double min(double value) const = 0;
+};
 
 class Potential {
 public:
@@ -32,6 +50,12 @@ public:
 
     const std::vector<std::unique_ptr<PotentialTerm>>& terms() const { return m_terms; }
 
+    /// From now on the terms give this process's part of each value, gradient and step bound,
+    /// which `sums` (outlives this potential; null: the terms are whole) makes whole.
+    void sum_parts_with(const PartSums* sums) { m_part_sums = sums; }
+    /// What sum_parts_with() set: a potential made from this one's terms passes it on.
+    const PartSums* part_sums() const { return m_part_sums; }
+
     /// V(x) (sum in term order, so the result is deterministic).
     double value(const VecX& x) const;
     /// Each term's value, in term order.
@@ -49,6 +73,7 @@ private:
     void replace_term(const PotentialTerm& old, std::unique_ptr<PotentialTerm> term);
 
     std::vector<std::unique_ptr<PotentialTerm>> m_terms;
+    const PartSums* m_part_sums = nullptr;
 };
 
 }  // namespace sinew::energies

@@ -45,6 +45,7 @@ StepReport ImplicitMidpoint::step(const MechanicalSystem& system, State& state, 
     // see half the step's sliding.
     MechanicalSystem at_midpoint = system;
     energies::Potential potential;
+    potential.sum_parts_with(system.potential->part_sums());  // spread over processes as the system's
     const auto& terms = system.potential->terms();
     const bool any_at_end =
         std::any_of(terms.begin(), terms.end(), [](const auto& term) { return term->acts_on_step_end(); });

@@ -150,6 +150,32 @@ TEST(Partition, TwoPiecesOfABeamMeetInAFewCrossSections)
     EXPECT_LE(own.ghosts[1].size(), static_cast<std::size_t>(4 * cross_section_dofs));
 }
 
+// A vertex of no element (a spare node of a mesh file) is rank 0's and one of its vertices, so
+// that a vertex term's gradient there (gravity, a spring) is summed; the others' are unchanged.
+TEST(Partition, AVertexOfNoElementIsTheFirstRanksToSum)
+{
+    const Case c = box_case();
+    const int nv = c.mesh.num_vertices(), ranks = 3;
+    std::vector<bool> fixed(static_cast<std::size_t>(3 * (nv + 1)), false);
+    for (int k = 0; k < 3 * nv; ++k) fixed[static_cast<std::size_t>(k)] = c.dofs.free_index(k) < 0;
+    const fem::DofMap dofs(fixed);
+    const ElementPartition p = partition_elements(c.mesh.X, c.mesh.T, ranks);
+    const DofOwnership without = dof_ownership(c.mesh.T, nv, p, c.dofs);
+    const DofOwnership with = dof_ownership(c.mesh.T, nv + 1, p, dofs);
+    EXPECT_EQ(with.owner_of_vertex.back(), 0);
+    std::vector<int> first = without.vertices[0];
+    first.push_back(nv);
+    EXPECT_EQ(with.vertices[0], first);
+    for (int r = 1; r < ranks; ++r) {
+        EXPECT_EQ(with.vertices[static_cast<std::size_t>(r)], without.vertices[static_cast<std::size_t>(r)]);
+        // The same ghosts; those of ranks after rank 0 numbered after its three more DOFs.
+        std::vector<int> shifted = without.ghosts[static_cast<std::size_t>(r)];
+        for (int& g : shifted) g += g >= without.ranges[1] ? 3 : 0;
+        EXPECT_EQ(with.ghosts[static_cast<std::size_t>(r)], shifted);
+    }
+    for (int d = 0; d < 3; ++d) EXPECT_LT(with.global_index[static_cast<std::size_t>(dofs.free_index(3 * nv + d))], with.ranges[1]);
+}
+
 TEST(Partition, RejectsBadArguments)
 {
     const Case c = box_case();

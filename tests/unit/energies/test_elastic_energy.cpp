@@ -228,5 +228,83 @@ TEST(ExternalPotentials, GradientsAndHessiansMatchFiniteDifferences)
     EXPECT_THROW(springs.attach(0, Vec3::Zero(), -1.0), Error);
 }
 
+/// Stands for `copies` processes that each hold the same part, and for another process whose
+/// step bound is `other_bound`; counts the exchanges.
+class CopiesOfOnePart final : public PartSums {
+public:
+    explicit CopiesOfOnePart(int copies, double other_bound) : m_copies(copies), m_other_bound(other_bound) {}
+    void sum(std::span<double> values) const override
+    {
+        ++exchanges;
+        for (double& v : values) v *= m_copies;
+    }
+    void add(const VecX& part, VecX& total) const override
+    {
+        ++exchanges;
+        total += m_copies * part;
+    }
+    double min(double value) const override
+    {
+        ++exchanges;
+        return std::min(value, m_other_bound);
+    }
+    mutable int exchanges = 0;
+
+private:
+    int m_copies;
+    double m_other_bound;
+};
+
+// A potential whose terms are a process's parts sums each evaluation once, all terms together
+// (one exchange, whatever the number of terms), and adds the sum to what the gradient held;
+// the Hessian stays the process's part (the linear solver sums the matrices).
+TEST(Potential, APotentialOfPartsSumsEachEvaluationOnceForAllItsTerms)
+{
+    const auto mesh = testing::jittered_block(1, 1, 1, 0.1, 2);
+    const int nv = static_cast<int>(mesh.X.rows());
+    Potential potential;
+    potential.add(std::make_unique<Gravity>(VecX::LinSpaced(nv, 1, 2), Vec3(0.5, -9.81, 1)));
+    potential.add(std::make_unique<SpringHandles>(nv)).attach(5, Vec3(0.3, 0.4, 0.5), 250.0);
+    potential.add(std::make_unique<NodalForces>(nv)).add_force(3, Vec3(1, 2, 3));
+    const VecX x = deformed(mesh, 3, 0.05), dx = deformed(mesh, 4, 0.05);
+    const fem::DofMap dofs(std::vector<bool>(x.size(), false));
+    const fem::HessianPattern pattern(mesh.T, nv, dofs);
+    const VecX held = VecX::LinSpaced(x.size(), -1, 1);  // what the gradient holds before
+
+    struct Evaluation {
+        double value;
+        std::vector<double> terms;
+        VecX gradient, gradient_of_hessian_call;
+        Eigen::SparseMatrix<double> H;
+        double bound;
+    };
+    const auto evaluate = [&] {
+        Evaluation e{potential.value(x), potential.term_values(x), held, held, pattern.make_matrix(),
+                     potential.max_step_size(x, dx)};
+        potential.add_gradient(x, 0.5, e.gradient);
+        potential.add_gradient_hessian(x, 0.5, e.gradient_of_hessian_call, pattern,
+                                       std::span<double>(e.H.valuePtr(), static_cast<std::size_t>(e.H.nonZeros())),
+                                       PsdProjection::NONE);
+        return e;
+    };
+    const Evaluation whole = evaluate();
+    EXPECT_EQ(whole.bound, 1.0);
+
+    const CopiesOfOnePart three(3, 0.25);
+    potential.sum_parts_with(&three);
+    EXPECT_EQ(potential.part_sums(), &three);
+    const Evaluation parts = evaluate();
+    EXPECT_EQ(three.exchanges, 5);  // value, term values, gradient, gradient with Hessian, bound
+    EXPECT_NEAR(parts.value, 3 * whole.value, 1e-12 * std::abs(whole.value));
+    ASSERT_EQ(parts.terms.size(), 3u);
+    for (std::size_t t = 0; t < 3; ++t) EXPECT_DOUBLE_EQ(parts.terms[t], 3 * whole.terms[t]);
+    EXPECT_LT(testing::relative_error(VecX(parts.gradient - held), VecX(3 * (whole.gradient - held))), 1e-14);
+    EXPECT_LT(testing::relative_error(VecX(parts.gradient_of_hessian_call - held),
+                                      VecX(3 * (whole.gradient_of_hessian_call - held))),
+              1e-14);
+    EXPECT_EQ(dense_symmetric(parts.H), dense_symmetric(whole.H));
+    EXPECT_EQ(parts.bound, 0.25);
+}
+
 }  // namespace
 }  // namespace sinew::energies
