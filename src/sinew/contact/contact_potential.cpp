@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -175,13 +176,30 @@ double ContactPotential::max_step_size(const VecX& x, const VecX& dx) const
 
 double ContactPotential::min_distance(const VecX& x) const
 {
+    // Within d̂ the obstacles' searches are culled (a mesh obstacle's grid): when some vertex is
+    // that close, the smallest gap is the smallest found there, exactly.
     double best = std::numeric_limits<double>::infinity();
     for (int v : m_vertices)
         for (const ContactObstacle& o : m_obstacles) {
             Proximity near;
-            if (o.obstacle->proximity(x.segment<3>(3 * v), std::numeric_limits<double>::infinity(), near))
-                best = std::min(best, near.distance);
+            if (o.obstacle->proximity(x.segment<3>(3 * v), m_dhat, near)) best = std::min(best, near.distance);
         }
+    if (best < m_dhat) return best;
+    // Nothing that close: search every vertex, in increasing order of a lower bound of its
+    // distance, each search cut off at the smallest gap found so far. An unbounded search of a
+    // mesh obstacle visits every triangle; so only the first few do, and the vertices whose
+    // bound reaches the gap found are not searched at all.
+    std::vector<std::pair<double, int>> order(m_vertices.size());
+    for (const ContactObstacle& o : m_obstacles) {
+        for (std::size_t i = 0; i < m_vertices.size(); ++i)
+            order[i] = {o.obstacle->distance_lower_bound(x.segment<3>(3 * m_vertices[i])), m_vertices[i]};
+        std::sort(order.begin(), order.end());
+        for (const auto& [bound, v] : order) {
+            if (bound >= best) break;
+            Proximity near;
+            if (o.obstacle->proximity(x.segment<3>(3 * v), best, near)) best = std::min(best, near.distance);
+        }
+    }
     return best;
 }
 

@@ -33,6 +33,11 @@ bool Obstacle::proximity(const Vec3& p, double cutoff, Proximity& out) const
     return true;
 }
 
+double Obstacle::distance_lower_bound(const Vec3& p) const
+{
+    return local_distance_lower_bound(m_pose.R.transpose() * (p - m_pose.t));
+}
+
 double Obstacle::time_of_impact(const Vec3& p, const Vec3& dp) const
 {
     return local_time_of_impact(m_pose.R.transpose() * (p - m_pose.t), m_pose.R.transpose() * dp);
@@ -253,6 +258,8 @@ public:
             for_each_cell(lo, hi, [&](std::int64_t key) { m_grid[key].push_back(static_cast<int>(f)); });
         }
         m_stamp.assign(static_cast<std::size_t>(F.rows()), 0);
+        m_lo = V.colwise().minCoeff().transpose();
+        m_hi = V.colwise().maxCoeff().transpose();
     }
     std::string_view kind() const override { return "mesh"; }
 
@@ -297,6 +304,11 @@ protected:
                                                      m_V.row(m_F(f, 1)).transpose(), m_V.row(m_F(f, 2)).transpose()));
         });
         return within_segment(first);
+    }
+    /// The distance to the bounding box of the vertices.
+    double local_distance_lower_bound(const Vec3& p) const override
+    {
+        return (m_lo - p).cwiseMax(p - m_hi).cwiseMax(0.0).norm();
     }
 
 private:
@@ -344,6 +356,7 @@ private:
 
     Points m_V;
     Triangles m_F;
+    Vec3 m_lo, m_hi;  // the vertices' bounding box
     double m_cell = 1;
     std::unordered_map<std::int64_t, std::vector<int>> m_grid;
     std::vector<unsigned> m_stamp;  // sizes the per-thread stamps

@@ -34,6 +34,11 @@ public:
     /// The proximity of world point p if its distance is below `cutoff`; false otherwise.
     bool proximity(const Vec3& p, double cutoff, Proximity& out) const;
 
+    /// A cheap lower bound of world point p's distance (0 where the obstacle has none), so a
+    /// search for the smallest distance of many points can order them and skip those that
+    /// cannot come closer than one found.
+    double distance_lower_bound(const Vec3& p) const;
+
     /// The first time of impact along the segment: the smallest s ∈ [0, 1] where p + s·dp
     /// touches the obstacle (so p + σ·dp has positive distance for every σ < s), and +∞ when
     /// the segment never touches it, so that a segment ending on the surface (s = 1) is told
@@ -47,6 +52,7 @@ protected:
     /// The same in the obstacle's own frame.
     virtual bool local_proximity(const Vec3& p, double cutoff, Proximity& out) const = 0;
     virtual double local_time_of_impact(const Vec3& p, const Vec3& dp) const = 0;
+    virtual double local_distance_lower_bound(const Vec3& /*p*/) const { return 0; }
 
 private:
     Pose m_pose;

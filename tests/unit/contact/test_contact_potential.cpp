@@ -277,6 +277,43 @@ TEST(ContactPotential, AtTheStepEndOfAMidpointStepItsDerivativesAreTheChainRules
 // keep_pairs_of) and sums the parts (distributed/surface_share.hpp): for any split of the
 // surface, the parts' values, gradients and Hessians must sum to the whole body's, each
 // gradient block must come from one part alone, and the step bound must be the smallest part's.
+// The smallest gap is exact whether some vertex is within d̂ (where the searches are culled) or
+// every vertex is far (where each search is cut off at the gap found so far, and a mesh
+// obstacle's bounding box orders and skips the vertices): the minimum over every vertex and
+// obstacle of an unbounded search, bit for bit, with each obstacle alone and all together.
+TEST(ContactPotential, TheSmallestGapIsTheSmallestOfEveryUnboundedSearch)
+{
+    const auto mesh = testing::jittered_block(3, 2, 2, 0.1, 7);
+    const VecX rest = flatten(mesh.X);
+    std::vector<int> vertices(static_cast<std::size_t>(mesh.X.rows()));
+    std::iota(vertices.begin(), vertices.end(), 0);
+    const double dhat = 0.01;
+    const int num_obstacles = static_cast<int>(test_obstacles().size());
+    int near_cases = 0, far_cases = 0;
+    for (int only = -1; only < num_obstacles; ++only) {  // -1: all of them
+        ContactPotential contact(vertices, dhat, 1.0);
+        auto obstacles = test_obstacles();
+        for (int o = 0; o < num_obstacles; ++o)
+            if (only < 0 || o == only) contact.add_obstacle(std::move(obstacles[static_cast<std::size_t>(o)]), 0.0);
+        for (const Vec3& offset : {Vec3(0.3, 0.75, 0.2), Vec3(0.1, 1.5, -0.4), Vec3(2, 3, 1), Vec3(0.35, 0.02, 0.3),
+                                   Vec3(-1, -2, 0.5), Vec3(0.4, 0.61, 0.5)}) {
+            VecX x = rest;
+            for (Eigen::Index v = 0; v < mesh.X.rows(); ++v) x.segment<3>(3 * v) += offset;
+            double expected = std::numeric_limits<double>::infinity();
+            for (const ContactObstacle& o : contact.obstacles())
+                for (int v : vertices) {
+                    Proximity near;
+                    if (o.obstacle->proximity(x.segment<3>(3 * v), std::numeric_limits<double>::infinity(), near))
+                        expected = std::min(expected, near.distance);
+                }
+            EXPECT_EQ(contact.min_distance(x), expected) << "obstacle " << only << ", offset " << offset.transpose();
+            (expected < dhat ? near_cases : far_cases) += 1;
+        }
+    }
+    EXPECT_GT(near_cases, 0);
+    EXPECT_GT(far_cases, 10);
+}
+
 TEST(ContactPotential, PartsKeepingSomeVerticesSumToTheWhole)
 {
     auto mesh = testing::jittered_block(2, 2, 2, 0.1, 5);
