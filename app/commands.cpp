@@ -129,7 +129,6 @@ int run_command(const RunArguments& arguments)
     if (!arguments.petsc_options.empty()) fail("--petsc-options needs a build with PETSc (-DSINEW_WITH_PETSC=ON)");
 #endif
 #ifdef SINEW_HAVE_PETSC
-    // On the distributed path each rank's model keeps its own elements only (BodySplit).
     // On the distributed path rank 0 reads the mesh for all, and each rank's model keeps its own
     // elements only (BodySplit).
     std::unique_ptr<distributed::BodySplit> split;
@@ -151,6 +150,10 @@ int run_command(const RunArguments& arguments)
         simulation.use_system(&body->system());
         simulation.set_frame_piece(distributed::frame_piece(*session, *body));
         simulation.set_element_exchange(body->element_exchange());
+        // Rank 0 writes what needs the whole mesh's elements (whole frames, a failure's
+        // diagnosis); the other ranks keep their own, in the mesh and the partition.
+        if (session->rank() != 0) simulation.model().keep_mesh_elements_of_elastic();
+        split->keep_partition_in_use();
     }
     const bool writes = !session || session->rank() == 0;
 #else
@@ -170,7 +173,7 @@ int run_command(const RunArguments& arguments)
         }
         const simulation::Model& model = simulation.model();
         info("{}: {} vertices, {} tets, {} free DOFs; {} steps of {} s with {}", arguments.scene.string(),
-             model.mesh().num_vertices(), model.mesh().num_tets(), model.dofs().num_free(), simulation.num_steps(),
+             model.mesh().num_vertices(), model.num_tets(), model.dofs().num_free(), simulation.num_steps(),
              scene.time.dt, scene.time.integrator);
 
         // A live progress line only on a terminal; logs and pipes stay plain.

@@ -73,4 +73,13 @@ const std::vector<int>& BodySplit::own_elements() const
     return m_partition.elements[static_cast<std::size_t>(m_session.rank())];
 }
 
+void BodySplit::keep_partition_in_use()
+{
+    require_made();
+    std::vector<int>().swap(m_partition.rank_of_element);
+    if (m_session.rank() == 0) return;
+    for (std::size_t r = 0; r < m_partition.elements.size(); ++r)
+        if (static_cast<int>(r) != m_session.rank()) std::vector<int>().swap(m_partition.elements[r]);
+}
+
 }  // namespace sinew::distributed

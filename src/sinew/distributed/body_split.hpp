@@ -49,6 +49,12 @@ public:
     /// This rank's elements, in the partition's order (its model's elastic_elements()).
     const std::vector<int>& own_elements() const;
 
+    /// Once the DistributedSystem is built: the partition keeps what is read from then on, this
+    /// rank's element list, and on rank 0 every rank's (it puts gathered element values in
+    /// mesh order). The element → rank map goes from every rank; the other ranks no longer hold
+    /// anything per element of the whole mesh here.
+    void keep_partition_in_use();
+
 private:
     simulation::KeptElements make(const mesh::TetMesh& mesh, const fem::DofMap& dofs);
     void require_made() const;

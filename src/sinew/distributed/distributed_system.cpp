@@ -97,6 +97,8 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     const mesh::TetMesh& mesh = model.mesh();
     const ElementPartition& partition = split.partition();
     const DofOwnership& ownership = split.ownership();
+    for (const std::vector<int>& elements : partition.elements)
+        m_elements_per_rank.push_back(static_cast<int>(elements.size()));
     // The step objectives assemble the rank's share of the Hessian (its elements, the vertex
     // blocks it owns) on this pattern; the distributed matrix sums the shares.
     m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), model.dofs(),
@@ -153,12 +155,13 @@ simulation::ElementExchange DistributedSystem::element_exchange() const
     simulation::ElementExchange exchange;
     const Session& session = m_session;
     const ElementPartition& partition = m_split.partition();
-    exchange.gather_elements = [&session, &partition](std::span<const double> local, int components) {
+    exchange.gather_elements = [&session, &partition, &per_rank = m_elements_per_rank](std::span<const double> local,
+                                                                                      int components) {
         std::vector<int> counts;
         std::size_t total = 0;
-        for (const std::vector<int>& elements : partition.elements) {
-            counts.push_back(components * static_cast<int>(elements.size()));
-            total += elements.size();
+        for (int elements : per_rank) {
+            counts.push_back(components * elements);
+            total += static_cast<std::size_t>(elements);
         }
         const std::vector<double> by_rank = session.gather_to_first(local, counts);
         if (session.rank() != 0) return std::vector<double>();

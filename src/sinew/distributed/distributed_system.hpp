@@ -89,6 +89,7 @@ public:
 private:
     const Session& m_session;
     const BodySplit& m_split;
+    std::vector<int> m_elements_per_rank;  // the partition's, which need not keep every rank's list
     std::unique_ptr<fem::HessianPattern> m_pattern;  // the rank's share (the system's pattern)
     std::unique_ptr<DistributedHessian> m_hessian;
     class RankParts;

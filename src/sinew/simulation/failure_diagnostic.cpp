@@ -38,7 +38,7 @@ FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, int count
 {
     if (!model.elastic_is_whole())
         fail("diagnose_elements: the model keeps {} of the {} elements; give every element's J and psi",
-             model.elastic_elements().size(), model.mesh().num_tets());
+             model.elastic_elements().size(), model.num_tets());
     const VecX psi = model.elastic().energy_densities(q);
     const std::vector<double> J = volume_ratios(model.elastic().deformation_gradients(q));
     const VecXi& material = model.material_of_element();

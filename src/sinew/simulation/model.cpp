@@ -136,6 +136,7 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
 {
     const int nv = m_mesh.num_vertices();
     const int nt = m_mesh.num_tets();
+    m_num_tets = nt;
     m_boundary = mesh::boundary_faces(m_mesh.T);
     m_rest = flatten(m_mesh.X);
     // Every tet's volume (the mass needs them all), which checks every tet. A model that keeps
@@ -492,6 +493,28 @@ void Model::make_feasible_start(VecX& q)
         }
         obstacle.set_pose(to);  // where the step's solve needs it
     }
+}
+
+void Model::keep_mesh_elements_of_elastic()
+{
+    if (m_elastic_is_whole) fail("Model: the whole mesh's elements are the elastic energy's; none to drop");
+    if (!m_mesh_is_whole) return;
+    const auto n = static_cast<Eigen::Index>(m_elastic_elements.size());
+    Tets T(n, 4);
+    VecXi region(n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+        const int e = m_elastic_elements[static_cast<std::size_t>(k)];
+        T.row(k) = m_mesh.T.row(e);
+        region[k] = m_mesh.region.size() == m_num_tets ? m_mesh.region[e] : 0;
+    }
+    for (auto& [name, values] : m_mesh.cell_data) {
+        VecX kept(n);
+        for (Eigen::Index k = 0; k < n; ++k) kept[k] = values[m_elastic_elements[static_cast<std::size_t>(k)]];
+        values = std::move(kept);
+    }
+    m_mesh.T = std::move(T);
+    m_mesh.region = std::move(region);
+    m_mesh_is_whole = false;
 }
 
 VecX Model::whole_elastic_gradient(const VecX& q) const

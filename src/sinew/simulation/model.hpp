@@ -131,7 +131,19 @@ public:
     Model(const Model&) = delete;
     Model& operator=(const Model&) = delete;
 
+    /// Every element, in mesh order, unless keep_mesh_elements_of_elastic() kept some.
     const mesh::TetMesh& mesh() const { return m_mesh; }
+    /// The body's element count, also where mesh() keeps some.
+    int num_tets() const { return m_num_tets; }
+    /// True while mesh() has every element.
+    bool mesh_is_whole() const { return m_mesh_is_whole; }
+    /// Where the model keeps some elements and this process writes nothing that needs the
+    /// whole mesh's (a rank of a distributed run other than the first, which writes the
+    /// frames, the summary and a failure's diagnosis): the mesh keeps the tets, region tags
+    /// and cell arrays of elastic_elements() alone, in its order (mesh().T row k is mesh element
+    /// elastic_elements()[k]), so the process no longer holds the whole body's elements. Call
+    /// once what reads them is built. Throws Error while elastic_is_whole().
+    void keep_mesh_elements_of_elastic();
     /// #F×3 boundary triangles, outward.
     const Triangles& boundary() const { return m_boundary; }
     const VecX& rest_positions() const { return m_rest; }
@@ -209,6 +221,8 @@ private:
     void build_contact(const scene::Scene& scene, const AcrossProcesses& processes);
 
     mesh::TetMesh m_mesh;
+    int m_num_tets = 0;
+    bool m_mesh_is_whole = true;
     Triangles m_boundary;
     VecX m_rest;
     VecX m_density;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -234,7 +235,7 @@ void Simulation::set_frame_piece(FramePiece piece)
 {
     if (piece.count < 1 || piece.index < 0 || piece.index >= piece.count)
         fail("frame piece {} of {}: the index must lie in [0, count)", piece.index, piece.count);
-    const int nt = m_model->mesh().num_tets();
+    const int nt = m_model->num_tets();
     for (std::size_t i = 0; i < piece.elements.size(); ++i)
         if (piece.elements[i] < 0 || piece.elements[i] >= nt || (i > 0 && piece.elements[i] <= piece.elements[i - 1]))
             fail("frame piece {}: element {} is not an increasing index below {}", piece.index, piece.elements[i], nt);
@@ -247,7 +248,7 @@ FailureDiagnostic Simulation::diagnose(const VecX& q) const
     if (model.elastic_is_whole()) return diagnose_elements(model, q);
     if (!m_exchange.gather_elements)
         fail("Simulation: the model keeps {} of the {} elements, and no ElementExchange gathers their diagnosis",
-             model.elastic_elements().size(), model.mesh().num_tets());
+             model.elastic_elements().size(), model.num_tets());
     const VecX psi = model.elastic().energy_densities(q);
     const std::vector<double> J = m_exchange.gather_elements(volume_ratios(model.elastic().deformation_gradients(q)), 1);
     const std::vector<double> all_psi =
@@ -255,7 +256,7 @@ FailureDiagnostic Simulation::diagnose(const VecX& q) const
     const std::vector<double> material = m_exchange.gather_elements(as_doubles(model.material_of_element()), 1);
     // Only the writing process has them all; the others' diagnosis is empty (they write no
     // summary).
-    if (J.empty() && model.mesh().num_tets() > 0) return {};
+    if (J.empty() && model.num_tets() > 0) return {};
     const std::vector<int> all_material(material.begin(), material.end());
     return diagnose_elements(model, q, J, all_psi, all_material);
 }
@@ -270,7 +271,7 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
     const bool kept = !model.elastic_is_whole();
     if (kept && !m_exchange.gather_elements)
         fail("Simulation: the model keeps {} of the {} elements, and no ElementExchange makes its frames whole",
-             model.elastic_elements().size(), model.mesh().num_tets());
+             model.elastic_elements().size(), model.num_tets());
     if (kept && pieces && m_piece.elements != model.elastic_elements())
         fail("Simulation: frame piece {} has other elements than the model keeps", m_piece.index);
     if (m_scene.output.vtu && (everything || pieces || kept)) {
@@ -302,8 +303,13 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
             {"displacement", 3, std::vector<double>(u.data(), u.data() + u.size())},
             {"velocity", 3, std::vector<double>(m_state.v.data(), m_state.v.data() + m_state.v.size())},
             elastic_force_field(elastic_gradient)};
+        if (!pieces && !model.mesh_is_whole())
+            fail("Simulation: a whole frame needs the whole mesh's elements, which this process no longer keeps");
         std::vector<int> region(mesh.region.data(), mesh.region.data() + mesh.region.size());
-        if (pieces) {
+        // A mesh that keeps the piece's elements alone has them, and their tags, in its order.
+        std::vector<int> piece_rows(m_piece.elements);
+        if (!model.mesh_is_whole()) std::iota(piece_rows.begin(), piece_rows.end(), 0);
+        if (pieces && model.mesh_is_whole()) {
             std::vector<int> own;
             own.reserve(m_piece.elements.size());
             for (int e : m_piece.elements) own.push_back(region[static_cast<std::size_t>(e)]);
@@ -319,7 +325,7 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
             // The piece holds the whole frame's values on its elements and their points (point
             // fields that average over elements, such as stresses, are the whole body's).
             const std::string stem = fmt::format("frame_{:05d}", index);
-            const PieceMesh piece = piece_mesh(mesh.T, mesh.num_vertices(), m_piece.elements);
+            const PieceMesh piece = piece_mesh(mesh.T, mesh.num_vertices(), piece_rows);
             Points x_piece(static_cast<Eigen::Index>(piece.vertices.size()), 3);
             for (std::size_t i = 0; i < piece.vertices.size(); ++i)
                 x_piece.row(static_cast<Eigen::Index>(i)) = x.row(piece.vertices[i]);
@@ -343,6 +349,8 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         }
     }
     if (!everything) return;
+    if ((m_scene.output.msh || m_scene.output.medit) && !model.mesh_is_whole())
+        fail("Simulation: a .msh or .mesh frame needs the whole mesh's elements, which this process no longer keeps");
     if (m_scene.output.obj) output::write_obj(directory / fmt::format("surface_{:05d}.obj", index), x, model.boundary());
     if (m_scene.output.msh) mesh::write_msh(directory / fmt::format("frame_{:05d}.msh", index), model.mesh(), &x);
     if (m_scene.output.medit) {
@@ -497,7 +505,7 @@ RunSummary Simulation::run(const RunOptions& options)
         nlohmann::json j = {{"scene", m_scene.name},
                             {"integrator", m_scene.time.integrator},
                             {"vertices", m_model->mesh().num_vertices()},
-                            {"tets", m_model->mesh().num_tets()},
+                            {"tets", m_model->num_tets()},
                             {"free_dofs", m_model->dofs().num_free()},
                             {"steps", summary.steps},
                             {"frames", summary.frames},

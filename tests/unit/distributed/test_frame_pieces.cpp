@@ -14,6 +14,7 @@
 
 #include <sinew/distributed/partition.hpp>
 #include <sinew/mesh/read_vtk.hpp>
+#include <sinew/output/vtu_writer.hpp>
 #include <sinew/render/image.hpp>
 #include <sinew/scene/json_reader.hpp>
 #include <sinew/scene/load_scene.hpp>
@@ -60,8 +61,19 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
 {
     SINEW_REQUIRE_CLI();
     const fs::path tmp = testing::temp_dir("distributed_frame_pieces");
-    const fs::path cantilever = testing::test_data("distributed/cantilever.json");
-    nlohmann::json scene_json = scene::read_json_file(cantilever);
+    // The cantilever's box, with region tags that vary from element to element, so that each
+    // piece's tags are checked too.
+    const fs::path box_scene = testing::test_data("distributed/cantilever.json");
+    {
+        const simulation::Model box(scene::load_scene(box_scene));
+        std::vector<int> tags(static_cast<std::size_t>(box.num_tets()));
+        for (std::size_t e = 0; e < tags.size(); ++e) tags[e] = 1 + static_cast<int>(e % 3);
+        output::write_vtu(tmp / "tagged.vtu", box.mesh().X, box.mesh().T, {}, {}, {{"region", tags}});
+    }
+    nlohmann::json scene_json = scene::read_json_file(box_scene);
+    scene_json["mesh"] = {{"file", "tagged.vtu"}};
+    const fs::path cantilever = tmp / "gathered.json";
+    std::ofstream(cantilever) << scene_json.dump(2);
     scene_json["output"]["distributed_frames"] = "pieces";
     std::ofstream(tmp / "pieces.json") << scene_json.dump(2);
 
@@ -140,6 +152,8 @@ TEST(FramePieces, TwoRanksWriteTheirElementsAndThePiecesMakeTheSerialFrame)
     // convert` and `sinew render` take the run as they take a gathered one.
     const mesh::TetMesh joined = mesh::read_pvtu(out / "frame_00005.pvtu");
     EXPECT_TRUE(joined.T == serial_frame.T);
+    EXPECT_TRUE(joined.region == serial_frame.region);
+    EXPECT_EQ(serial_frame.region.maxCoeff(), 3) << "the tags the mesh file gives";
     ASSERT_EQ(joined.X.rows(), serial_frame.X.rows());
     EXPECT_LT((joined.X - serial_frame.X).cwiseAbs().maxCoeff(), testing::TWO_RANK_POSITION_TOLERANCE);
     for (const char* name : {"displacement", "velocity"}) {

@@ -198,6 +198,53 @@ TEST(KeptElements, AModelBuiltAcrossProcessesTakesTheMeshItsShareReturns)
     EXPECT_TRUE(simulation.model().elastic_is_whole()) << "sharing the mesh keeps every element";
 }
 
+// A process that writes nothing of the whole mesh (a distributed run's rank other than the
+// first) keeps the mesh's tets, region tags and cell arrays of its kept elements alone, in
+// their order, while the model still counts the body's; a model of every element has none to
+// drop.
+TEST(KeptElements, TheMeshCanKeepTheKeptElementsAlone)
+{
+    const scene::Scene scene = scene_from_text(kTwoMaterialDampedBeam);
+    const auto tagged = [](const std::function<mesh::TetMesh()>& load) {
+        mesh::TetMesh mesh = load();
+        for (int e = 0; e < mesh.num_tets(); ++e) mesh.region[e] = 10 + e % 7;
+        mesh.cell_data["stiffness_map"] = VecX::LinSpaced(mesh.num_tets(), 1, 2);
+        return mesh;
+    };
+    simulation::AcrossProcesses whole_processes;
+    whole_processes.share_mesh = tagged;
+    const simulation::Simulation whole_simulation(scene, whole_processes);
+    const mesh::TetMesh& whole = whole_simulation.model().mesh();
+    const ElementSplit split = split_every_third(whole.num_tets());
+
+    simulation::AcrossProcesses processes = keeping(split.second);
+    processes.share_mesh = tagged;
+    simulation::Simulation simulation(scene, processes);
+    simulation::Model& model = simulation.model();
+    EXPECT_TRUE(model.mesh_is_whole());
+    const VecX q = jittered_stretch(model);
+    const double energy = model.elastic().value(q);
+    model.keep_mesh_elements_of_elastic();
+    EXPECT_FALSE(model.mesh_is_whole());
+    EXPECT_EQ(model.num_tets(), whole.num_tets());
+    const mesh::TetMesh& kept = model.mesh();
+    ASSERT_EQ(kept.num_tets(), static_cast<int>(split.second.size()));
+    ASSERT_EQ(kept.region.size(), kept.num_tets());
+    for (int k = 0; k < kept.num_tets(); ++k) {
+        const int e = split.second[static_cast<std::size_t>(k)];
+        EXPECT_EQ(kept.T.row(k), whole.T.row(e)) << "row " << k;
+        EXPECT_EQ(kept.region[k], whole.region[e]) << "row " << k;
+        EXPECT_EQ(kept.cell_data.at("stiffness_map")[k], whole.cell_data.at("stiffness_map")[e]) << "row " << k;
+    }
+    EXPECT_TRUE(kept.X == whole.X) << "every vertex stays";
+    EXPECT_EQ(model.elastic().value(q), energy) << "the elastic energy has its own elements";
+    model.keep_mesh_elements_of_elastic();  // again: nothing more to drop
+    EXPECT_EQ(model.mesh().num_tets(), static_cast<int>(split.second.size()));
+
+    simulation::Simulation every_element(scene);
+    EXPECT_THROW(every_element.model().keep_mesh_elements_of_elastic(), Error);
+}
+
 // Every element is evaluated and checked, kept or not: the ranks of a distributed run refuse
 // the same scene with the same message, none left waiting for the others.
 TEST(KeptElements, AnImpossibleParameterOnElementsKeptElsewhereIsStillRefused)
