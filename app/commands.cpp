@@ -150,9 +150,12 @@ int run_command(const RunArguments& arguments)
         simulation.use_system(&body->system());
         simulation.set_frame_piece(distributed::frame_piece(*session, *body));
         simulation.set_element_exchange(body->element_exchange());
-        // Rank 0 writes what needs the whole mesh's elements (whole frames, a failure's
-        // diagnosis); the other ranks keep their own, in the mesh and the partition.
-        if (session->rank() != 0) simulation.model().keep_mesh_elements_of_elastic();
+        // Only whole frames need the whole mesh's elements, on rank 0, which writes them; every
+        // other rank, and rank 0 too where the frames are pieces, keeps its own elements alone,
+        // in the mesh and the partition.
+        const scene::OutputSettings& out = scene.output;
+        const bool whole_frames = (out.vtu && out.distributed_frames != "pieces") || out.msh || out.medit;
+        if (session->rank() != 0 || !whole_frames) simulation.model().keep_mesh_elements_of_elastic();
         split->keep_partition_in_use();
     }
     const bool writes = !session || session->rank() == 0;

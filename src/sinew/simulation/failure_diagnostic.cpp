@@ -49,13 +49,28 @@ FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, int count
 FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span<const double> J,
                                     std::span<const double> psi, std::span<const int> material, int count)
 {
+    return diagnose_elements(model, q, J, psi, material, {}, {}, count);
+}
+
+FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span<const double> J,
+                                    std::span<const double> psi, std::span<const int> material,
+                                    std::span<const double> rest_centroids, std::span<const double> centroids,
+                                    int count)
+{
     FailureDiagnostic d;
     const mesh::TetMesh& mesh = model.mesh();
-    const int nt = mesh.num_tets();
+    const int nt = model.num_tets();
     if (J.size() != static_cast<std::size_t>(nt) || psi.size() != static_cast<std::size_t>(nt) ||
         material.size() != static_cast<std::size_t>(nt))
         fail("diagnose_elements: {} volume ratios, {} energy densities and {} materials for {} elements", J.size(),
              psi.size(), material.size(), nt);
+    const bool given = !rest_centroids.empty() || !centroids.empty();
+    if (given && (rest_centroids.size() != 3 * static_cast<std::size_t>(nt) || centroids.size() != rest_centroids.size()))
+        fail("diagnose_elements: {} rest and {} current centroid coordinates for {} elements", rest_centroids.size(),
+             centroids.size(), nt);
+    if (!given && !model.mesh_is_whole())
+        fail("diagnose_elements: the mesh keeps {} of the {} elements; give every element's centroids",
+             mesh.num_tets(), nt);
     for (Eigen::Index i = 0; i < q.size(); i += 3)
         if (!q.segment<3>(i).allFinite()) ++d.non_finite_vertices;
     for (int e = 0; e < nt; ++e) {
@@ -71,8 +86,13 @@ FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span
         r.material = material[static_cast<std::size_t>(e)];
         r.volume_ratio = J[e];
         r.energy_density = psi[e];
-        r.rest_centroid = centroid(rest, mesh.T, e);
-        r.centroid = centroid(q, mesh.T, e);
+        if (given) {
+            r.rest_centroid = Eigen::Map<const Vec3>(rest_centroids.data() + 3 * static_cast<std::size_t>(e));
+            r.centroid = Eigen::Map<const Vec3>(centroids.data() + 3 * static_cast<std::size_t>(e));
+        } else {
+            r.rest_centroid = centroid(rest, mesh.T, e);
+            r.centroid = centroid(q, mesh.T, e);
+        }
         return r;
     };
     std::vector<int> order(static_cast<std::size_t>(nt));

@@ -47,6 +47,14 @@ FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, int count
 FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span<const double> J,
                                     std::span<const double> psi, std::span<const int> material, int count = 5);
 
+/// The same with every element's rest and current centroid given too (3 coordinates per
+/// element, mesh order), for a model whose mesh keeps some elements only
+/// (Model::keep_mesh_elements_of_elastic); empty spans: taken from the mesh, which must be whole.
+FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span<const double> J,
+                                    std::span<const double> psi, std::span<const int> material,
+                                    std::span<const double> rest_centroids, std::span<const double> centroids,
+                                    int count = 5);
+
 /// J = det F per element, NaN where F is not finite (the first input of the diagnosis).
 std::vector<double> volume_ratios(const std::vector<Mat3>& F);
 

@@ -254,11 +254,30 @@ FailureDiagnostic Simulation::diagnose(const VecX& q) const
     const std::vector<double> all_psi =
         m_exchange.gather_elements(std::span<const double>(psi.data(), static_cast<std::size_t>(psi.size())), 1);
     const std::vector<double> material = m_exchange.gather_elements(as_doubles(model.material_of_element()), 1);
+    // Where the elements are, from the processes that hold them: the writing process's mesh
+    // need not keep every element.
+    const mesh::TetMesh& mesh = model.mesh();
+    const VecX& rest = model.rest_positions();
+    std::vector<double> rest_centroids, centroids;
+    rest_centroids.reserve(3 * model.elastic_elements().size());
+    centroids.reserve(rest_centroids.capacity());
+    for (std::size_t k = 0; k < model.elastic_elements().size(); ++k) {
+        const int row = model.mesh_is_whole() ? model.elastic_elements()[k] : static_cast<int>(k);
+        Vec3 at_rest = Vec3::Zero(), now = Vec3::Zero();
+        for (int a = 0; a < 4; ++a) {
+            at_rest += rest.segment<3>(3 * mesh.T(row, a)) / 4;
+            now += q.segment<3>(3 * mesh.T(row, a)) / 4;
+        }
+        rest_centroids.insert(rest_centroids.end(), at_rest.data(), at_rest.data() + 3);
+        centroids.insert(centroids.end(), now.data(), now.data() + 3);
+    }
+    const std::vector<double> all_rest_centroids = m_exchange.gather_elements(rest_centroids, 3);
+    const std::vector<double> all_centroids = m_exchange.gather_elements(centroids, 3);
     // Only the writing process has them all; the others' diagnosis is empty (they write no
     // summary).
     if (J.empty() && model.num_tets() > 0) return {};
     const std::vector<int> all_material(material.begin(), material.end());
-    return diagnose_elements(model, q, J, all_psi, all_material);
+    return diagnose_elements(model, q, J, all_psi, all_material, all_rest_centroids, all_centroids);
 }
 
 void Simulation::write_frame(const std::filesystem::path& directory, int index, bool everything)
@@ -307,8 +326,6 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
             fail("Simulation: a whole frame needs the whole mesh's elements, which this process no longer keeps");
         std::vector<int> region(mesh.region.data(), mesh.region.data() + mesh.region.size());
         // A mesh that keeps the piece's elements alone has them, and their tags, in its order.
-        std::vector<int> piece_rows(m_piece.elements);
-        if (!model.mesh_is_whole()) std::iota(piece_rows.begin(), piece_rows.end(), 0);
         if (pieces && model.mesh_is_whole()) {
             std::vector<int> own;
             own.reserve(m_piece.elements.size());
@@ -325,7 +342,9 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
             // The piece holds the whole frame's values on its elements and their points (point
             // fields that average over elements, such as stresses, are the whole body's).
             const std::string stem = fmt::format("frame_{:05d}", index);
-            const PieceMesh piece = piece_mesh(mesh.T, mesh.num_vertices(), piece_rows);
+            std::vector<int> rows(m_piece.elements);
+            if (!model.mesh_is_whole()) std::iota(rows.begin(), rows.end(), 0);
+            const PieceMesh piece = piece_mesh(mesh.T, mesh.num_vertices(), rows);
             Points x_piece(static_cast<Eigen::Index>(piece.vertices.size()), 3);
             for (std::size_t i = 0; i < piece.vertices.size(); ++i)
                 x_piece.row(static_cast<Eigen::Index>(i)) = x.row(piece.vertices[i]);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -449,20 +450,54 @@ TEST(DistributedSystem, AFailedStepOnTwoRanksIsDiagnosedAsTheSerialRunIs)
         return nlohmann::json::parse(in).at("failure");
     };
     const nlohmann::json a = failure(tmp / "serial" / "summary.json");
-    const nlohmann::json b = failure(tmp / "mpi" / "summary.json");
-    for (const char* count : {"inverted_elements", "non_finite_elements", "non_finite_vertices"})
-        EXPECT_EQ(a.at(count), b.at(count)) << count;
-    // The same worst values (the box is symmetric, so ties between elements may order
-    // differently at the iterates' last digits; their J and ψ do not).
-    for (const char* list : {"smallest_volume_ratio", "largest_energy_density"}) {
-        ASSERT_EQ(a.at(list).size(), 5u) << list;
-        ASSERT_EQ(b.at(list).size(), a.at(list).size()) << list;
-        for (std::size_t i = 0; i < a.at(list).size(); ++i)
-            for (const char* value : {"volume_ratio", "energy_density"}) {
-                const double x = a.at(list)[i].at(value).get<double>();
-                EXPECT_NEAR(b.at(list)[i].at(value).get<double>(), x, 1e-6 * std::abs(x)) << list << "[" << i << "]." << value;
+    // Written in pieces, no rank keeps the whole mesh's elements, rank 0 neither: the
+    // elements' centroids come from the ranks that hold them.
+    nlohmann::json in_pieces = nlohmann::json::parse(std::ifstream(tmp / "scene.json"));
+    in_pieces["output"] = {{"distributed_frames", "pieces"}};
+    std::ofstream(tmp / "pieces.json") << in_pieces.dump(2);
+    const testing::ProcessResult pieces =
+        run_on_two_ranks({"run", (tmp / "pieces.json").string(), "-o", (tmp / "pieces").string(), "--quiet"});
+    ASSERT_EQ(pieces.exit_code, 3) << pieces.describe();
+    std::map<int, nlohmann::json> serial_element;  // by element index
+    for (const char* list : {"smallest_volume_ratio", "largest_energy_density"})
+        for (const nlohmann::json& r : a.at(list)) serial_element[r.at("element").get<int>()] = r;
+    const simulation::Model rest_model(scene::load_scene(tmp / "scene.json"));
+    int compared = 0;
+    for (const char* run : {"mpi", "pieces"}) {
+        const nlohmann::json b = failure(tmp / run / "summary.json");
+        SCOPED_TRACE(run);
+        for (const char* count : {"inverted_elements", "non_finite_elements", "non_finite_vertices"})
+            EXPECT_EQ(a.at(count), b.at(count)) << count;
+        // The same worst values (the box is symmetric, so ties between elements may order
+        // differently at the iterates' last digits; their J and ψ do not).
+        for (const char* list : {"smallest_volume_ratio", "largest_energy_density"}) {
+            ASSERT_EQ(a.at(list).size(), 5u) << list;
+            ASSERT_EQ(b.at(list).size(), a.at(list).size()) << list;
+            for (std::size_t i = 0; i < a.at(list).size(); ++i) {
+                for (const char* value : {"volume_ratio", "energy_density"}) {
+                    const double x = a.at(list)[i].at(value).get<double>();
+                    EXPECT_NEAR(b.at(list)[i].at(value).get<double>(), x, 1e-6 * std::abs(x))
+                        << list << "[" << i << "]." << value;
+                }
+                // Each element where it is: at rest, its tet's centroid; at the failed
+                // iterate, where the serial run has it.
+                const nlohmann::json& r = b.at(list)[i];
+                const int e = r.at("element").get<int>();
+                const mesh::TetMesh& mesh = rest_model.mesh();
+                Vec3 centroid = Vec3::Zero();
+                for (int k = 0; k < 4; ++k) centroid += mesh.X.row(mesh.T(e, k)).transpose() / 4;
+                for (int c = 0; c < 3; ++c)
+                    EXPECT_NEAR(r.at("rest_centroid")[c].get<double>(), centroid[c], 1e-12) << list << "[" << i << "]";
+                const auto serial_one = serial_element.find(e);
+                if (serial_one == serial_element.end()) continue;
+                for (int c = 0; c < 3; ++c)
+                    EXPECT_NEAR(r.at("centroid")[c].get<double>(), serial_one->second.at("centroid")[c].get<double>(), 1e-6)
+                        << list << "[" << i << "]";
+                ++compared;
             }
+        }
     }
+    EXPECT_GT(compared, 10);
 }
 
 // The largest distance between b's points and a's moved rigidly onto them (the best rotation
