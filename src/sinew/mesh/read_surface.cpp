@@ -93,6 +93,7 @@ void check_ply_header(const std::filesystem::path& path, std::string_view text)
         std::uint64_t fixed_bytes = 0;    // bytes of its scalar properties
         std::uint64_t min_list_bytes = 0; // smallest size of its list properties (3 entries)
         int properties = 0;
+        std::vector<bool> is_list;        // per property, in order
     };
     std::vector<Element> elements;
     auto type_size = [&](std::string_view type) -> std::uint64_t {
@@ -128,6 +129,7 @@ void check_ply_header(const std::filesystem::path& path, std::string_view text)
                 elements.back().fixed_bytes += type_size(type);
             }
             ++elements.back().properties;
+            elements.back().is_list.push_back(type == "list");
         } else if (keyword != "comment" && keyword != "obj_info") {
             // Assimp skips what it does not know, so a misspelt 'property' would leave an
             // element of empty records that it then reads billions of times.
@@ -152,6 +154,21 @@ void check_ply_header(const std::filesystem::path& path, std::string_view text)
                              fmt::format("the header promises {} element lines, but only {} follow "
                                          "(the file is truncated or the counts are wrong)",
                                          needed, available));
+        // One entry per line, each with its properties' values: a list's length is read
+        // against the values its line has, as Assimp would otherwise reserve whatever length
+        // a damaged line gives (gigabytes).
+        for (const Element& e : elements)
+            for (long long entry = 0; entry < e.count; ++entry) {
+                s.skip_space();
+                for (const bool list : e.is_list) {
+                    const long long n = list ? s.count(s.token_on_line(), "list length") : 1;
+                    for (long long k = 0; k < n; ++k)
+                        if (s.token_on_line().empty())
+                            s.fail("PLY element '{}' entry {} ends early: {} more value{} expected on its line",
+                                   e.name, entry, n - k, n - k == 1 ? "" : "s");
+                }
+                s.skip_rest_of_line();
+            }
         return;
     }
     std::uint64_t needed = 0;

@@ -112,6 +112,10 @@ TEST(ReadSurface, MalformedFilesGiveInputErrors)
         // Found by fuzz/fuzz_read_surface: a misspelt 'property' left 2·10⁹ empty vertex
         // records, which Assimp read for minutes.
         {testing::test_data("surface/fuzz_misspelt_property.ply"), 4, "unknown PLY header line 'prope'"},
+        // Found by fuzz/fuzz_read_surface: a face line shorter than its list length, after
+        // which Assimp read a later number as a length and reserved 15 GB.
+        {testing::test_data("surface/fuzz_list_length.ply"), 22,
+         "PLY element 'face' entry 0 ends early: 3 more values expected on its line"},
         {fixtures::write_bytes(dir / "no_properties.ply",
                                "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nend_header\n"),
          3, "PLY element 'vertex' has 2000000000 entries but no properties"},
