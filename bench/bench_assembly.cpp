@@ -9,11 +9,18 @@
 ///                      no fused one)
 ///   objective          IncrementalPotential::gradient_hessian: what a Newton iteration
 ///                      assembles (mass, gravity, elastic with the exact Hessian)
+///   vertex_terms       the gradient of gravity, a nodal force and a spring (the vertex
+///                      terms) on every vertex, and `vertex_terms_owned64` on a 64th of them:
+///                      what one of 64 distributed ranks counts (VertexTerm::count_only)
 /// all at the bent state of bench_support.hpp, with 1 and all threads for the last two.
 
 #include <fmt/format.h>
 
 #include <algorithm>
+
+#include <sinew/energies/gravity.hpp>
+#include <sinew/energies/nodal_forces.hpp>
+#include <sinew/energies/spring_handles.hpp>
 
 #include "bench_support.hpp"
 
@@ -22,7 +29,28 @@ namespace {
 
 using materials::PsdProjection;
 
-enum class Pass { ENERGY, GRADIENT, GRAD_HESS_CLAMP, PSI_GRAD_HESS_CLAMP, OBJECTIVE };
+enum class Pass { ENERGY, GRADIENT, GRAD_HESS_CLAMP, PSI_GRAD_HESS_CLAMP, OBJECTIVE, VERTEX_TERMS, VERTEX_TERMS_OWNED64 };
+
+/// The vertex terms of the body: its gravity, a nodal force and a spring, on every vertex or on
+/// the 64th of them that a rank of 64 owns (a range in the middle of the numbering).
+std::vector<std::unique_ptr<energies::VertexTerm>> vertex_terms(const Problem& p, bool owned64)
+{
+    const int nv = static_cast<int>(p.model->rest_positions().size() / 3);
+    std::vector<std::unique_ptr<energies::VertexTerm>> terms;
+    terms.push_back(std::make_unique<energies::Gravity>(p.model->mass().vertex_masses(), Vec3(0, -9.81, 0)));
+    auto forces = std::make_unique<energies::NodalForces>(nv);
+    forces->add_force(nv / 2, Vec3(1, 0, 0));
+    terms.push_back(std::move(forces));
+    auto springs = std::make_unique<energies::SpringHandles>(nv);
+    springs->attach(nv / 2, Vec3::Zero(), 1e3);
+    terms.push_back(std::move(springs));
+    if (owned64) {
+        std::vector<int> own;
+        for (int v = nv / 2; v < nv / 2 + std::max(1, nv / 64); ++v) own.push_back(v);
+        for (auto& term : terms) term->count_only(own);
+    }
+    return terms;
+}
 
 void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int threads)
 {
@@ -37,6 +65,7 @@ void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int
     const std::unique_ptr<time_integration::IncrementalPotential> objective = p.objective();
     const VecX v = VecX::Zero(p.num_free());
     VecX g_free;
+    const auto vertex = vertex_terms(p, pass == Pass::VERTEX_TERMS_OWNED64);
     double energy = 0;
     for (auto _ : state) {
         switch (pass) {
@@ -58,6 +87,10 @@ void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int
             case Pass::OBJECTIVE:
                 objective->gradient_hessian(v, g_free, H);
                 break;
+            case Pass::VERTEX_TERMS:
+            case Pass::VERTEX_TERMS_OWNED64:
+                for (const auto& term : vertex) term->add_gradient(x, 1.0, g);
+                break;
         }
         benchmark::DoNotOptimize(energy);
         benchmark::ClobberMemory();
@@ -77,6 +110,8 @@ void register_assembly_benchmarks()
         {Pass::GRAD_HESS_CLAMP, "grad_hess_clamp"},
         {Pass::PSI_GRAD_HESS_CLAMP, "psi_grad_hess_clamp"},
         {Pass::OBJECTIVE, "objective"},
+        {Pass::VERTEX_TERMS, "vertex_terms"},
+        {Pass::VERTEX_TERMS_OWNED64, "vertex_terms_owned64"},
     };
     for (const MeshCase& mesh_case : all_cases())
         for (const auto& [pass, label] : passes) {

@@ -8,8 +8,9 @@
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
 #include <sinew/distributed/graph_partition.hpp>
-#include <sinew/distributed/replicated_part.hpp>
 #include <sinew/distributed/surface_share.hpp>
+#include <sinew/energies/term_view.hpp>
+#include <sinew/energies/vertex_term.hpp>
 
 namespace sinew::distributed {
 
@@ -128,10 +129,12 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
         else if (term.get() == model.contact() || term.get() == model.friction())
             m_surface_terms.push_back(&m_potential.add(std::make_unique<SurfaceShare>(
                 session, *term, own_surface, term.get() == model.contact() ? model.contact() : nullptr)));
-        else
-            // Springs, nodal forces, gravity: every rank evaluates them on the whole body, alike
-            // (the same code on bit-identical positions), and each counts the vertices it owns.
-            m_potential.add(std::make_unique<ReplicatedPart>(*term, session.rank() == 0, own_vertices));
+        else if (auto* vertex_term = dynamic_cast<energies::VertexTerm*>(term.get())) {
+            // Springs, nodal forces, gravity: each rank counts the vertices it owns.
+            vertex_term->count_only(own_vertices);
+            m_potential.add(std::make_unique<energies::TermView>(*term));
+        } else
+            fail("DistributedSystem: the potential's term '{}' has no part a rank can evaluate", term->name());
     }
     m_part_sums = std::make_unique<RankParts>(session, split.vertex_sum());
     m_potential.sum_parts_with(m_part_sums.get());

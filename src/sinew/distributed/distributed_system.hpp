@@ -4,8 +4,8 @@
 /// distributed Hessian and a MechanicalSystem whose potential is the rank's part of the body's,
 /// summed over the ranks once per evaluation (energies::PartSums): its elastic elements,
 /// contact and friction on the surface vertices the rank owns (SurfaceShare), and the model's
-/// other terms (gravity, nodal forces, springs) evaluated whole on every rank and counted on
-/// the vertices it owns (ReplicatedPart); the mass replicated; and Rayleigh damping whose stiffness part is spread over the
+/// other terms (gravity, nodal forces, springs) evaluated by each rank on
+/// the vertices it owns (energies::VertexTerm::count_only); the mass replicated; and Rayleigh damping whose stiffness part is spread over the
 /// ranks like the elastic energy (DistributedDamping). A Simulation stepping this
 /// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
 /// stopping test unchanged: every value and gradient they see is the whole body's, the same on

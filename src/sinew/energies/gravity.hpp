@@ -3,11 +3,11 @@
 /// Gravity as a potential: V_g(x) = −Σᵢ mᵢ g·xᵢ with the lumped vertex masses (the consistent
 /// mass matrix has the same row sums, so its gravity load is the same).
 
-#include <sinew/energies/potential_term.hpp>
+#include <sinew/energies/vertex_term.hpp>
 
 namespace sinew::energies {
 
-class Gravity final : public PotentialTerm {
+class Gravity final : public VertexTerm {
 public:
     /// @param vertex_masses  #V lumped masses;  @param g  acceleration of gravity (m/s²)
     Gravity(VecX vertex_masses, const Vec3& g);
@@ -23,6 +23,8 @@ public:
     void set_scale(double scale) { m_scale = scale; }
 
 private:
+    /// The term on the vertices count_only() chose.
+    double value_of_counted(const VecX& x) const;
     /// The force on DOF k, m_{k/3} g_{k%3}: formed where it is used instead of stored as a 3#V
     /// vector, which every distributed rank would hold for the whole body.
     double force(Eigen::Index k) const { return m_vertex_masses[k / 3] * m_g[k % 3]; }

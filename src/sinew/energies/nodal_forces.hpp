@@ -2,14 +2,14 @@
 /// @file
 /// Constant nodal forces as a potential: V_f(x) = −Σᵢ fᵢ·xᵢ.
 
-#include <sinew/energies/potential_term.hpp>
+#include <sinew/energies/vertex_term.hpp>
 
 namespace sinew::energies {
 
-class NodalForces final : public PotentialTerm {
+class NodalForces final : public VertexTerm {
 public:
     /// @param num_vertices  #V (all forces start at zero)
-    explicit NodalForces(int num_vertices) : m_force(VecX::Zero(3 * num_vertices)) {}
+    explicit NodalForces(int num_vertices) : VertexTerm(num_vertices), m_force(VecX::Zero(3 * num_vertices)) {}
 
     std::string_view name() const override { return "nodal_forces"; }
     double value(const VecX& x) const override;

@@ -5,11 +5,11 @@
 
 #include <map>
 
-#include <sinew/energies/potential_term.hpp>
+#include <sinew/energies/vertex_term.hpp>
 
 namespace sinew::energies {
 
-class SpringHandles final : public PotentialTerm {
+class SpringHandles final : public VertexTerm {
 public:
     struct Handle {
         int vertex;
@@ -18,7 +18,7 @@ public:
     };
 
     /// @param num_vertices  #V, for checking the vertices handles attach to
-    explicit SpringHandles(int num_vertices) : m_num_vertices(num_vertices) {}
+    explicit SpringHandles(int num_vertices) : VertexTerm(num_vertices) {}
 
     std::string_view name() const override { return "springs"; }
     double value(const VecX& x) const override;
@@ -36,7 +36,6 @@ public:
     const std::map<int, Handle>& handles() const { return m_handles; }
 
 private:
-    int m_num_vertices;
     std::map<int, Handle> m_handles;  // ordered, so sums are deterministic
     int m_next_id = 0;
 };

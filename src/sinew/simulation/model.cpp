@@ -9,6 +9,7 @@
 #include <sinew/common/error.hpp>
 #include <sinew/common/log.hpp>
 #include <sinew/contact/obstacle.hpp>
+#include <sinew/energies/vertex_term.hpp>
 #include <sinew/fem/element_kinematics.hpp>
 #include <sinew/materials/lame.hpp>
 #include <sinew/mesh/boundary_faces.hpp>
@@ -410,12 +411,17 @@ void Model::begin_step(const time_integration::State& state, double h)
         if (!pairs.empty() && !m_had_contact) {
             // First contact: the κ that best balances the other forces at the start of the
             // step, κ = −g_Bᵀg / ‖g_B‖² over the free DOFs (g_B the barrier gradient at κ = 1).
-            // The elastic forces are the whole body's also where the model keeps some
-            // elements (every rank of a distributed run must choose the same κ).
-            VecX g_other = whole_elastic_gradient(state.q), g_barrier = VecX::Zero(state.q.size());
+            // The other forces are the whole body's also where the model keeps some elements
+            // and its vertex terms count some vertices (every rank of a distributed run must
+            // choose the same κ).
+            VecX g_other = VecX::Zero(state.q.size()), g_barrier = VecX::Zero(state.q.size());
             for (const auto& term : m_potential.terms())
-                if (term.get() != m_contact && term.get() != m_friction && term.get() != m_elastic)
-                    term->add_gradient(state.q, 1.0, g_other);
+                if (term.get() != m_contact && term.get() != m_friction) term->add_gradient(state.q, 1.0, g_other);
+            if (!terms_are_whole()) {
+                const VecX own = std::move(g_other);
+                g_other = VecX::Zero(state.q.size());
+                m_sum_over_processes(own, g_other);
+            }
             if (m_contact->keeps_all_terms()) {
                 m_contact->add_gradient(state.q, 1.0 / kappa, g_barrier);
             } else {
@@ -515,6 +521,23 @@ void Model::keep_mesh_elements_of_elastic()
     m_mesh.T = std::move(T);
     m_mesh.region = std::move(region);
     m_mesh_is_whole = false;
+}
+
+bool Model::terms_are_whole() const
+{
+    // A process's part of a body spread over processes: its elements and the vertices it owns.
+    // A mixture would sum some terms once per process.
+    std::size_t vertex_terms = 0, whole_vertex_terms = 0;
+    for (const auto& term : m_potential.terms())
+        if (const auto* vertex_term = dynamic_cast<const energies::VertexTerm*>(term.get())) {
+            ++vertex_terms;
+            if (vertex_term->counted_vertices() == nullptr) ++whole_vertex_terms;
+        }
+    if (m_elastic_is_whole && whole_vertex_terms == vertex_terms) return true;
+    if (!m_elastic_is_whole && whole_vertex_terms == 0) return false;
+    fail("Model: the elastic energy is {} and {} of its {} vertex terms count every vertex: the terms must all be "
+         "whole or all a process's part",
+         m_elastic_is_whole ? "whole" : "a process's part", whole_vertex_terms, vertex_terms);
 }
 
 VecX Model::whole_elastic_gradient(const VecX& q) const

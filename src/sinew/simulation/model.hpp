@@ -158,6 +158,10 @@ public:
     /// ∇V_el(q) of the whole body (3#V), on every process: collective when the model keeps
     /// some elements.
     VecX whole_elastic_gradient(const VecX& q) const;
+    /// Whether every term of the potential is the whole body's: false where the model keeps
+    /// some elements and its vertex terms count some vertices (energies::VertexTerm::count_only),
+    /// a process's part. Throws Error for a mixture of the two.
+    bool terms_are_whole() const;
     /// The scene's Rayleigh damping (null without one).
     const time_integration::RayleighDamping* damping() const { return m_damping.get(); }
     energies::SpringHandles& handles() { return *m_handles; }

@@ -228,6 +228,75 @@ TEST(ExternalPotentials, GradientsAndHessiansMatchFiniteDifferences)
     EXPECT_THROW(springs.attach(0, Vec3::Zero(), -1.0), Error);
 }
 
+// Gravity, nodal forces and springs on two processes: each counts the vertices it owns, and the
+// two parts sum to the whole term with nothing counted twice or left out. The part touches
+// only its vertices' gradient entries and Hessian blocks.
+TEST(VertexTerms, PartsOnDisjointVerticesSumToTheWholeTerm)
+{
+    const auto mesh = testing::jittered_block(1, 1, 1, 0.1, 2);
+    const int nv = static_cast<int>(mesh.X.rows());
+    const VecX x = deformed(mesh, 3, 0.05);
+    const fem::DofMap dofs(std::vector<bool>(x.size(), false));
+    const fem::HessianPattern pattern(mesh.T, nv, dofs);
+    std::vector<int> even, odd;
+    for (int v = 0; v < nv; ++v) (v % 2 == 0 ? even : odd).push_back(v);
+
+    struct Evaluation {
+        std::vector<double> terms;
+        VecX gradient;
+        MatX H;
+    };
+    // Springs on vertices 2 (even) and 5 (odd, two of them), forces on 3 (odd) and 4 (even).
+    const auto evaluate = [&](const std::vector<int>* counted) {
+        Potential potential;
+        std::vector<VertexTerm*> terms;
+        terms.push_back(&potential.add(std::make_unique<Gravity>(VecX::LinSpaced(nv, 1, 2), Vec3(0.5, -9.81, 1))));
+        auto& forces = potential.add(std::make_unique<NodalForces>(nv));
+        forces.add_force(3, Vec3(1, 2, 3));
+        forces.add_force(4, Vec3(-2, 0.5, 1));
+        terms.push_back(&forces);
+        auto& springs = potential.add(std::make_unique<SpringHandles>(nv));
+        springs.attach(5, Vec3(0.3, 0.4, 0.5), 250.0);
+        springs.attach(2, Vec3(-1, 0, 0), 10.0);
+        springs.attach(5, Vec3(0, 1, 0), 40.0);
+        terms.push_back(&springs);
+        if (counted != nullptr)
+            for (VertexTerm* term : terms) term->count_only(*counted);
+        Eigen::SparseMatrix<double> H = pattern.make_matrix();
+        Evaluation e{potential.term_values(x), VecX::Zero(x.size()), {}};
+        potential.add_gradient_hessian(x, 0.5, e.gradient, pattern,
+                                       std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())),
+                                       PsdProjection::NONE);
+        VecX g = VecX::Zero(x.size());
+        potential.add_gradient(x, 0.5, g);
+        EXPECT_EQ(g, e.gradient);
+        e.H = dense_symmetric(H);
+        return e;
+    };
+    const Evaluation whole = evaluate(nullptr), of_even = evaluate(&even), of_odd = evaluate(&odd);
+    for (std::size_t t = 0; t < whole.terms.size(); ++t) {
+        EXPECT_NE(of_even.terms[t], 0.0) << t;
+        EXPECT_NE(of_odd.terms[t], 0.0) << t;
+        EXPECT_NEAR(of_even.terms[t] + of_odd.terms[t], whole.terms[t], 1e-13 * std::abs(whole.terms[t])) << t;
+    }
+    EXPECT_LT((of_even.gradient + of_odd.gradient - whole.gradient).norm(), 1e-14 * whole.gradient.norm());
+    EXPECT_LT((of_even.H + of_odd.H - whole.H).norm(), 1e-14 * whole.H.norm());
+    for (int v = 0; v < nv; ++v) {
+        const Evaluation& other = v % 2 == 0 ? of_odd : of_even;
+        EXPECT_TRUE(other.gradient.segment<3>(3 * v).isZero(0)) << "vertex " << v;
+        EXPECT_TRUE((other.H.block<3, 3>(3 * v, 3 * v).isZero(0))) << "vertex " << v;
+    }
+
+    Gravity gravity(VecX::Ones(nv), Vec3(0, -9.81, 0));
+    EXPECT_THROW(gravity.count_only({0, 2, 1}), Error);
+    EXPECT_THROW(gravity.count_only({0, 1, 1}), Error);
+    EXPECT_THROW(gravity.count_only({0, nv}), Error);
+    EXPECT_THROW(gravity.count_only({-1}), Error);
+    EXPECT_EQ(gravity.counted_vertices(), nullptr);
+    gravity.count_only({});
+    EXPECT_EQ(gravity.value(x), 0.0);
+}
+
 /// Stands for `copies` processes that each hold the same part, and for another process whose
 /// step bound is `other_bound`; counts the exchanges.
 class CopiesOfOnePart final : public PartSums {

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/energies/vertex_term.hpp>
 
 #include "support/paths.hpp"
 #include "support/scene_fixture.hpp"
@@ -158,6 +159,29 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
     EXPECT_EQ(a.damping()->alpha(), 0.5);
     EXPECT_EQ(a.damping()->beta(), 0.01);
     EXPECT_EQ(a.system().damping, a.damping());
+}
+
+// A process's part of the body is its elements and the vertices it owns: a model whose elastic
+// energy is a part while its vertex terms (gravity, nodal forces, springs) still count every
+// vertex would sum those once per process where it needs the whole body's forces (the first
+// contact's barrier stiffness), so it is refused.
+TEST(KeptElements, TheTermsAreAllTheWholeBodysOrAllAProcesssPart)
+{
+    const scene::Scene scene = scene_from_text(kTwoMaterialDampedBeam);
+    const simulation::Simulation whole_simulation(scene);
+    EXPECT_TRUE(whole_simulation.model().terms_are_whole());
+    simulation::Simulation kept_simulation(scene, keeping(split_every_third(whole_simulation.model().num_tets()).first));
+    simulation::Model& kept = kept_simulation.model();
+    EXPECT_THROW(static_cast<void>(kept.terms_are_whole()), Error);
+    int vertex_terms = 0;
+    for (const auto& term : kept.potential().terms())
+        if (auto* vertex_term = dynamic_cast<energies::VertexTerm*>(term.get())) {
+            EXPECT_THROW(static_cast<void>(kept.terms_are_whole()), Error) << "some vertex terms still whole";
+            vertex_term->count_only({0, 1});
+            ++vertex_terms;
+        }
+    EXPECT_GE(vertex_terms, 3) << "gravity, nodal forces and springs";
+    EXPECT_FALSE(kept.terms_are_whole());
 }
 
 TEST(KeptElements, ElementsOutOfRangeOrRepeatedAreRefused)
