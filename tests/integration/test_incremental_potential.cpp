@@ -4,12 +4,14 @@
 // quasi-static potential likewise.
 
 #include <algorithm>
+#include <numeric>
 #include <random>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/energies/term_view.hpp>
 #include <sinew/time_integration/implicit_solve.hpp>
 #include <sinew/time_integration/incremental_potential.hpp>
 #include <sinew/time_integration/static_potential.hpp>
@@ -20,7 +22,8 @@
 namespace sinew {
 namespace {
 
-std::unique_ptr<simulation::Simulation> body(const std::string& mass, const std::string& model)
+std::unique_ptr<simulation::Simulation> body(const std::string& mass, const std::string& model,
+                                             const std::string& damping = R"({"mass": 0, "stiffness": 0})")
 {
     return testing::simulation_from_text(fmt::format(R"({{
       "mesh": {{"box": {{"max": [0.3, 0.1, 0.1], "cells": [3, 1, 1]}}}},
@@ -29,8 +32,9 @@ std::unique_ptr<simulation::Simulation> body(const std::string& mass, const std:
                       "select": {{"box": {{"min": [0.2, -1, -1], "max": [1, 1, 1]}}}}}}],
       "fixed": [{{"select": {{"side": "x_min"}}}}, {{"select": {{"indices": [5]}}, "axes": "y"}}],
       "loads": {{"springs": [{{"select": {{"indices": [7]}}, "target": [0.1, 0.2, 0.3], "stiffness": 30}}]}},
-      "time": {{"dt": 0.02, "mass": "{}"}}
-    }})", model, model, mass));
+      "time": {{"dt": 0.02, "mass": "{}"}},
+      "damping": {}
+    }})", model, model, mass, damping));
 }
 
 void perturb(VecX& x, unsigned seed, double amplitude)
@@ -96,6 +100,93 @@ TEST(IncrementalPotential, GradientAndHessianMatchFiniteDifferences)
             sim->model().potential().add_gradient(x, 1.0, g_x);
             EXPECT_LT(testing::relative_error(system.dofs().restrict_to_free(g_x) * h, g), 1e-12);
         }
+    }
+}
+
+/// Stands for `copies` processes that each hold the same part; counts the exchanges.
+class CopiesOfOnePart final : public energies::PartSums {
+public:
+    explicit CopiesOfOnePart(int copies) : m_copies(copies) {}
+    void sum(std::span<double> values) const override
+    {
+        ++exchanges;
+        for (double& v : values) v *= m_copies;
+    }
+    void add(const VecX& part, VecX& total) const override
+    {
+        ++exchanges;
+        total += m_copies * part;
+    }
+    double min(double value) const override
+    {
+        ++exchanges;
+        return value;
+    }
+    mutable int exchanges = 0;
+
+private:
+    int m_copies;
+};
+
+// Where the potential is a process's part, the step's inertia is one too: the rows of the
+// vertices the process counts, summed with the potential's parts in the same exchange. Three
+// processes holding the whole body each (every vertex counted) make three times the whole
+// objective's value, gradient and value scale, one exchange each; the Hessian stays the
+// process's part (the linear solver sums the processes' matrices). With Rayleigh damping, its
+// part joins the same sum.
+TEST(IncrementalPotential, AProcesssPartSumsItsInertiaWithThePotentialsInOneExchange)
+{
+    for (const std::string mass : {"lumped", "consistent"})
+    for (const bool damped : {false, true}) {
+        SCOPED_TRACE(mass + (damped ? ", damped" : ""));
+        auto sim = damped ? body(mass, "neo_hookean", R"({"mass": 2, "stiffness": 0.01})") : body(mass, "neo_hookean");
+        const auto& system = sim->model().system();
+        VecX q = sim->state().q, v = VecX::Zero(q.size());
+        perturb(q, 1, 0.005);
+        perturb(v, 2, 0.1);
+        sim->model().prescribe(0.0, q);
+        ASSERT_EQ(system.damping != nullptr, damped);
+        if (damped) system.damping->begin_step(q);
+        const time_integration::MassEntries mass_entries = time_integration::mass_hessian_entries(system);
+        const double h = 0.02;
+        time_integration::IncrementalPotential whole(system, q, v, h, 1.0, q, mass_entries);
+
+        const CopiesOfOnePart three(3);
+        energies::Potential potential;
+        for (const auto& term : system.potential->terms()) potential.add(std::make_unique<energies::TermView>(*term));
+        potential.sum_parts_with(&three);
+        std::vector<int> every_vertex(static_cast<std::size_t>(q.size() / 3));
+        std::iota(every_vertex.begin(), every_vertex.end(), 0);
+        time_integration::MechanicalSystem part_system = system;
+        part_system.potential = &potential;
+        part_system.counted_vertices = &every_vertex;
+        time_integration::IncrementalPotential part(part_system, q, v, h, 1.0, q, mass_entries);
+
+        VecX v_free = system.dofs().restrict_to_free(v);
+        perturb(v_free, 3, 0.05);
+        const double E = whole.value(v_free);
+        EXPECT_NEAR(part.value(v_free), 3 * E, 1e-12 * std::abs(E)) << mass;
+        EXPECT_EQ(three.exchanges, 1) << mass;
+        VecX g, g_part;
+        whole.gradient(v_free, g);
+        part.gradient(v_free, g_part);
+        EXPECT_LT((g_part - 3 * g).norm(), 1e-12 * g.norm()) << mass;
+        EXPECT_EQ(three.exchanges, 2) << mass;
+        optimization::SparseMatrix H, H_part;
+        VecX g2, g2_part;
+        whole.gradient_hessian(v_free, g2, H);
+        part.gradient_hessian(v_free, g2_part, H_part);
+        EXPECT_LT((g2_part - 3 * g2).norm(), 1e-12 * g2.norm()) << mass;
+        EXPECT_EQ(three.exchanges, 3) << mass;
+        EXPECT_LT((dense_symmetric(H_part) - dense_symmetric(H)).norm(), 1e-12 * dense_symmetric(H).norm()) << mass;
+        EXPECT_NEAR(part.value_scale(v_free, 0.0), 3 * whole.value_scale(v_free, 0.0),
+                    1e-12 * whole.value_scale(v_free, 0.0))
+            << mass;
+        EXPECT_EQ(three.exchanges, 4) << mass;
+
+        part_system.counted_vertices = nullptr;  // a part of the potential, but no inertia's
+        time_integration::IncrementalPotential no_rows(part_system, q, v, h, 1.0, q, mass_entries);
+        EXPECT_THROW(static_cast<void>(no_rows.value(v_free)), Error) << mass;
     }
 }
 

@@ -7,9 +7,10 @@
 namespace sinew::distributed {
 
 DistributedDamping::DistributedDamping(const Session& session, double alpha, double beta, const fem::Mass& mass,
-                                       const DistributedElastic& elastic, const VertexSum& vertex_sum)
-    : m_session(session), m_vertex_sum(vertex_sum),
-      m_mass_part(alpha, 0.0, mass, elastic.local_energy(), elastic.local_tets(),
+                                       const DistributedElastic& elastic, const VertexSum& vertex_sum,
+                                       const std::vector<int>& own_vertices)
+    : m_session(session), m_vertex_sum(vertex_sum), m_alpha(alpha), m_mass(mass), m_own_vertices(own_vertices),
+      m_mass_share(alpha, 0.0, mass, elastic.local_energy(), elastic.local_tets(),
                   elastic.local_pattern().dofs().num_full() / 3, elastic.local_pattern()),
       m_stiffness_part(0.0, beta, mass, elastic.local_energy(), elastic.local_tets(),
                        elastic.local_pattern().dofs().num_full() / 3, elastic.local_pattern()),
@@ -24,25 +25,31 @@ void DistributedDamping::begin_step(const VecX& q)
     m_stiffness_seconds += detail::seconds_since(start);
 }
 
-double DistributedDamping::value(const VecX& v, double s) const
+double DistributedDamping::part_value(const VecX& v, double s) const
 {
-    const double mass_part = m_mass_part.value(v, s);
-    if (m_stiffness_part.beta() == 0) return mass_part;  // the same on every rank
-    return mass_part + m_session.sum(m_stiffness_part.value(v, s));
+    double part = s * m_alpha * m_mass.kinetic_energy_of(v, m_own_vertices);
+    if (m_stiffness_part.beta() != 0) part += m_stiffness_part.value(v, s);
+    return part;
 }
+
+void DistributedDamping::add_part_gradient(const VecX& v, double s, VecX& part) const
+{
+    if (m_alpha != 0) m_mass.add_momentum_of(v, s * m_alpha, m_own_vertices, part);
+    if (m_stiffness_part.beta() != 0) m_stiffness_part.add_gradient(v, s, part);
+}
+
+double DistributedDamping::value(const VecX& v, double s) const { return m_session.sum(part_value(v, s)); }
 
 void DistributedDamping::add_gradient(const VecX& v, double s, VecX& g) const
 {
-    m_mass_part.add_gradient(v, s, g);
-    if (m_stiffness_part.beta() == 0) return;  // the same on every rank
-    VecX local = VecX::Zero(m_num_dofs);
-    m_stiffness_part.add_gradient(v, s, local);
-    m_vertex_sum.add(local, g);
+    VecX part = VecX::Zero(m_num_dofs);
+    add_part_gradient(v, s, part);
+    m_vertex_sum.add(part, g);
 }
 
 void DistributedDamping::add_hessian(double s, std::span<double> values) const
 {
-    m_mass_part.add_hessian(s, values);
+    m_mass_share.add_hessian(s, values);
     m_stiffness_part.add_hessian(s, values);
 }
 

@@ -1,14 +1,16 @@
 #pragma once
 /// @file
 /// Rayleigh damping C = αM + βK (time_integration/rayleigh_damping.hpp) on the distributed
-/// path. The mass part is replicated like the mass itself: every rank evaluates its value and
-/// gradient on the whole body alike, and adds its share of αM to the Hessian (its elements'
-/// blocks, or the vertex blocks it owns with a lumped mass). The stiffness part is spread like
+/// path. The mass part is counted like the step's inertia: each rank's value and gradient are
+/// the rows of αM of the vertices it owns, and it adds its share of αM to the Hessian (its
+/// elements' blocks, or the vertex blocks it owns with a lumped mass). The stiffness part is spread like
 /// the elastic energy: each rank holds K of its own elements only (assembled at the start of
 /// each step, with no communication), vᵀKv is summed over the ranks in rank order, K v is
 /// summed per vertex like the elastic gradient (VertexSum), and βK's free-DOF entries join the
 /// rank's share of the Hessian. So no rank assembles or stores the whole body's K, and the
-/// per-step cost of K falls with the rank count as the element work does.
+/// per-step cost of K falls with the rank count as the element work does. The step objective
+/// takes the rank's parts (part_value, add_part_gradient) and sums them with the rest of its
+/// parts, in one exchange.
 
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/vertex_sum.hpp>
@@ -23,9 +25,11 @@ public:
     /// @param elastic  the rank's elastic term: its elements, their energy and its share
     ///        pattern (the `values`' layout) give K and αM's share
     /// @param vertex_sum  the split's sum over the ranks (BodySplit::vertex_sum)
+    /// @param own_vertices  the vertices the rank owns, whose rows of αM it counts
     /// All references must outlive this object.
     DistributedDamping(const Session& session, double alpha, double beta, const fem::Mass& mass,
-                       const DistributedElastic& elastic, const VertexSum& vertex_sum);
+                       const DistributedElastic& elastic, const VertexSum& vertex_sum,
+                       const std::vector<int>& own_vertices);
 
     /// K of the rank's elements at q (clamped). Not collective.
     void begin_step(const VecX& q) override;
@@ -36,6 +40,11 @@ public:
     /// The rank's share of s αM and its s βK into `values` (the rank's share pattern).
     /// Not collective.
     void add_hessian(double s, std::span<double> values) const override;
+    /// The rows of αM of the rank's vertices and the vT K v of its elements: its part of D(v).
+    /// Not collective.
+    double part_value(const VecX& v, double s) const override;
+    /// part += the rank's part of s C v (αM's rows of its vertices, K v of its elements).
+    void add_part_gradient(const VecX& v, double s, VecX& part) const override;
 
     /// Seconds this rank spent assembling its K (begin_step), for the rank report.
     double stiffness_seconds() const { return m_stiffness_seconds; }
@@ -43,7 +52,10 @@ public:
 private:
     const Session& m_session;
     const VertexSum& m_vertex_sum;
-    time_integration::RayleighDamping m_mass_part;       // αM, the whole body
+    double m_alpha;
+    const fem::Mass& m_mass;
+    const std::vector<int>& m_own_vertices;
+    time_integration::RayleighDamping m_mass_share;      // αM's Hessian share
     time_integration::RayleighDamping m_stiffness_part;  // βK, the rank's elements
     int m_num_dofs;
     double m_stiffness_seconds = 0;

@@ -120,9 +120,8 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
             return owner[static_cast<std::size_t>(v)] == rank;
         });
     // Every term gives the rank's part, and the potential sums the parts once per evaluation.
-    std::vector<int> own_vertices;
     for (int v = 0; v < mesh.num_vertices(); ++v)
-        if (ownership.owner_of_vertex[static_cast<std::size_t>(v)] == session.rank()) own_vertices.push_back(v);
+        if (ownership.owner_of_vertex[static_cast<std::size_t>(v)] == session.rank()) m_own_vertices.push_back(v);
     for (const auto& term : model.potential().terms()) {
         if (term.get() == &model.elastic())
             m_elastic = &m_potential.add(std::make_unique<DistributedElastic>(model.elastic(), *m_pattern));
@@ -131,7 +130,7 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
                 session, *term, own_surface, term.get() == model.contact() ? model.contact() : nullptr)));
         else if (auto* vertex_term = dynamic_cast<energies::VertexTerm*>(term.get())) {
             // Springs, nodal forces, gravity: each rank counts the vertices it owns.
-            vertex_term->count_only(own_vertices);
+            vertex_term->count_only(m_own_vertices);
             m_potential.add(std::make_unique<energies::TermView>(*term));
         } else
             fail("DistributedSystem: the potential's term '{}' has no part a rank can evaluate", term->name());
@@ -139,11 +138,15 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     m_part_sums = std::make_unique<RankParts>(session, split.vertex_sum());
     m_potential.sum_parts_with(m_part_sums.get());
     m_system.potential = &m_potential;
-    // Damping's value and gradient: αM replicated like the mass, βK the ranks' elements' (no
-    // rank assembles the whole body's K, which the model's own damping would do every step).
+    // The step objectives' inertia: the rank's owned vertices' rows of M, summed with the
+    // potential's parts.
+    m_system.counted_vertices = &m_own_vertices;
+    // Damping's value and gradient: αM counted on the owned vertices like the inertia, βK the
+    // ranks' elements' (no rank assembles the whole body's K, which the model's own damping
+    // would do every step).
     if (const time_integration::RayleighDamping* damping = model.damping()) {
         m_damping = std::make_unique<DistributedDamping>(session, damping->alpha(), damping->beta(), model.mass(),
-                                                         *m_elastic, split.vertex_sum());
+                                                         *m_elastic, split.vertex_sum(), m_own_vertices);
         m_system.damping = m_damping.get();
     }
     optimization::register_linear_solver(

@@ -5,7 +5,9 @@
 /// summed over the ranks once per evaluation (energies::PartSums): its elastic elements,
 /// contact and friction on the surface vertices the rank owns (SurfaceShare), and the model's
 /// other terms (gravity, nodal forces, springs) evaluated by each rank on
-/// the vertices it owns (energies::VertexTerm::count_only); the mass replicated; and Rayleigh damping whose stiffness part is spread over the
+/// the vertices it owns (energies::VertexTerm::count_only); the step objectives' inertia
+/// counted on the same vertices (MechanicalSystem::counted_vertices) and summed with the
+/// potential's parts, the mass itself replicated; and Rayleigh damping whose stiffness part is spread over the
 /// ranks like the elastic energy (DistributedDamping). A Simulation stepping this
 /// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
 /// stopping test unchanged: every value and gradient they see is the whole body's, the same on
@@ -94,6 +96,7 @@ private:
     std::unique_ptr<DistributedHessian> m_hessian;
     class RankParts;
     std::unique_ptr<RankParts> m_part_sums;  // the sums of m_potential's parts
+    std::vector<int> m_own_vertices;         // what the vertex terms and the inertia count
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;
     std::unique_ptr<DistributedDamping> m_damping;

@@ -69,6 +69,18 @@ public:
     /// min over terms of max_step_size.
     double max_step_size(const VecX& x, const VecX& dx) const;
 
+    /// This process's part of V(x), of each term's value, of the gradient and Hessian: the
+    /// terms' alone, not summed over the processes (the whole where the terms are whole). For
+    /// an objective with parts of its own (a step's inertia), which it sums together with these
+    /// through part_sums() in one exchange.
+    double part_value(const VecX& x) const;
+    std::vector<double> part_term_values(const VecX& x) const;
+    /// part += weight·(this process's part of ∇V(x)).
+    void add_part_gradient(const VecX& x, double weight, VecX& part) const;
+    /// part += weight·(the part of ∇V(x)), values += weight·(the part of ∇²V(x)).
+    void add_part_gradient_hessian(const VecX& x, double weight, VecX& part, const fem::HessianPattern& pattern,
+                                   std::span<double> values, PsdProjection projection) const;
+
 private:
     void replace_term(const PotentialTerm& old, std::unique_ptr<PotentialTerm> term);
 

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include <sinew/common/error.hpp>
+#include <sinew/common/parallel.hpp>
 #include <sinew/fem/hessian_pattern.hpp>
 
 namespace sinew::fem {
@@ -63,6 +64,54 @@ VecX Mass::multiply(const VecX& v) const
 }
 
 double Mass::kinetic_energy(const VecX& v) const { return 0.5 * v.dot(multiply(v)); }
+
+namespace {
+
+/// (M w) at vertex i, w given by its vertices' 3-vectors w(j): M = M_scalar ⊗ I₃, the consistent
+/// matrix stored with both triangles, so its column i is its row i.
+template <typename Velocity>
+Vec3 momentum_at(const Eigen::SparseMatrix<double>& consistent, const VecX& vertex_masses, MassLumping lumping,
+                 const Velocity& w, int i)
+{
+    if (lumping == MassLumping::LUMPED) return vertex_masses[i] * w(i);
+    Vec3 momentum = Vec3::Zero();
+    for (Eigen::SparseMatrix<double>::InnerIterator it(consistent, i); it; ++it)
+        momentum += it.value() * w(static_cast<int>(it.row()));
+    return momentum;
+}
+
+}  // namespace
+
+double Mass::relative_kinetic_energy_of(const VecX& v, const VecX& u, std::span<const int> vertices) const
+{
+    const auto w = [&](int j) -> Vec3 { return v.segment<3>(3 * j) - u.segment<3>(3 * j); };
+    return 0.5 * deterministic_sum(vertices.size(), [&](std::size_t k) {
+               const int i = vertices[k];
+               return w(i).dot(momentum_at(m_consistent, m_vertex_masses, m_lumping, w, i));
+           });
+}
+
+void Mass::add_relative_momentum_of(const VecX& v, const VecX& u, double scale, std::span<const int> vertices,
+                                    VecX& out) const
+{
+    const auto w = [&](int j) -> Vec3 { return v.segment<3>(3 * j) - u.segment<3>(3 * j); };
+    for (int i : vertices) out.segment<3>(3 * i) += scale * momentum_at(m_consistent, m_vertex_masses, m_lumping, w, i);
+}
+
+double Mass::kinetic_energy_of(const VecX& v, std::span<const int> vertices) const
+{
+    const auto w = [&](int j) -> Vec3 { return v.segment<3>(3 * j); };
+    return 0.5 * deterministic_sum(vertices.size(), [&](std::size_t k) {
+               const int i = vertices[k];
+               return w(i).dot(momentum_at(m_consistent, m_vertex_masses, m_lumping, w, i));
+           });
+}
+
+void Mass::add_momentum_of(const VecX& v, double scale, std::span<const int> vertices, VecX& out) const
+{
+    const auto w = [&](int j) -> Vec3 { return v.segment<3>(3 * j); };
+    for (int i : vertices) out.segment<3>(3 * i) += scale * momentum_at(m_consistent, m_vertex_masses, m_lumping, w, i);
+}
 
 void Mass::add_to_hessian(const HessianPattern& pattern, double scale, std::span<double> values) const
 {

@@ -27,6 +27,13 @@ public:
     /// Adds s C restricted to the free DOFs into `values`, the nonzeros of the step
     /// objective's free pattern (MechanicalSystem::pattern, make_matrix()).
     virtual void add_hessian(double s, std::span<double> values) const = 0;
+
+    /// This process's part of D(v) and of s C v (part += it), where the step's potential is a
+    /// process's part (MechanicalSystem::counted_vertices): the step objective sums it with the
+    /// potential's and the inertia's parts in one exchange. A damping that knows no processes
+    /// gives the whole, as a potential term does.
+    virtual double part_value(const VecX& v, double s) const { return value(v, s); }
+    virtual void add_part_gradient(const VecX& v, double s, VecX& part) const { add_gradient(v, s, part); }
 };
 
 }  // namespace sinew::time_integration

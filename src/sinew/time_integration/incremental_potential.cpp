@@ -47,6 +47,14 @@ IncrementalPotential::IncrementalPotential(const MechanicalSystem& system, const
         if (dofs.is_fixed(i)) m_v[i] = (q_target[i] - q0[i]) / c;
 }
 
+const energies::PartSums* IncrementalPotential::part_sums() const
+{
+    const energies::PartSums* sums = m_system.potential->part_sums();
+    if (sums != nullptr && m_system.counted_vertices == nullptr)
+        fail("IncrementalPotential: a potential of a process's part needs the vertices whose inertia it counts");
+    return sums;
+}
+
 const VecX& IncrementalPotential::full_velocity(const VecX& v_free)
 {
     m_system.dofs().scatter_free(v_free, m_v);
@@ -59,6 +67,14 @@ double IncrementalPotential::value(const VecX& v_free)
 {
     const VecX& v = full_velocity(v_free);
     m_x = m_q0 + m_c * v;
+    if (const energies::PartSums* sums = part_sums()) {
+        // The process's inertia, potential and damping parts, summed over the processes at once.
+        double value = m_system.mass->relative_kinetic_energy_of(v, m_v_tilde, *m_system.counted_vertices) +
+                       m_w * m_system.potential->part_value(m_x);
+        if (m_system.damping != nullptr) value += m_system.damping->part_value(v, m_w * m_c);
+        sums->sum(std::span(&value, 1));
+        return value;
+    }
     const VecX dv = v - m_v_tilde;
     double value = 0.5 * dv.dot(m_system.mass->multiply(dv)) + m_w * m_system.potential->value(m_x);
     if (m_system.damping != nullptr) value += m_system.damping->value(v, m_w * m_c);
@@ -69,9 +85,19 @@ void IncrementalPotential::gradient(const VecX& v_free, VecX& g)
 {
     const VecX& v = full_velocity(v_free);
     m_x = m_q0 + m_c * v;
-    VecX g_full = m_system.mass->multiply(v - m_v_tilde);
-    m_system.potential->add_gradient(m_x, m_w * m_c, g_full);
-    if (m_system.damping != nullptr) m_system.damping->add_gradient(v, m_w * m_c, g_full);
+    VecX g_full;
+    if (const energies::PartSums* sums = part_sums()) {
+        VecX part = VecX::Zero(v.size());
+        m_system.mass->add_relative_momentum_of(v, m_v_tilde, 1.0, *m_system.counted_vertices, part);
+        m_system.potential->add_part_gradient(m_x, m_w * m_c, part);
+        if (m_system.damping != nullptr) m_system.damping->add_part_gradient(v, m_w * m_c, part);
+        g_full = VecX::Zero(v.size());
+        sums->add(part, g_full);
+    } else {
+        g_full = m_system.mass->multiply(v - m_v_tilde);
+        m_system.potential->add_gradient(m_x, m_w * m_c, g_full);
+        if (m_system.damping != nullptr) m_system.damping->add_gradient(v, m_w * m_c, g_full);
+    }
     g = m_system.dofs().restrict_to_free(g_full);
 }
 
@@ -98,16 +124,26 @@ void IncrementalPotential::assemble(const VecX& v_free, VecX& g, optimization::S
 
     const VecX& v = full_velocity(v_free);
     m_x = m_q0 + m_c * v;
-    VecX g_full = m_system.mass->multiply(v - m_v_tilde);
     // ∇_v V(q₀ + c v) = c ∇V and ∇²_v = c² ∇²V: one assembly pass with weights w c (gradient)
     // and w c² (Hessian) would need two weights; scale the gradient afterwards instead.
-    VecX g_potential = VecX::Zero(g_full.size());
-    m_system.potential->add_gradient_hessian(m_x, m_w * m_c * m_c, g_potential, pattern, values, projection);
-    g_full += g_potential / m_c;
-    if (m_system.damping != nullptr) {
-        m_system.damping->add_gradient(v, m_w * m_c, g_full);
-        m_system.damping->add_hessian(m_w * m_c, values);
+    VecX g_full;
+    if (const energies::PartSums* sums = part_sums()) {
+        // c times the process's part of the gradient, summed over the processes at once.
+        VecX part = VecX::Zero(v.size());
+        m_system.mass->add_relative_momentum_of(v, m_v_tilde, m_c, *m_system.counted_vertices, part);
+        m_system.potential->add_part_gradient_hessian(m_x, m_w * m_c * m_c, part, pattern, values, projection);
+        if (m_system.damping != nullptr) m_system.damping->add_part_gradient(v, m_w * m_c * m_c, part);
+        g_full = VecX::Zero(v.size());
+        sums->add(part, g_full);
+        g_full /= m_c;
+    } else {
+        g_full = m_system.mass->multiply(v - m_v_tilde);
+        VecX g_potential = VecX::Zero(g_full.size());
+        m_system.potential->add_gradient_hessian(m_x, m_w * m_c * m_c, g_potential, pattern, values, projection);
+        g_full += g_potential / m_c;
+        if (m_system.damping != nullptr) m_system.damping->add_gradient(v, m_w * m_c, g_full);
     }
+    if (m_system.damping != nullptr) m_system.damping->add_hessian(m_w * m_c, values);
     g = m_system.dofs().restrict_to_free(g_full);
 }
 
@@ -128,10 +164,24 @@ double IncrementalPotential::value_scale(const VecX& v_free, double value)
 {
     const VecX& v = full_velocity(v_free);
     m_x = m_q0 + m_c * v;
-    const VecX dv = v - m_v_tilde;
-    double scale = 0.5 * dv.dot(m_system.mass->multiply(dv));
-    for (double term : m_system.potential->term_values(m_x)) scale += m_w * std::abs(term);
-    if (m_system.damping != nullptr) scale += m_system.damping->value(v, m_w * m_c);
+    double scale = 0;
+    if (const energies::PartSums* sums = part_sums()) {
+        // The inertia's part and the terms' parts, summed over the processes at once.
+        // The terms' parts, then the inertia's and the damping's (both ≥ 0).
+        std::vector<double> parts = m_system.potential->part_term_values(m_x);
+        const std::size_t terms = parts.size();
+        double non_negative = m_system.mass->relative_kinetic_energy_of(v, m_v_tilde, *m_system.counted_vertices);
+        if (m_system.damping != nullptr) non_negative += m_system.damping->part_value(v, m_w * m_c);
+        parts.push_back(non_negative);
+        sums->sum(parts);
+        scale = parts[terms];
+        for (std::size_t t = 0; t < terms; ++t) scale += m_w * std::abs(parts[t]);
+    } else {
+        const VecX dv = v - m_v_tilde;
+        scale = 0.5 * dv.dot(m_system.mass->multiply(dv));
+        for (double term : m_system.potential->term_values(m_x)) scale += m_w * std::abs(term);
+        if (m_system.damping != nullptr) scale += m_system.damping->value(v, m_w * m_c);
+    }
     return std::max(scale, std::abs(value));
 }
 

@@ -61,6 +61,9 @@ public:
 
 private:
     void assemble(const VecX& free, VecX& g, optimization::SparseMatrix& H, materials::PsdProjection projection);
+    /// Where the potential is a process's part (part_sums()): the sums over the processes, and
+    /// the vertices whose inertia this one counts; null for a whole body.
+    const energies::PartSums* part_sums() const;
 
     const MechanicalSystem& m_system;
     const VecX& m_q0;

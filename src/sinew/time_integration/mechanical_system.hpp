@@ -54,6 +54,11 @@ struct MechanicalSystem {
     /// (Model::begin_step); what belongs to the step's start is evaluated with them at its
     /// start, and they are then put back.
     std::function<void(double t)> place_obstacles;
+    /// Where the potential gives a process's part of a body spread over processes (its
+    /// part_sums() set): the vertices whose inertia this process counts, which the processes'
+    /// lists partition (its owned vertices). The step objectives then sum their inertia's part
+    /// with the potential's in one exchange. Null for a whole body.
+    const std::vector<int>* counted_vertices = nullptr;
     /// Damping, a dissipation term of the implicit step objectives (null: none). Whoever steps
     /// the system calls its begin_step(qₙ) at the start of every step (Simulation::advance).
     Damping* damping = nullptr;

@@ -214,6 +214,41 @@ TEST(MassMatrix, FreeMatrixIsTheMassOfTheWholeHessianPattern)
     }
 }
 
+// Processes that each count some vertices' rows of ½ (v − u)ᵀ M (v − u) and of M (v − u) (a
+// distributed run's owners) have parts that sum to the whole; a part touches only its rows.
+TEST(MassMatrix, RowsOfAPartitionOfTheVerticesSumToTheWholeKineticEnergyAndMomentum)
+{
+    const auto mesh = testing::jittered_block(2, 2, 1, 0.1, 3);
+    const int n = static_cast<int>(mesh.X.rows());
+    const VecX volume = VecX::LinSpaced(mesh.T.rows(), 1e-3, 2e-3), density = VecX::LinSpaced(mesh.T.rows(), 900, 1100);
+    const VecX v = VecX::LinSpaced(3 * n, -1, 2), u = VecX::LinSpaced(3 * n, 0.5, -0.25).array().sin();
+    std::vector<int> first, second;  // every third vertex, and the others
+    for (int i = 0; i < n; ++i) (i % 3 == 0 ? first : second).push_back(i);
+    for (MassLumping lumping : {MassLumping::LUMPED, MassLumping::CONSISTENT}) {
+        const Mass mass(mesh.T, n, volume, density, lumping);
+        const double whole = mass.kinetic_energy(v - u);
+        const double a = mass.relative_kinetic_energy_of(v, u, first), b = mass.relative_kinetic_energy_of(v, u, second);
+        EXPECT_NE(a, 0.0);
+        EXPECT_NE(b, 0.0);
+        EXPECT_NEAR(a + b, whole, 1e-14 * whole) << "lumping " << static_cast<int>(lumping);
+        const VecX held = VecX::Constant(3 * n, 7.0);
+        VecX of_first = held, of_second = held;
+        mass.add_relative_momentum_of(v, u, 2.0, first, of_first);
+        mass.add_relative_momentum_of(v, u, 2.0, second, of_second);
+        const VecX expected = 2.0 * mass.multiply(v - u);
+        EXPECT_LT((of_first - held + of_second - held - expected).norm(), 1e-14 * expected.norm());
+        for (int i : second) EXPECT_EQ(of_first.segment<3>(3 * i), held.segment<3>(3 * i)) << "vertex " << i;
+        EXPECT_EQ(mass.relative_kinetic_energy_of(v, u, {}), 0.0);
+        // The same with u = 0.
+        EXPECT_NEAR(mass.kinetic_energy_of(v, first) + mass.kinetic_energy_of(v, second), mass.kinetic_energy(v),
+                    1e-14 * mass.kinetic_energy(v));
+        VecX momentum = VecX::Zero(3 * n);
+        mass.add_momentum_of(v, 1.0, first, momentum);
+        mass.add_momentum_of(v, 1.0, second, momentum);
+        EXPECT_LT((momentum - mass.multiply(v)).norm(), 1e-14 * momentum.norm());
+    }
+}
+
 TEST(MassMatrix, LumpedAndConsistentCarryTheSameMassAndMoments)
 {
     const auto mesh = testing::jittered_block(2, 3, 2, 0.15, 7);
