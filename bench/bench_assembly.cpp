@@ -9,9 +9,11 @@
 ///                      no fused one)
 ///   objective          IncrementalPotential::gradient_hessian: what a Newton iteration
 ///                      assembles (mass, gravity, elastic with the exact Hessian)
-///   vertex_terms       the gradient of gravity, a nodal force and a spring (the vertex
-///                      terms) on every vertex, and `vertex_terms_owned64` on a 64th of them:
-///                      what one of 64 distributed ranks counts (VertexTerm::count_only)
+///   vertex_terms       what a step objective evaluates besides the elastic energy, once as
+///                      a value and once as a gradient: the vertex terms (gravity, a nodal
+///                      force, a spring) and the inertia ½ΔvᵀMΔv, M Δv, on every vertex; and
+///                      `vertex_terms_owned64` on a 64th of them, what one of 64 distributed
+///                      ranks counts (VertexTerm::count_only, Mass::*_of)
 /// all at the bent state of bench_support.hpp, with 1 and all threads for the last two.
 
 #include <fmt/format.h>
@@ -31,9 +33,18 @@ using materials::PsdProjection;
 
 enum class Pass { ENERGY, GRADIENT, GRAD_HESS_CLAMP, PSI_GRAD_HESS_CLAMP, OBJECTIVE, VERTEX_TERMS, VERTEX_TERMS_OWNED64 };
 
+/// The 64th of the body's vertices that a rank of 64 owns: a range in the middle of the numbering.
+std::vector<int> owned_by_one_of_64(const Problem& p)
+{
+    const int nv = static_cast<int>(p.model->rest_positions().size() / 3);
+    std::vector<int> own;
+    for (int v = nv / 2; v < nv / 2 + std::max(1, nv / 64); ++v) own.push_back(v);
+    return own;
+}
+
 /// The vertex terms of the body: its gravity, a nodal force and a spring, on every vertex or on
-/// the 64th of them that a rank of 64 owns (a range in the middle of the numbering).
-std::vector<std::unique_ptr<energies::VertexTerm>> vertex_terms(const Problem& p, bool owned64)
+/// `owned` alone (null: every vertex).
+std::vector<std::unique_ptr<energies::VertexTerm>> vertex_terms(const Problem& p, const std::vector<int>* owned)
 {
     const int nv = static_cast<int>(p.model->rest_positions().size() / 3);
     std::vector<std::unique_ptr<energies::VertexTerm>> terms;
@@ -44,11 +55,8 @@ std::vector<std::unique_ptr<energies::VertexTerm>> vertex_terms(const Problem& p
     auto springs = std::make_unique<energies::SpringHandles>(nv);
     springs->attach(nv / 2, Vec3::Zero(), 1e3);
     terms.push_back(std::move(springs));
-    if (owned64) {
-        std::vector<int> own;
-        for (int v = nv / 2; v < nv / 2 + std::max(1, nv / 64); ++v) own.push_back(v);
-        for (auto& term : terms) term->count_only(own);
-    }
+    if (owned != nullptr)
+        for (auto& term : terms) term->count_only(*owned);
     return terms;
 }
 
@@ -65,7 +73,8 @@ void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int
     const std::unique_ptr<time_integration::IncrementalPotential> objective = p.objective();
     const VecX v = VecX::Zero(p.num_free());
     VecX g_free;
-    const auto vertex = vertex_terms(p, pass == Pass::VERTEX_TERMS_OWNED64);
+    const std::vector<int> owned64 = owned_by_one_of_64(p);
+    const auto vertex = vertex_terms(p, pass == Pass::VERTEX_TERMS_OWNED64 ? &owned64 : nullptr);
     double energy = 0;
     for (auto _ : state) {
         switch (pass) {
@@ -87,10 +96,23 @@ void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int
             case Pass::OBJECTIVE:
                 objective->gradient_hessian(v, g_free, H);
                 break;
-            case Pass::VERTEX_TERMS:
-            case Pass::VERTEX_TERMS_OWNED64:
+            case Pass::VERTEX_TERMS: {
+                const VecX dv = x - p.model->rest_positions();
+                energy = 0.5 * dv.dot(p.model->mass().multiply(dv));
+                for (const auto& term : vertex) energy += term->value(x);
+                g = p.model->mass().multiply(x - p.model->rest_positions());
                 for (const auto& term : vertex) term->add_gradient(x, 1.0, g);
                 break;
+            }
+            case Pass::VERTEX_TERMS_OWNED64: {
+                const fem::Mass& mass = p.model->mass();
+                energy = mass.relative_kinetic_energy_of(x, p.model->rest_positions(), owned64);
+                for (const auto& term : vertex) energy += term->value(x);
+                g.setZero();
+                mass.add_relative_momentum_of(x, p.model->rest_positions(), 1.0, owned64, g);
+                for (const auto& term : vertex) term->add_gradient(x, 1.0, g);
+                break;
+            }
         }
         benchmark::DoNotOptimize(energy);
         benchmark::ClobberMemory();
