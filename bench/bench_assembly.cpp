@@ -13,7 +13,7 @@
 ///                      a value and once as a gradient: the vertex terms (gravity, a nodal
 ///                      force, a spring) and the inertia ½ΔvᵀMΔv, M Δv, on every vertex; and
 ///                      `vertex_terms_owned64` on a 64th of them, what one of 64 distributed
-///                      ranks counts (VertexTerm::count_only, Mass::*_of)
+///                      ranks counts (VertexTerm::count_only, Mass::part_kinetic_energy)
 /// all at the bent state of bench_support.hpp, with 1 and all threads for the last two.
 
 #include <fmt/format.h>
@@ -106,10 +106,10 @@ void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int
             }
             case Pass::VERTEX_TERMS_OWNED64: {
                 const fem::Mass& mass = p.model->mass();
-                energy = mass.relative_kinetic_energy_of(x, p.model->rest_positions(), owned64);
+                energy = mass.part_kinetic_energy(x, &p.model->rest_positions(), owned64, pattern);
                 for (const auto& term : vertex) energy += term->value(x);
                 g.setZero();
-                mass.add_relative_momentum_of(x, p.model->rest_positions(), 1.0, owned64, g);
+                mass.add_part_momentum(x, &p.model->rest_positions(), 1.0, owned64, pattern, g);
                 for (const auto& term : vertex) term->add_gradient(x, 1.0, g);
                 break;
             }

@@ -10,6 +10,7 @@ DistributedDamping::DistributedDamping(const Session& session, double alpha, dou
                                        const DistributedElastic& elastic, const VertexSum& vertex_sum,
                                        const std::vector<int>& own_vertices)
     : m_session(session), m_vertex_sum(vertex_sum), m_alpha(alpha), m_mass(mass), m_own_vertices(own_vertices),
+      m_share(elastic.local_pattern()),
       m_mass_share(alpha, 0.0, mass, elastic.local_energy(), elastic.local_tets(),
                   elastic.local_pattern().dofs().num_full() / 3, elastic.local_pattern()),
       m_stiffness_part(0.0, beta, mass, elastic.local_energy(), elastic.local_tets(),
@@ -27,14 +28,14 @@ void DistributedDamping::begin_step(const VecX& q)
 
 double DistributedDamping::part_value(const VecX& v, double s) const
 {
-    double part = s * m_alpha * m_mass.kinetic_energy_of(v, m_own_vertices);
+    double part = s * m_alpha * m_mass.part_kinetic_energy(v, nullptr, m_own_vertices, m_share);
     if (m_stiffness_part.beta() != 0) part += m_stiffness_part.value(v, s);
     return part;
 }
 
 void DistributedDamping::add_part_gradient(const VecX& v, double s, VecX& part) const
 {
-    if (m_alpha != 0) m_mass.add_momentum_of(v, s * m_alpha, m_own_vertices, part);
+    if (m_alpha != 0) m_mass.add_part_momentum(v, nullptr, s * m_alpha, m_own_vertices, m_share, part);
     if (m_stiffness_part.beta() != 0) m_stiffness_part.add_gradient(v, s, part);
 }
 

@@ -2,15 +2,15 @@
 /// @file
 /// Rayleigh damping C = αM + βK (time_integration/rayleigh_damping.hpp) on the distributed
 /// path. The mass part is counted like the step's inertia: each rank's value and gradient are
-/// the rows of αM of the vertices it owns, and it adds its share of αM to the Hessian (its
-/// elements' blocks, or the vertex blocks it owns with a lumped mass). The stiffness part is spread like
-/// the elastic energy: each rank holds K of its own elements only (assembled at the start of
-/// each step, with no communication), vᵀKv is summed over the ranks in rank order, K v is
-/// summed per vertex like the elastic gradient (VertexSum), and βK's free-DOF entries join the
-/// rank's share of the Hessian. So no rank assembles or stores the whole body's K, and the
-/// per-step cost of K falls with the rank count as the element work does. The step objective
-/// takes the rank's parts (part_value, add_part_gradient) and sums them with the rest of its
-/// parts, in one exchange.
+/// the rows of αM of the vertices it owns (a consistent αM: its elements' blocks), and it adds
+/// its share of αM to the Hessian (its elements' blocks, or the vertex blocks it owns with a
+/// lumped mass). The stiffness part is spread like the elastic energy: each rank holds K of its
+/// own elements only (assembled at the start of each step, with no communication), and its
+/// vᵀKv and K v are its part. The step objective takes the rank's parts (part_value,
+/// add_part_gradient) and sums them with the rest of its parts in one exchange (values in rank
+/// order, gradients per vertex by VertexSum); βK's free-DOF entries join the rank's share of the
+/// Hessian. So no rank assembles or stores the whole body's K, and the per-step cost of K falls
+/// with the rank count as the element work does.
 
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/vertex_sum.hpp>
@@ -55,6 +55,7 @@ private:
     double m_alpha;
     const fem::Mass& m_mass;
     const std::vector<int>& m_own_vertices;
+    const fem::HessianPattern& m_share;  // the rank's elements, whose blocks of a consistent αM it counts
     time_integration::RayleighDamping m_mass_share;      // αM's Hessian share
     time_integration::RayleighDamping m_stiffness_part;  // βK, the rank's elements
     int m_num_dofs;

@@ -1,5 +1,6 @@
 #include <sinew/fem/mass_matrix.hpp>
 
+#include <array>
 #include <vector>
 
 #include <sinew/common/error.hpp>
@@ -67,50 +68,59 @@ double Mass::kinetic_energy(const VecX& v) const { return 0.5 * v.dot(multiply(v
 
 namespace {
 
-/// (M w) at vertex i, w given by its vertices' 3-vectors w(j): M = M_scalar ⊗ I₃, the consistent
-/// matrix stored with both triangles, so its column i is its row i.
-template <typename Velocity>
-Vec3 momentum_at(const Eigen::SparseMatrix<double>& consistent, const VecX& vertex_masses, MassLumping lumping,
-                 const Velocity& w, int i)
+/// w at vertex j: v − u there (u null: v).
+Vec3 relative(const VecX& v, const VecX* u, Eigen::Index j)
 {
-    if (lumping == MassLumping::LUMPED) return vertex_masses[i] * w(i);
-    Vec3 momentum = Vec3::Zero();
-    for (Eigen::SparseMatrix<double>::InnerIterator it(consistent, i); it; ++it)
-        momentum += it.value() * w(static_cast<int>(it.row()));
+    return u == nullptr ? Vec3(v.segment<3>(3 * j)) : Vec3(v.segment<3>(3 * j) - u->segment<3>(3 * j));
+}
+
+/// (M_e w) at the element's four vertices, M_e = ρW/20·(1 + δ_ab) ⊗ I₃: ρW/20·(Σ_b w_b + w_a).
+std::array<Vec3, 4> element_momentum(double element_mass, const std::array<Vec3, 4>& w)
+{
+    const Vec3 sum = w[0] + w[1] + w[2] + w[3];
+    std::array<Vec3, 4> momentum;
+    for (int a = 0; a < 4; ++a) momentum[static_cast<std::size_t>(a)] = element_mass / 20 * (sum + w[static_cast<std::size_t>(a)]);
     return momentum;
 }
 
 }  // namespace
 
-double Mass::relative_kinetic_energy_of(const VecX& v, const VecX& u, std::span<const int> vertices) const
+double Mass::part_kinetic_energy(const VecX& v, const VecX* u, std::span<const int> vertices,
+                                 const HessianPattern& share) const
 {
-    const auto w = [&](int j) -> Vec3 { return v.segment<3>(3 * j) - u.segment<3>(3 * j); };
-    return 0.5 * deterministic_sum(vertices.size(), [&](std::size_t k) {
-               const int i = vertices[k];
-               return w(i).dot(momentum_at(m_consistent, m_vertex_masses, m_lumping, w, i));
+    if (m_lumping == MassLumping::LUMPED)
+        return 0.5 * deterministic_sum(vertices.size(), [&](std::size_t k) {
+                   const Vec3 w = relative(v, u, vertices[k]);
+                   return m_vertex_masses[vertices[k]] * w.squaredNorm();
+               });
+    const Tets& T = share.tets();
+    return 0.5 * deterministic_sum(static_cast<std::size_t>(T.rows()), [&](std::size_t e) {
+               std::array<Vec3, 4> w;
+               for (int a = 0; a < 4; ++a)
+                   w[static_cast<std::size_t>(a)] = relative(v, u, T(static_cast<Eigen::Index>(e), a));
+               const double element_mass = m_element_mass[share.mesh_element(static_cast<int>(e))];
+               const std::array<Vec3, 4> momentum = element_momentum(element_mass, w);
+               double energy = 0;
+               for (std::size_t a = 0; a < 4; ++a) energy += w[a].dot(momentum[a]);
+               return energy;
            });
 }
 
-void Mass::add_relative_momentum_of(const VecX& v, const VecX& u, double scale, std::span<const int> vertices,
-                                    VecX& out) const
+void Mass::add_part_momentum(const VecX& v, const VecX* u, double scale, std::span<const int> vertices,
+                             const HessianPattern& share, VecX& out) const
 {
-    const auto w = [&](int j) -> Vec3 { return v.segment<3>(3 * j) - u.segment<3>(3 * j); };
-    for (int i : vertices) out.segment<3>(3 * i) += scale * momentum_at(m_consistent, m_vertex_masses, m_lumping, w, i);
-}
-
-double Mass::kinetic_energy_of(const VecX& v, std::span<const int> vertices) const
-{
-    const auto w = [&](int j) -> Vec3 { return v.segment<3>(3 * j); };
-    return 0.5 * deterministic_sum(vertices.size(), [&](std::size_t k) {
-               const int i = vertices[k];
-               return w(i).dot(momentum_at(m_consistent, m_vertex_masses, m_lumping, w, i));
-           });
-}
-
-void Mass::add_momentum_of(const VecX& v, double scale, std::span<const int> vertices, VecX& out) const
-{
-    const auto w = [&](int j) -> Vec3 { return v.segment<3>(3 * j); };
-    for (int i : vertices) out.segment<3>(3 * i) += scale * momentum_at(m_consistent, m_vertex_masses, m_lumping, w, i);
+    if (m_lumping == MassLumping::LUMPED) {
+        for (int i : vertices) out.segment<3>(3 * i) += (scale * m_vertex_masses[i]) * relative(v, u, i);
+        return;
+    }
+    const Tets& T = share.tets();
+    for (Eigen::Index e = 0; e < T.rows(); ++e) {
+        std::array<Vec3, 4> w;
+        for (int a = 0; a < 4; ++a) w[static_cast<std::size_t>(a)] = relative(v, u, T(e, a));
+        const std::array<Vec3, 4> momentum =
+            element_momentum(m_element_mass[share.mesh_element(static_cast<int>(e))], w);
+        for (int a = 0; a < 4; ++a) out.segment<3>(3 * T(e, a)) += scale * momentum[static_cast<std::size_t>(a)];
+    }
 }
 
 void Mass::add_to_hessian(const HessianPattern& pattern, double scale, std::span<double> values) const

@@ -45,16 +45,18 @@ public:
     VecX multiply(const VecX& v) const;
     /// ½ vᵀ M v.
     double kinetic_energy(const VecX& v) const;
-    /// The rows of `vertices` of ½ (v − u)ᵀ M (v − u): ½ Σᵢ (vᵢ − uᵢ)·(M (v − u))ᵢ over them.
-    /// Processes whose vertex lists partition the body's have parts summing to the whole; each
-    /// costs O(its vertices' rows), no 3#V vector made.
-    double relative_kinetic_energy_of(const VecX& v, const VecX& u, std::span<const int> vertices) const;
-    /// out += scale·(M (v − u)) on the DOFs of `vertices`, its other entries untouched.
-    void add_relative_momentum_of(const VecX& v, const VecX& u, double scale, std::span<const int> vertices,
-                                  VecX& out) const;
-    /// The same with u = 0: the rows of `vertices` of ½ vᵀ M v, and out += scale·(M v) there.
-    double kinetic_energy_of(const VecX& v, std::span<const int> vertices) const;
-    void add_momentum_of(const VecX& v, double scale, std::span<const int> vertices, VecX& out) const;
+    /// A process's part of ½ (v − u)ᵀ M (v − u) (u null: zero), the processes' parts summing
+    /// to it: a lumped mass's rows of `vertices` (the vertices the process owns), a consistent
+    /// mass's blocks of the elements of `share` (the process's share of the Hessian pattern; a
+    /// consistent row reaches every vertex of the elements around its vertex, which that
+    /// vertex's owner need not hold, while an element's block reads its own vertices alone).
+    /// O(its vertices or elements), no 3#V vector made.
+    double part_kinetic_energy(const VecX& v, const VecX* u, std::span<const int> vertices,
+                               const class HessianPattern& share) const;
+    /// out += scale·(the same part of M (v − u)): on the DOFs of `vertices` (lumped) or of
+    /// `share`'s elements (consistent), its other entries untouched.
+    void add_part_momentum(const VecX& v, const VecX* u, double scale, std::span<const int> vertices,
+                           const class HessianPattern& share, VecX& out) const;
     /// Adds scale·M restricted to the free DOFs into the Hessian values of `pattern`; for a
     /// share's pattern, the share's part of M (its elements; with a lumped mass, the vertex
     /// blocks it adds), so the shares sum to M.

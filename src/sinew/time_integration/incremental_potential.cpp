@@ -69,7 +69,7 @@ double IncrementalPotential::value(const VecX& v_free)
     m_x = m_q0 + m_c * v;
     if (const energies::PartSums* sums = part_sums()) {
         // The process's inertia, potential and damping parts, summed over the processes at once.
-        double value = m_system.mass->relative_kinetic_energy_of(v, m_v_tilde, *m_system.counted_vertices) +
+        double value = m_system.mass->part_kinetic_energy(v, &m_v_tilde, *m_system.counted_vertices, *m_system.pattern) +
                        m_w * m_system.potential->part_value(m_x);
         if (m_system.damping != nullptr) value += m_system.damping->part_value(v, m_w * m_c);
         sums->sum(std::span(&value, 1));
@@ -88,7 +88,7 @@ void IncrementalPotential::gradient(const VecX& v_free, VecX& g)
     VecX g_full;
     if (const energies::PartSums* sums = part_sums()) {
         VecX part = VecX::Zero(v.size());
-        m_system.mass->add_relative_momentum_of(v, m_v_tilde, 1.0, *m_system.counted_vertices, part);
+        m_system.mass->add_part_momentum(v, &m_v_tilde, 1.0, *m_system.counted_vertices, *m_system.pattern, part);
         m_system.potential->add_part_gradient(m_x, m_w * m_c, part);
         if (m_system.damping != nullptr) m_system.damping->add_part_gradient(v, m_w * m_c, part);
         g_full = VecX::Zero(v.size());
@@ -130,7 +130,7 @@ void IncrementalPotential::assemble(const VecX& v_free, VecX& g, optimization::S
     if (const energies::PartSums* sums = part_sums()) {
         // c times the process's part of the gradient, summed over the processes at once.
         VecX part = VecX::Zero(v.size());
-        m_system.mass->add_relative_momentum_of(v, m_v_tilde, m_c, *m_system.counted_vertices, part);
+        m_system.mass->add_part_momentum(v, &m_v_tilde, m_c, *m_system.counted_vertices, *m_system.pattern, part);
         m_system.potential->add_part_gradient_hessian(m_x, m_w * m_c * m_c, part, pattern, values, projection);
         if (m_system.damping != nullptr) m_system.damping->add_part_gradient(v, m_w * m_c * m_c, part);
         g_full = VecX::Zero(v.size());
@@ -170,7 +170,7 @@ double IncrementalPotential::value_scale(const VecX& v_free, double value)
         // The terms' parts, then the inertia's and the damping's (both ≥ 0).
         std::vector<double> parts = m_system.potential->part_term_values(m_x);
         const std::size_t terms = parts.size();
-        double non_negative = m_system.mass->relative_kinetic_energy_of(v, m_v_tilde, *m_system.counted_vertices);
+        double non_negative = m_system.mass->part_kinetic_energy(v, &m_v_tilde, *m_system.counted_vertices, *m_system.pattern);
         if (m_system.damping != nullptr) non_negative += m_system.damping->part_value(v, m_w * m_c);
         parts.push_back(non_negative);
         sums->sum(parts);

@@ -214,38 +214,67 @@ TEST(MassMatrix, FreeMatrixIsTheMassOfTheWholeHessianPattern)
     }
 }
 
-// Processes that each count some vertices' rows of ½ (v − u)ᵀ M (v − u) and of M (v − u) (a
-// distributed run's owners) have parts that sum to the whole; a part touches only its rows.
-TEST(MassMatrix, RowsOfAPartitionOfTheVerticesSumToTheWholeKineticEnergyAndMomentum)
+// Processes that each count their part of ½ (v − u)ᵀ M (v − u) and of M (v − u) (a distributed
+// run's ranks: a lumped mass's rows of the vertices each owns, a consistent mass's blocks of each
+// one's elements) have parts that sum to the whole. A lumped part touches only its vertices'
+// rows, a consistent one only its elements' vertices.
+TEST(MassMatrix, PartsOfTheProcessesSumToTheWholeKineticEnergyAndMomentum)
 {
     const auto mesh = testing::jittered_block(2, 2, 1, 0.1, 3);
     const int n = static_cast<int>(mesh.X.rows());
-    const VecX volume = VecX::LinSpaced(mesh.T.rows(), 1e-3, 2e-3), density = VecX::LinSpaced(mesh.T.rows(), 900, 1100);
+    const int num_tets = static_cast<int>(mesh.T.rows());
+    const VecX volume = VecX::LinSpaced(num_tets, 1e-3, 2e-3), density = VecX::LinSpaced(num_tets, 900, 1100);
     const VecX v = VecX::LinSpaced(3 * n, -1, 2), u = VecX::LinSpaced(3 * n, 0.5, -0.25).array().sin();
-    std::vector<int> first, second;  // every third vertex, and the others
-    for (int i = 0; i < n; ++i) (i % 3 == 0 ? first : second).push_back(i);
+    const DofMap dofs(std::vector<bool>(static_cast<std::size_t>(3 * n), false));
+    // Two processes: every third element and vertex, and the others.
+    std::vector<HessianPattern> shares;
+    std::vector<std::vector<int>> vertices(2);
+    for (int r = 0; r < 2; ++r) {
+        HessianShare share;
+        for (int e = 0; e < num_tets; ++e)
+            if ((e % 3 == 0) == (r == 0)) share.elements.push_back(e);
+        share.vertex_blocks.assign(static_cast<std::size_t>(n), 0);
+        shares.emplace_back(mesh.T, n, dofs, share);
+    }
+    for (int i = 0; i < n; ++i) vertices[i % 3 == 0 ? 0 : 1].push_back(i);
     for (MassLumping lumping : {MassLumping::LUMPED, MassLumping::CONSISTENT}) {
+        SCOPED_TRACE(lumping == MassLumping::LUMPED ? "lumped" : "consistent");
         const Mass mass(mesh.T, n, volume, density, lumping);
-        const double whole = mass.kinetic_energy(v - u);
-        const double a = mass.relative_kinetic_energy_of(v, u, first), b = mass.relative_kinetic_energy_of(v, u, second);
-        EXPECT_NE(a, 0.0);
-        EXPECT_NE(b, 0.0);
-        EXPECT_NEAR(a + b, whole, 1e-14 * whole) << "lumping " << static_cast<int>(lumping);
-        const VecX held = VecX::Constant(3 * n, 7.0);
-        VecX of_first = held, of_second = held;
-        mass.add_relative_momentum_of(v, u, 2.0, first, of_first);
-        mass.add_relative_momentum_of(v, u, 2.0, second, of_second);
-        const VecX expected = 2.0 * mass.multiply(v - u);
-        EXPECT_LT((of_first - held + of_second - held - expected).norm(), 1e-14 * expected.norm());
-        for (int i : second) EXPECT_EQ(of_first.segment<3>(3 * i), held.segment<3>(3 * i)) << "vertex " << i;
-        EXPECT_EQ(mass.relative_kinetic_energy_of(v, u, {}), 0.0);
-        // The same with u = 0.
-        EXPECT_NEAR(mass.kinetic_energy_of(v, first) + mass.kinetic_energy_of(v, second), mass.kinetic_energy(v),
-                    1e-14 * mass.kinetic_energy(v));
-        VecX momentum = VecX::Zero(3 * n);
-        mass.add_momentum_of(v, 1.0, first, momentum);
-        mass.add_momentum_of(v, 1.0, second, momentum);
-        EXPECT_LT((momentum - mass.multiply(v)).norm(), 1e-14 * momentum.norm());
+        for (const VecX* reference : {&u, static_cast<const VecX*>(nullptr)}) {
+            const VecX w = reference != nullptr ? VecX(v - u) : v;
+            const double whole = mass.kinetic_energy(w);
+            const VecX expected = 2.0 * mass.multiply(w);
+            const VecX held = VecX::Constant(3 * n, 7.0);
+            double sum = 0;
+            VecX momentum = VecX::Zero(3 * n);
+            for (int r = 0; r < 2; ++r) {
+                const double part = mass.part_kinetic_energy(v, reference, vertices[static_cast<std::size_t>(r)],
+                                                             shares[static_cast<std::size_t>(r)]);
+                EXPECT_NE(part, 0.0);
+                sum += part;
+                VecX of_part = held;
+                mass.add_part_momentum(v, reference, 2.0, vertices[static_cast<std::size_t>(r)],
+                                       shares[static_cast<std::size_t>(r)], of_part);
+                momentum += of_part - held;
+                // What the part touches: its vertices (lumped), its elements' vertices (consistent).
+                std::vector<bool> touched(static_cast<std::size_t>(n), false);
+                if (lumping == MassLumping::LUMPED)
+                    for (int i : vertices[static_cast<std::size_t>(r)]) touched[static_cast<std::size_t>(i)] = true;
+                else
+                    for (Eigen::Index e = 0; e < shares[static_cast<std::size_t>(r)].tets().rows(); ++e)
+                        for (int a = 0; a < 4; ++a)
+                            touched[static_cast<std::size_t>(shares[static_cast<std::size_t>(r)].tets()(e, a))] = true;
+                for (int i = 0; i < n; ++i) {
+                    if (!touched[static_cast<std::size_t>(i)]) {
+                        EXPECT_EQ(of_part.segment<3>(3 * i), held.segment<3>(3 * i)) << "vertex " << i;
+                    }
+                }
+            }
+            EXPECT_NEAR(sum, whole, 1e-14 * whole);
+            EXPECT_LT((momentum - expected).norm(), 1e-14 * expected.norm());
+        }
+        const HessianPattern nothing(mesh.T, n, dofs, HessianShare{{}, std::vector<char>(static_cast<std::size_t>(n), 0)});
+        EXPECT_EQ(mass.part_kinetic_energy(v, &u, {}, nothing), 0.0);
     }
 }
 
