@@ -4,6 +4,7 @@
 // quasi-static potential likewise.
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -131,7 +132,7 @@ private:
 // Where the potential is a process's part, the step's inertia is one too: the rows of the
 // vertices the process counts, summed with the potential's parts in the same exchange. Three
 // processes holding the whole body each (every vertex counted) make three times the whole
-// objective's value, gradient and value scale, one exchange each; the Hessian stays the
+// objective's value, gradient, value scale and dot products, one exchange each; the Hessian stays the
 // process's part (the linear solver sums the processes' matrices). With Rayleigh damping, its
 // part joins the same sum.
 TEST(IncrementalPotential, AProcesssPartSumsItsInertiaWithThePotentialsInOneExchange)
@@ -160,6 +161,9 @@ TEST(IncrementalPotential, AProcesssPartSumsItsInertiaWithThePotentialsInOneExch
         time_integration::MechanicalSystem part_system = system;
         part_system.potential = &potential;
         part_system.counted_vertices = &every_vertex;
+        std::vector<int> every_free_dof(static_cast<std::size_t>(system.dofs().num_free()));
+        std::iota(every_free_dof.begin(), every_free_dof.end(), 0);
+        part_system.counted_free_dofs = &every_free_dof;
         time_integration::IncrementalPotential part(part_system, q, v, h, 1.0, q, mass_entries);
 
         VecX v_free = system.dofs().restrict_to_free(v);
@@ -183,6 +187,16 @@ TEST(IncrementalPotential, AProcesssPartSumsItsInertiaWithThePotentialsInOneExch
                     1e-12 * whole.value_scale(v_free, 0.0))
             << mass;
         EXPECT_EQ(three.exchanges, 4) << mass;
+        // The minimizer's dot products and the stopping measure: three times the whole's, one
+        // exchange each (the measure is a root of a sum: √3 times).
+        EXPECT_NEAR(part.dot(g, g2), 3 * whole.dot(g, g2), 1e-12 * g.dot(g2));
+        EXPECT_NEAR(part.stopping_measure(v_free, g), std::sqrt(3.0) * whole.stopping_measure(v_free, g),
+                    1e-12 * whole.stopping_measure(v_free, g));
+        EXPECT_TRUE(part.all_finite(g));
+        EXPECT_EQ(three.exchanges, 7) << mass;
+        VecX not_finite = g;
+        not_finite[0] = std::numeric_limits<double>::quiet_NaN();
+        EXPECT_FALSE(part.all_finite(not_finite));
 
         part_system.counted_vertices = nullptr;  // a part of the potential, but no inertia's
         time_integration::IncrementalPotential no_rows(part_system, q, v, h, 1.0, q, mass_entries);

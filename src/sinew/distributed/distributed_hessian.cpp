@@ -107,6 +107,21 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
         VecDestroy(&coordinates);
     }
     check(VecScatterCreateToAll(m_x, &m_to_all, &m_x_all), "VecScatterCreateToAll");
+    // A direction reaches the free DOFs of the rank's element vertices alone.
+    std::vector<PetscInt> local_global;
+    for (int v : ownership.vertices.at(static_cast<std::size_t>(rank)))
+        for (int c = 0; c < 3; ++c)
+            if (const int k = dofs.free_index(3 * v + c); k >= 0) {
+                m_local_free.push_back(k);
+                local_global.push_back(ownership.global_index[static_cast<std::size_t>(k)]);
+            }
+    check(VecCreateSeq(PETSC_COMM_SELF, static_cast<PetscInt>(local_global.size()), &m_x_local), "VecCreateSeq");
+    IS local_indices = nullptr;
+    check(ISCreateGeneral(PETSC_COMM_SELF, static_cast<PetscInt>(local_global.size()), local_global.data(),
+                          PETSC_COPY_VALUES, &local_indices),
+          "ISCreateGeneral");
+    check(VecScatterCreate(m_x, local_indices, m_x_local, nullptr, &m_to_local), "VecScatterCreate");
+    ISDestroy(&local_indices);
 
     check(KSPCreate(PETSC_COMM_WORLD, &m_ksp), "KSPCreate");
     check(KSPSetType(m_ksp, KSPCG), "KSPSetType");
@@ -130,6 +145,8 @@ DistributedHessian::~DistributedHessian()
     KSPDestroy(&m_ksp);
     VecScatterDestroy(&m_to_all);
     VecDestroy(&m_x_all);
+    VecScatterDestroy(&m_to_local);
+    VecDestroy(&m_x_local);
     VecDestroy(&m_x);
     VecDestroy(&m_b);
     MatDestroy(&m_H);
@@ -240,16 +257,15 @@ VecX DistributedHessian::solve(const VecX& b)
     m_found_indefinite = reason == KSP_DIVERGED_INDEFINITE_MAT || reason == KSP_DIVERGED_INDEFINITE_PC;
 
     const auto scatter_start = Clock::now();
-    check(VecScatterBegin(m_to_all, m_x, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
-    check(VecScatterEnd(m_to_all, m_x, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    check(VecScatterBegin(m_to_local, m_x, m_x_local, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+    check(VecScatterEnd(m_to_local, m_x, m_x_local, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
     m_statistics.scatter_seconds += seconds_since(scatter_start);
     VecX d = VecX::Zero(b.size());
     if (reason > 0 || reason == KSP_DIVERGED_ITS) {
-        const PetscScalar* all = nullptr;
-        check(VecGetArrayRead(m_x_all, &all), "VecGetArrayRead");
-        const std::vector<int>& G = m_ownership.global_index;
-        for (Eigen::Index i = 0; i < d.size(); ++i) d[i] = all[G[static_cast<std::size_t>(i)]];
-        check(VecRestoreArrayRead(m_x_all, &all), "VecRestoreArrayRead");
+        const PetscScalar* local = nullptr;
+        check(VecGetArrayRead(m_x_local, &local), "VecGetArrayRead");
+        for (std::size_t i = 0; i < m_local_free.size(); ++i) d[m_local_free[i]] = local[i];
+        check(VecRestoreArrayRead(m_x_local, &local), "VecRestoreArrayRead");
     }
     if (reason < 0 && !m_warned && m_session.rank() == 0) {
         warn("PETSc KSP did not converge ({} after {} iterations){}", KSPConvergedReasons[reason], iterations,
@@ -261,6 +277,27 @@ VecX DistributedHessian::solve(const VecX& b)
     }
     m_statistics.solve_seconds += seconds_since(start);
     return d;
+}
+
+void DistributedHessian::complete(VecX& free)
+{
+    const auto start = Clock::now();
+    const std::vector<int>& free_of_global = m_ownership.free_of_global;
+    // Through m_b, which the next solve fills anew (m_x may be its warm start).
+    PetscScalar* owned = nullptr;
+    check(VecGetArray(m_b, &owned), "VecGetArray");
+    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = free[free_of_global[static_cast<std::size_t>(g)]];
+    check(VecRestoreArray(m_b, &owned), "VecRestoreArray");
+    check(VecScatterBegin(m_to_all, m_b, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
+    check(VecScatterEnd(m_to_all, m_b, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
+    const PetscScalar* all = nullptr;
+    check(VecGetArrayRead(m_x_all, &all), "VecGetArrayRead");
+    const std::vector<int>& G = m_ownership.global_index;
+    for (Eigen::Index i = 0; i < free.size(); ++i) free[i] = all[G[static_cast<std::size_t>(i)]];
+    check(VecRestoreArrayRead(m_x_all, &all), "VecRestoreArrayRead");
+    ++m_statistics.completions;
+    m_statistics.complete_doubles_received += static_cast<double>(free.size() - (m_end - m_begin));
+    m_statistics.complete_seconds += seconds_since(start);
 }
 
 }  // namespace sinew::distributed

@@ -42,7 +42,10 @@ struct SolveStatistics {
     int reuse_failures = 0;  ///< solves with a kept preconditioner that had to be redone
     double setup_seconds = 0;  ///< zeroing the matrix, KSPSetOperators
     double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup) and the scatter below
-    double scatter_seconds = 0;  ///< the solution scattered to every rank (VecScatterCreateToAll)
+    double scatter_seconds = 0;  ///< each solution scattered to the rank's element DOFs
+    int completions = 0;  ///< solves' results made whole on every rank (complete())
+    double complete_seconds = 0;  ///< their gathers
+    double complete_doubles_received = 0;  ///< the entries other ranks own, per completion
     double element_assembly_seconds = 0;  ///< the shares' insertion and assembly (with the ghost rows' communication)
 };
 
@@ -74,12 +77,18 @@ public:
     void shift_diagonal(double delta);
     /// The mean |H_jj| over every free DOF, the same on every rank. Collective.
     double mean_abs_diagonal() const;
-    /// d with H d = b (serial numbering; b the same on every rank); the same d on every rank.
-    /// A KSP that stops at its iteration cap returns its last iterate (a descent direction of
-    /// an SPD system); one that breaks down returns zero, which the minimizer replaces by −g
-    /// (after shifts of H's diagonal, where CG found it indefinite: found_indefinite()).
-    /// Collective.
+    /// d with H d = b (serial numbering; b read on the DOFs the rank owns), on the free DOFs
+    /// of the rank's elements alone (its owned DOFs and its ghosts, the same there on every
+    /// rank that holds them; zero elsewhere): all that a step objective reads (its gradient
+    /// sums reach no others either), so no rank receives the whole direction. A KSP that
+    /// stops at its iteration cap returns its last iterate (a descent direction of an SPD
+    /// system); one that breaks down returns zero, which the minimizer replaces by −g (after
+    /// shifts of H's diagonal, where CG found it indefinite: found_indefinite()). Collective.
     VecX solve(const VecX& b);
+    /// Makes a free vector (serial numbering) whole on every rank, each entry its owner's:
+    /// a solve's result, once its minimization is done (MechanicalSystem::complete_free).
+    /// Collective.
+    void complete(VecX& free);
     /// Whether the last solve found H or its preconditioner not positive definite.
     bool found_indefinite() const { return m_found_indefinite; }
 
@@ -99,8 +108,11 @@ private:
     KSP m_ksp = nullptr;
     Vec m_b = nullptr;
     Vec m_x = nullptr;
-    Vec m_x_all = nullptr;  // every entry, on every rank
+    Vec m_x_all = nullptr;  // every entry, on every rank (complete())
     VecScatter m_to_all = nullptr;
+    std::vector<int> m_local_free;  // the free DOFs of the rank's elements' vertices, ascending
+    Vec m_x_local = nullptr;        // their entries of m_x (solve())
+    VecScatter m_to_local = nullptr;
     bool m_warned = false;
     bool m_found_indefinite = false;
     bool m_reuse = false;  // keep earlier matrices' preconditioners while they serve

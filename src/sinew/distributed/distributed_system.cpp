@@ -33,6 +33,10 @@ public:
         }
     }
     void add(const VecX& part, VecX& total) const override { m_vertex_sum.add(part, total); }
+    void add_to_own_vertices(const VecX& part, VecX& total) const override
+    {
+        m_vertex_sum.add_to_own_vertices(part, total);
+    }
     double min(double value) const override { return m_session.min(value); }
 
 private:
@@ -141,6 +145,13 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     // The step objectives' inertia: the rank's owned vertices' rows of M, summed with the
     // potential's parts.
     m_system.counted_vertices = &m_own_vertices;
+    for (int v : m_own_vertices)
+        for (int c = 0; c < 3; ++c)
+            if (const int k = model.dofs().free_index(3 * v + c); k >= 0) m_own_free_dofs.push_back(k);
+    m_system.counted_free_dofs = &m_own_free_dofs;
+    // The step objectives' gradients and directions reach the rank's element vertices alone
+    // (add_to_own_vertices, DistributedHessian::solve); each solve's result is made whole once.
+    m_system.complete_free = [hessian = m_hessian.get()](VecX& free) { hessian->complete(free); };
     // Damping's value and gradient: αM counted on the owned vertices like the inertia, βK the
     // ranks' elements' (no rank assembles the whole body's K, which the model's own damping
     // would do every step).
@@ -215,7 +226,10 @@ std::string DistributedSystem::rank_report() const
                              static_cast<double>(s.reuse_failures),
                              static_cast<double>(m_surface_terms.empty() ? 0 : m_surface_terms.front()->own_vertices()),
                              surface_seconds(&SurfaceShare::evaluation_seconds),
-                             surface_seconds(&SurfaceShare::exchange_seconds)};
+                             surface_seconds(&SurfaceShare::exchange_seconds),
+                             static_cast<double>(s.completions),
+                             s.complete_seconds,
+                             s.complete_doubles_received * sizeof(double) / 1e6};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -235,9 +249,9 @@ std::string DistributedSystem::rank_report() const
             report += fmt::format("; contact and friction on {:.0f} of the {} surface vertices {:.3f} s (exchanges "
                                   "{:.3f} s)",
                                   v[18], m_surface_vertices, v[19], v[20]);
-        report += fmt::format("; replicated vectors: {:.0f} gradient sums {:.3f} s ({:.1f} MB received), "
-                              "direction scatters {:.3f} s",
-                              v[12], v[13], v[14], v[15]);
+        report += fmt::format("; vector exchanges: {:.0f} gradient sums {:.3f} s ({:.3f} MB received), "
+                              "direction scatters {:.3f} s, {:.0f} solutions made whole {:.3f} s ({:.3f} MB received)",
+                              v[12], v[13], v[14], v[15], v[21], v[22], v[23]);
         report += fmt::format("; peak memory {:.1f} MB once set up, {:.1f} MB so far", v[10], v[11]);
         report += '\n';
     }

@@ -97,6 +97,7 @@ private:
     class RankParts;
     std::unique_ptr<RankParts> m_part_sums;  // the sums of m_potential's parts
     std::vector<int> m_own_vertices;         // what the vertex terms and the inertia count
+    std::vector<int> m_own_free_dofs;        // their free DOFs: what the step objectives' dot products count
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;
     std::unique_ptr<DistributedDamping> m_damping;

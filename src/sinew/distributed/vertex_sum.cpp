@@ -54,6 +54,7 @@ VertexSum::VertexSum(const Session& session, const DofOwnership& ownership)
         if (static_cast<int>(r) != rank)
             for (int v : ownership.vertices[r]) ghost_contributions += owner[static_cast<std::size_t>(v)] == rank;
     m_doubles_per_call = 3.0 * (ghost_contributions + num_vertices - num_owned);
+    m_doubles_per_own_call = 3.0 * (ghost_contributions + static_cast<double>(ghosts.size()));
 
     m_petsc = std::make_unique<Vectors>();
     check(VecCreateGhostBlock(PETSC_COMM_WORLD, 3, 3 * num_owned, 3 * num_vertices, static_cast<PetscInt>(ghosts.size()),
@@ -63,16 +64,8 @@ VertexSum::VertexSum(const Session& session, const DofOwnership& ownership)
 
 VertexSum::~VertexSum() = default;
 
-void VertexSum::add(const VecX& local, VecX& total) const
+void VertexSum::sum_on_owners(const VecX& local) const
 {
-    const auto start = std::chrono::steady_clock::now();
-    ++m_calls;
-    if (!m_petsc) {  // one rank: its contributions are the sum
-        for (int v : m_vertices)
-            for (int c = 0; c < 3; ++c) total[3 * v + c] += local[3 * v + c];
-        m_seconds += detail::seconds_since(start);
-        return;
-    }
     // The rank's contributions into the local form (its owned vertices, then its ghosts); an
     // owned vertex in none of its elements (one in no element at all) contributes nothing.
     Vec local_form = nullptr;
@@ -84,9 +77,22 @@ void VertexSum::add(const VecX& local, VecX& total) const
         for (int c = 0; c < 3; ++c) entries[3 * m_local_slot[i] + c] = local[3 * m_vertices[i] + c];
     check(VecRestoreArray(local_form, &entries), "VecRestoreArray");
     check(VecGhostRestoreLocalForm(m_petsc->by_owner, &local_form), "VecGhostRestoreLocalForm");
-    // Each ghost's contribution added on its owner, then every owner's sums to every rank.
     check(VecGhostUpdateBegin(m_petsc->by_owner, ADD_VALUES, SCATTER_REVERSE), "VecGhostUpdateBegin");
     check(VecGhostUpdateEnd(m_petsc->by_owner, ADD_VALUES, SCATTER_REVERSE), "VecGhostUpdateEnd");
+}
+
+void VertexSum::add(const VecX& local, VecX& total) const
+{
+    const auto start = std::chrono::steady_clock::now();
+    ++m_calls;
+    if (!m_petsc) {  // one rank: its contributions are the sum
+        for (int v : m_vertices)
+            for (int c = 0; c < 3; ++c) total[3 * v + c] += local[3 * v + c];
+        m_seconds += detail::seconds_since(start);
+        return;
+    }
+    // Each ghost's contribution added on its owner, then every owner's sums to every rank.
+    sum_on_owners(local);
     const PetscScalar* owned = nullptr;
     check(VecGetArrayRead(m_petsc->by_owner, &owned), "VecGetArrayRead");
     const std::vector<double> sums =
@@ -96,6 +102,32 @@ void VertexSum::add(const VecX& local, VecX& total) const
         for (int c = 0; c < 3; ++c) total[3 * static_cast<Eigen::Index>(v) + c] += sums[3 * static_cast<std::size_t>(m_layout_slot[v]) + c];
     m_seconds += detail::seconds_since(start);
     m_doubles_received += m_doubles_per_call;
+}
+
+void VertexSum::add_to_own_vertices(const VecX& local, VecX& total) const
+{
+    const auto start = std::chrono::steady_clock::now();
+    ++m_calls;
+    if (!m_petsc) {
+        for (int v : m_vertices)
+            for (int c = 0; c < 3; ++c) total[3 * v + c] += local[3 * v + c];
+        m_seconds += detail::seconds_since(start);
+        return;
+    }
+    // Each ghost's contribution added on its owner, then the owners' sums to their ghosts.
+    sum_on_owners(local);
+    check(VecGhostUpdateBegin(m_petsc->by_owner, INSERT_VALUES, SCATTER_FORWARD), "VecGhostUpdateBegin");
+    check(VecGhostUpdateEnd(m_petsc->by_owner, INSERT_VALUES, SCATTER_FORWARD), "VecGhostUpdateEnd");
+    Vec local_form = nullptr;
+    check(VecGhostGetLocalForm(m_petsc->by_owner, &local_form), "VecGhostGetLocalForm");
+    const PetscScalar* entries = nullptr;
+    check(VecGetArrayRead(local_form, &entries), "VecGetArrayRead");
+    for (std::size_t i = 0; i < m_vertices.size(); ++i)
+        for (int c = 0; c < 3; ++c) total[3 * m_vertices[i] + c] += entries[3 * m_local_slot[i] + c];
+    check(VecRestoreArrayRead(local_form, &entries), "VecRestoreArrayRead");
+    check(VecGhostRestoreLocalForm(m_petsc->by_owner, &local_form), "VecGhostRestoreLocalForm");
+    m_seconds += detail::seconds_since(start);
+    m_doubles_received += m_doubles_per_own_call;
 }
 
 }  // namespace sinew::distributed

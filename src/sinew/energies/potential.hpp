@@ -23,6 +23,10 @@ public:
     virtual void sum(std::span<double> values) const = 0;
     /// total += Σ over the processes of each one's `part` (3#V, a gradient's contributions).
     virtual void add(const VecX& part, VecX& total) const = 0;
+    /// The same on the entries of this process's own vertices and its neighbours' (those its
+    /// elements hold), its other entries left as they are: for an objective that reads no
+    /// others (a step objective whose every reduction counts owned entries). Default: add().
+    virtual void add_to_own_vertices(const VecX& part, VecX& total) const { add(part, total); }
     /// The smallest of the processes' `value`s.
     virtual double min(double value) const = 0;
 };

@@ -11,7 +11,7 @@ LineSearchResult backtracking_line_search(Objective& objective, const VecX& x, d
                                           const LineSearchSettings& settings, VecX& x_new)
 {
     LineSearchResult result;
-    const double slope = d.dot(g);
+    const double slope = objective.dot(d, g);
     double alpha = std::min(settings.alpha_max, objective.max_step_size(x, d));
     const double roundoff = settings.roundoff_factor * std::numeric_limits<double>::epsilon() *
                             objective.value_scale(x, E0);

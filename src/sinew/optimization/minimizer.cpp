@@ -117,7 +117,7 @@ bool Minimizer::factorize_and_solve(Objective& objective, const VecX& x, const V
     }
     m_factor_valid = factored;
     if (!factored) return false;
-    return d.allFinite() && d.dot(g) < 0;
+    return objective.all_finite(d) && objective.dot(d, g) < 0;
 }
 
 bool Minimizer::iterative_solve(Objective& objective, const VecX& x, const VecX& g, double eta, VecX& d,
@@ -134,7 +134,7 @@ bool Minimizer::iterative_solve(Objective& objective, const VecX& x, const VecX&
         report.cg_iterations += cg.iterations;
         // CG from zero gives descent directions at every iterate of an SPD system, so even an
         // unconverged direction is usable; negative curvature means H is not SPD.
-        if (!cg.negative_curvature) return cg.iterations > 0 && d.allFinite() && d.dot(g) < 0;
+        if (!cg.negative_curvature) return cg.iterations > 0 && objective.all_finite(d) && objective.dot(d, g) < 0;
         if (attempt > 0 || !objective.convexified_hessian(x, m_H)) break;
         record.direction = DirectionKind::CONVEXIFIED_NEWTON;
         ++report.convexified;
@@ -160,7 +160,7 @@ bool Minimizer::newton_direction(Objective& objective, const VecX& x, const VecX
                 m_settings.reuse_max_cg_iterations);
             record.cg_iterations += cg.iterations;
             report.cg_iterations += cg.iterations;
-            if (cg.converged && d.allFinite() && d.dot(g) < 0) {
+            if (cg.converged && objective.all_finite(d) && objective.dot(d, g) < 0) {
                 record.direction = DirectionKind::REUSED_FACTORIZATION;
                 solved = usable = true;
             }
@@ -172,6 +172,13 @@ bool Minimizer::newton_direction(Objective& objective, const VecX& x, const VecX
 }
 
 MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
+{
+    MinimizeReport report = iterate(objective, x);
+    objective.complete(x);
+    return report;
+}
+
+MinimizeReport Minimizer::iterate(Objective& objective, VecX& x)
 {
     MinimizeReport report;
     const int n = objective.num_variables();

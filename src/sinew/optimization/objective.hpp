@@ -52,6 +52,17 @@ public:
     /// terms cancel (a large gravity potential against a small elastic energy) return the sum
     /// of the terms' magnitudes.
     virtual double value_scale(const VecX& x, double value) { (void)x; return std::abs(value); }
+
+    /// aᵀb of two n-vectors (the minimizer's slopes). An objective of a body spread over
+    /// processes, each holding its vectors current only on its own variables and their
+    /// neighbours' (its gradients and directions are its part's), sums its processes' owned
+    /// entries' products, so every process sees the same number.
+    virtual double dot(const VecX& a, const VecX& b) { return a.dot(b); }
+    /// Whether every entry of an n-vector is finite (for such an objective, on every process).
+    virtual bool all_finite(const VecX& a) { return a.allFinite(); }
+    /// Called with the minimizer's last iterate, whatever its status: such an objective makes
+    /// the entries its process did not keep current the processes' own.
+    virtual void complete(VecX& /*x*/) {}
 };
 
 }  // namespace sinew::optimization

@@ -86,13 +86,13 @@ void IncrementalPotential::gradient(const VecX& v_free, VecX& g)
     const VecX& v = full_velocity(v_free);
     m_x = m_q0 + m_c * v;
     VecX g_full;
-    if (const energies::PartSums* sums = part_sums()) {
+    if (part_sums() != nullptr) {
         VecX part = VecX::Zero(v.size());
         m_system.mass->add_part_momentum(v, &m_v_tilde, 1.0, *m_system.counted_vertices, *m_system.pattern, part);
         m_system.potential->add_part_gradient(m_x, m_w * m_c, part);
         if (m_system.damping != nullptr) m_system.damping->add_part_gradient(v, m_w * m_c, part);
         g_full = VecX::Zero(v.size());
-        sums->add(part, g_full);
+        add_part_sums(m_system, part, g_full);
     } else {
         g_full = m_system.mass->multiply(v - m_v_tilde);
         m_system.potential->add_gradient(m_x, m_w * m_c, g_full);
@@ -127,14 +127,14 @@ void IncrementalPotential::assemble(const VecX& v_free, VecX& g, optimization::S
     // ∇_v V(q₀ + c v) = c ∇V and ∇²_v = c² ∇²V: one assembly pass with weights w c (gradient)
     // and w c² (Hessian) would need two weights; scale the gradient afterwards instead.
     VecX g_full;
-    if (const energies::PartSums* sums = part_sums()) {
+    if (part_sums() != nullptr) {
         // c times the process's part of the gradient, summed over the processes at once.
         VecX part = VecX::Zero(v.size());
         m_system.mass->add_part_momentum(v, &m_v_tilde, m_c, *m_system.counted_vertices, *m_system.pattern, part);
         m_system.potential->add_part_gradient_hessian(m_x, m_w * m_c * m_c, part, pattern, values, projection);
         if (m_system.damping != nullptr) m_system.damping->add_part_gradient(v, m_w * m_c * m_c, part);
         g_full = VecX::Zero(v.size());
-        sums->add(part, g_full);
+        add_part_sums(m_system, part, g_full);
         g_full /= m_c;
     } else {
         g_full = m_system.mass->multiply(v - m_v_tilde);

@@ -59,6 +59,14 @@ struct MechanicalSystem {
     /// lists partition (its owned vertices). The step objectives then sum their inertia's part
     /// with the potential's in one exchange. Null for a whole body.
     const std::vector<int>* counted_vertices = nullptr;
+    /// The free DOFs of counted_vertices, ascending: the entries of a free vector (a gradient,
+    /// a direction) that this process counts in the step objectives' dot products and
+    /// stopping measures. Set with counted_vertices.
+    const std::vector<int>* counted_free_dofs = nullptr;
+    /// Where set: the step objectives keep their gradients and directions current only on the
+    /// DOFs of this process's elements (the sums over the processes reach no others), and this
+    /// makes a free vector whole, every entry its owner's (collective), once a solve is done.
+    std::function<void(VecX& free)> complete_free;
     /// Damping, a dissipation term of the implicit step objectives (null: none). Whoever steps
     /// the system calls its begin_step(qₙ) at the start of every step (Simulation::advance).
     Damping* damping = nullptr;
@@ -73,6 +81,17 @@ struct MechanicalSystem {
 /// momentum) and c the step's dx/dv (s), the correction is c·M⁻¹g; for a quasi-static
 /// gradient (force), it is M⁻¹g/ω². See docs/solver.md.
 /// @param g  gradient over the free DOFs;  @param factor  c (dynamic) or 1/ω² (quasi-static)
+/// Where the potential is a process's part, the sum over the processes of their counted DOFs.
 double residual_measure(const MechanicalSystem& system, const VecX& g, double factor);
+
+/// aᵀb of two free vectors; where the potential is a process's part, summed over the
+/// processes' counted DOFs (MechanicalSystem::counted_free_dofs), the same on every process.
+double free_dot(const MechanicalSystem& system, const VecX& a, const VecX& b);
+/// Whether a free vector is finite; where the potential is a process's part, on every process.
+bool free_all_finite(const MechanicalSystem& system, const VecX& a);
+/// total += the processes' sum of each one's `part` (3#V) of a step objective's gradient, where
+/// the potential is a process's part: on the process's own vertices alone where the solve
+/// completes its result (complete_free), everywhere otherwise.
+void add_part_sums(const MechanicalSystem& system, const VecX& part, VecX& total);
 
 }  // namespace sinew::time_integration

@@ -20,7 +20,13 @@ double StaticPotential::value(const VecX& x_free) { return m_system.potential->v
 void StaticPotential::gradient(const VecX& x_free, VecX& g)
 {
     VecX g_full = VecX::Zero(m_x.size());
-    m_system.potential->add_gradient(positions(x_free), 1.0, g_full);
+    if (m_system.potential->part_sums() != nullptr) {
+        VecX part = VecX::Zero(m_x.size());
+        m_system.potential->add_part_gradient(positions(x_free), 1.0, part);
+        add_part_sums(m_system, part, g_full);
+    } else {
+        m_system.potential->add_gradient(positions(x_free), 1.0, g_full);
+    }
     g = m_system.dofs().restrict_to_free(g_full);
 }
 
@@ -45,7 +51,14 @@ void StaticPotential::assemble(const VecX& x_free, VecX& g, optimization::Sparse
     std::span<double> values(H.valuePtr(), static_cast<std::size_t>(H.nonZeros()));
     std::fill(values.begin(), values.end(), 0.0);
     VecX g_full = VecX::Zero(m_x.size());
-    m_system.potential->add_gradient_hessian(positions(x_free), 1.0, g_full, pattern, values, projection);
+    if (m_system.potential->part_sums() != nullptr) {
+        // The Hessian stays the process's part: the linear solver sums the processes' matrices.
+        VecX part = VecX::Zero(m_x.size());
+        m_system.potential->add_part_gradient_hessian(positions(x_free), 1.0, part, pattern, values, projection);
+        add_part_sums(m_system, part, g_full);
+    } else {
+        m_system.potential->add_gradient_hessian(positions(x_free), 1.0, g_full, pattern, values, projection);
+    }
     g = m_system.dofs().restrict_to_free(g_full);
 }
 

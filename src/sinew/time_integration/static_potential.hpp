@@ -21,6 +21,16 @@ public:
     double max_step_size(const VecX& x_free, const VecX& dx_free) override;
     double stopping_measure(const VecX& x_free, const VecX& g) override;
     double value_scale(const VecX& x_free, double value) override;
+    /// Where the potential is a process's part: over the DOFs it counts, summed over the
+    /// processes (MechanicalSystem::counted_free_dofs); complete() makes the solution whole
+    /// (MechanicalSystem::complete_free) where the gradients are kept on the process's own
+    /// vertices alone.
+    double dot(const VecX& a, const VecX& b) override { return free_dot(m_system, a, b); }
+    bool all_finite(const VecX& a) override { return free_all_finite(m_system, a); }
+    void complete(VecX& x) override
+    {
+        if (m_system.complete_free) m_system.complete_free(x);
+    }
 
     /// 3#V positions with the free entries from x_free.
     const VecX& positions(const VecX& x_free);

@@ -106,7 +106,8 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     EXPECT_THAT(body.rank_report(), HasSubstr("rank 0: 288 elements"));
     EXPECT_THAT(body.rank_report(), ::testing::Not(HasSubstr("(0 solves")));
     EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("peak memory [1-9][0-9.]* MB once set up, [1-9][0-9.]* MB so far"));
-    EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("replicated vectors: [1-9][0-9]* gradient sums"));
+    EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("vector exchanges: [1-9][0-9]* gradient sums"));
+    EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("[1-9][0-9]* solutions made whole"));
     // A PETSc failure assembling the Newton matrix (here an entry outside the preallocated
     // structure) is an error, not a failed factorization, which the minimizer would answer with
     // a diagonal shift of this rank's share alone.
@@ -416,6 +417,58 @@ INSTANTIATE_TEST_SUITE_P(Examples, DistributedExample, ::testing::ValuesIn(examp
                              return name;
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(DistributedExample);
+
+// A Newton step with no direction falls back to −g, which on the ranks is the gradient's
+// owner sums, returned to every rank that holds the vertex as a ghost (each rank keeps its
+// gradients and directions on its own elements' vertices alone, and only a solve's result is
+// made whole). With every KSP solve failing (a divergence tolerance no residual meets), two
+// ranks take the serial gradient descent's steps: the same iterations and backtracks, and its
+// residuals to rounding. With the ghosts left holding their own rank's contribution alone the
+// residuals differ from the first step.
+TEST(DistributedSystem, AGradientFallbackOnTwoRanksTakesTheSerialGradientDescentSteps)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_gradient_fallback");
+    nlohmann::json scene = nlohmann::json::parse(std::ifstream(cantilever()));
+    scene["time"]["duration"] = 0.04;
+    scene["time"]["max_splits"] = 0;
+    scene["time"]["on_not_converged"] = "continue";
+    scene["solver"]["max_iterations"] = 15;
+    std::ofstream(tmp / "fallback.json") << scene.dump(2);
+    scene["solver"]["method"] = "gradient_descent";
+    std::ofstream(tmp / "descent.json") << scene.dump(2);
+    const testing::ProcessResult serial = testing::run_sinew(
+        {"run", (tmp / "descent.json").string(), "-o", (tmp / "serial").string(), "-q", "--threads", "1"});
+    ASSERT_EQ(serial.exit_code, 0) << serial.describe();
+    const testing::ProcessResult mpi = run_on_two_ranks({"run", (tmp / "fallback.json").string(), "-o",
+                                                         (tmp / "mpi").string(), "-q", "--petsc-options",
+                                                         "-ksp_divtol 1e-300"});
+    ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.err, HasSubstr("falls back to −g")) << mpi.describe();
+
+    const auto rows_serial = read_csv(tmp / "serial" / "stats.csv");
+    const auto rows_mpi = read_csv(tmp / "mpi" / "stats.csv");
+    ASSERT_EQ(rows_serial.size(), 3u);
+    ASSERT_EQ(rows_mpi.size(), rows_serial.size());
+    const std::vector<std::string>& header = rows_serial[0];
+    ASSERT_EQ(rows_mpi[0], header);
+    for (std::size_t column = 0; column < header.size(); ++column) {
+        const std::string& name = header[column];
+        for (std::size_t k = 1; k < rows_serial.size(); ++k) {
+            if (name == "iterations" || name == "backtracks" || name == "status") {
+                EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << name << ", step " << k;
+            }
+            if (name == "solve_fallbacks") {
+                EXPECT_EQ(rows_mpi[k][column], "15") << "every Newton direction failed";
+            }
+            if (name == "residual" || name == "initial_residual" || name.ends_with("_energy")) {
+                const double a = std::stod(rows_serial[k][column]);
+                const double b = std::stod(rows_mpi[k][column]);
+                EXPECT_NEAR(a, b, 1e-9 * std::abs(a) + 1e-15) << name << ", step " << k;
+            }
+        }
+    }
+}
 
 // A signal to the ranks stops them after the same step with rank 0's checkpoint (the ranks
 // agree on stopping after every step), and `mpirun … --resume` carries on to the serial run's
