@@ -114,6 +114,7 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
             if (const int k = dofs.free_index(3 * v + c); k >= 0) {
                 m_local_free.push_back(k);
                 local_global.push_back(ownership.global_index[static_cast<std::size_t>(k)]);
+                m_local_ghosts += local_global.back() < m_begin || local_global.back() >= m_end;
             }
     check(VecCreateSeq(PETSC_COMM_SELF, static_cast<PetscInt>(local_global.size()), &m_x_local), "VecCreateSeq");
     IS local_indices = nullptr;
@@ -260,6 +261,7 @@ VecX DistributedHessian::solve(const VecX& b)
     check(VecScatterBegin(m_to_local, m_x, m_x_local, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
     check(VecScatterEnd(m_to_local, m_x, m_x_local, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
     m_statistics.scatter_seconds += seconds_since(scatter_start);
+    m_statistics.scatter_doubles_received += m_local_ghosts;
     VecX d = VecX::Zero(b.size());
     if (reason > 0 || reason == KSP_DIVERGED_ITS) {
         const PetscScalar* local = nullptr;

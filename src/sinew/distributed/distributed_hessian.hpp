@@ -43,6 +43,7 @@ struct SolveStatistics {
     double setup_seconds = 0;  ///< zeroing the matrix, KSPSetOperators
     double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup) and the scatter below
     double scatter_seconds = 0;  ///< each solution scattered to the rank's element DOFs
+    double scatter_doubles_received = 0;  ///< their entries other ranks own (the rank's ghosts)
     int completions = 0;  ///< solves' results made whole on every rank (complete())
     double complete_seconds = 0;  ///< their gathers
     double complete_doubles_received = 0;  ///< the entries other ranks own, per completion
@@ -111,6 +112,7 @@ private:
     Vec m_x_all = nullptr;  // every entry, on every rank (complete())
     VecScatter m_to_all = nullptr;
     std::vector<int> m_local_free;  // the free DOFs of the rank's elements' vertices, ascending
+    int m_local_ghosts = 0;         // those another rank owns
     Vec m_x_local = nullptr;        // their entries of m_x (solve())
     VecScatter m_to_local = nullptr;
     bool m_warned = false;

@@ -229,7 +229,8 @@ std::string DistributedSystem::rank_report() const
                              surface_seconds(&SurfaceShare::exchange_seconds),
                              static_cast<double>(s.completions),
                              s.complete_seconds,
-                             s.complete_doubles_received * sizeof(double) / 1e6};
+                             s.complete_doubles_received * sizeof(double) / 1e6,
+                             s.scatter_doubles_received * sizeof(double) / 1e6};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -250,8 +251,9 @@ std::string DistributedSystem::rank_report() const
                                   "{:.3f} s)",
                                   v[18], m_surface_vertices, v[19], v[20]);
         report += fmt::format("; vector exchanges: {:.0f} gradient sums {:.3f} s ({:.3f} MB received), "
-                              "direction scatters {:.3f} s, {:.0f} solutions made whole {:.3f} s ({:.3f} MB received)",
-                              v[12], v[13], v[14], v[15], v[21], v[22], v[23]);
+                              "direction scatters {:.3f} s ({:.3f} MB received), {:.0f} solutions made whole {:.3f} s "
+                              "({:.3f} MB received)",
+                              v[12], v[13], v[14], v[15], v[24], v[21], v[22], v[23]);
         report += fmt::format("; peak memory {:.1f} MB once set up, {:.1f} MB so far", v[10], v[11]);
         report += '\n';
     }
