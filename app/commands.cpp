@@ -94,7 +94,27 @@ void write_mesh_file(const std::filesystem::path& path, const mesh::TetMesh& mes
 /// What a "continue with" hint puts before `sinew run`: the launcher, for a run on several ranks.
 std::string relaunch_prefix(int ranks) { return ranks > 1 ? fmt::format("mpirun -n {} ", ranks) : std::string(); }
 
+#ifdef SINEW_HAVE_PETSC
+/// A distributed run's session, which outlives run_command until end_distributed_session():
+/// an error thrown while the ranks set up together (a malformed mesh, a bad scene) is printed
+/// by main() on every rank while MPI still runs, and only then do the ranks finalize together.
+/// Finalized before printing, the first rank to exit with an error status could make mpirun
+/// end the job before the others had printed theirs.
+std::unique_ptr<distributed::Session>& distributed_session()
+{
+    static std::unique_ptr<distributed::Session> session;
+    return session;
+}
+#endif
+
 }  // namespace
+
+void end_distributed_session()
+{
+#ifdef SINEW_HAVE_PETSC
+    distributed_session().reset();
+#endif
+}
 
 int run_command(const RunArguments& arguments)
 {
@@ -110,7 +130,7 @@ int run_command(const RunArguments& arguments)
     if (!distributed && !arguments.petsc_options.empty())
         fail("--petsc-options applies to the distributed path only: run under mpirun with several ranks, or "
              "set solver.linear_solver to \"petsc\" (docs/distributed.md)");
-    std::unique_ptr<distributed::Session> session;
+    std::unique_ptr<distributed::Session>& session = distributed_session();
     distributed::DistributedSettings distributed_settings;
     if (distributed) {
         session = std::make_unique<distributed::Session>(scene.petsc_options, arguments.petsc_options);

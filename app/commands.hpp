@@ -76,6 +76,9 @@ struct ConvertArguments {
 };
 
 int run_command(const RunArguments& arguments);
+/// Ends the MPI session a distributed run_command started (PETSc and MPI finalized), if any;
+/// main() calls it once it has printed what the run ended with. Collective on its ranks.
+void end_distributed_session();
 int validate_command(const std::filesystem::path& scene, bool print);
 int info_command(const std::filesystem::path& mesh);
 int tetrahedralize_command(const TetrahedralizeArguments& arguments);

@@ -157,6 +157,10 @@ int main(int argc, char** argv)
         const int status = app.exit(e);
         return status == 0 ? 0 : 2;
     }
+    // A distributed run's ranks finalize MPI together once each has printed how it ended.
+    struct EndSession {
+        ~EndSession() { end_distributed_session(); }
+    } end_session;
     try {
         if (*run_cmd) return run_command(run);
         if (*validate_cmd) return validate_command(validate_scene, print);

@@ -18,6 +18,7 @@
 #include <sinew/time_integration/static_potential.hpp>
 
 #include "support/finite_difference.hpp"
+#include "support/part_sums.hpp"
 #include "support/scene_fixture.hpp"
 
 namespace sinew {
@@ -104,30 +105,7 @@ TEST(IncrementalPotential, GradientAndHessianMatchFiniteDifferences)
     }
 }
 
-/// Stands for `copies` processes that each hold the same part; counts the exchanges.
-class CopiesOfOnePart final : public energies::PartSums {
-public:
-    explicit CopiesOfOnePart(int copies) : m_copies(copies) {}
-    void sum(std::span<double> values) const override
-    {
-        ++exchanges;
-        for (double& v : values) v *= m_copies;
-    }
-    void add(const VecX& part, VecX& total) const override
-    {
-        ++exchanges;
-        total += m_copies * part;
-    }
-    double min(double value) const override
-    {
-        ++exchanges;
-        return value;
-    }
-    mutable int exchanges = 0;
-
-private:
-    int m_copies;
-};
+using testing::CopiesOfOnePart;
 
 // Where the potential is a process's part, the step's inertia is one too: the rows of the
 // vertices the process counts, summed with the potential's parts in the same exchange. Three

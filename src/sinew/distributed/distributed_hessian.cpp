@@ -223,14 +223,19 @@ KSPConvergedReason DistributedHessian::solve_once(PetscInt max_iterations, bool 
     return reason;
 }
 
-VecX DistributedHessian::solve(const VecX& b)
+void DistributedHessian::set_owned_entries_of_b(const VecX& free)
 {
-    const auto start = Clock::now();
     const std::vector<int>& free_of_global = m_ownership.free_of_global;
     PetscScalar* owned = nullptr;
     check(VecGetArray(m_b, &owned), "VecGetArray");
-    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = b[free_of_global[static_cast<std::size_t>(g)]];
+    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = free[free_of_global[static_cast<std::size_t>(g)]];
     check(VecRestoreArray(m_b, &owned), "VecRestoreArray");
+}
+
+VecX DistributedHessian::solve(const VecX& b)
+{
+    const auto start = Clock::now();
+    set_owned_entries_of_b(b);
 
     PetscInt iterations = 0;
     KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
@@ -284,12 +289,8 @@ VecX DistributedHessian::solve(const VecX& b)
 void DistributedHessian::complete(VecX& free)
 {
     const auto start = Clock::now();
-    const std::vector<int>& free_of_global = m_ownership.free_of_global;
     // Through m_b, which the next solve fills anew (m_x may be its warm start).
-    PetscScalar* owned = nullptr;
-    check(VecGetArray(m_b, &owned), "VecGetArray");
-    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = free[free_of_global[static_cast<std::size_t>(g)]];
-    check(VecRestoreArray(m_b, &owned), "VecRestoreArray");
+    set_owned_entries_of_b(free);
     check(VecScatterBegin(m_to_all, m_b, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
     check(VecScatterEnd(m_to_all, m_b, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
     const PetscScalar* all = nullptr;

@@ -100,6 +100,8 @@ private:
     /// KSPSolve of m_b into m_x, at most `max_iterations` (≤ 0: KSP's own limit) from zero or,
     /// with `from_x`, from m_x. Returns the reason; `iterations` is set.
     KSPConvergedReason solve_once(PetscInt max_iterations, bool from_x, PetscInt& iterations);
+    /// m_b's entries (the rank's owned DOFs) from a free vector in serial numbering.
+    void set_owned_entries_of_b(const VecX& free);
 
     const Session& m_session;
     const DofOwnership& m_ownership;

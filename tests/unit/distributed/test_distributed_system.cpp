@@ -68,6 +68,36 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& path)
     return rows;
 }
 
+/// The serial and the distributed run's stats.csv (in `serial` and `mpi`): `steps` rows under
+/// the same header, the columns named in `exact` the same text, those named in `near` within
+/// `relative` of the serial value (plus 1e-12 × `relative`).
+void expect_same_stats(const fs::path& serial, const fs::path& mpi, std::size_t steps,
+                       const std::vector<std::string>& exact, const std::vector<std::string>& near, double relative)
+{
+    const auto rows_serial = read_csv(serial / "stats.csv");
+    const auto rows_mpi = read_csv(mpi / "stats.csv");
+    ASSERT_EQ(rows_serial.size(), steps + 1);
+    ASSERT_EQ(rows_mpi.size(), rows_serial.size());
+    const std::vector<std::string>& header = rows_serial[0];
+    ASSERT_EQ(rows_mpi[0], header);
+    const auto named = [](const std::vector<std::string>& names, const std::string& name) {
+        return std::find(names.begin(), names.end(), name) != names.end();
+    };
+    for (std::size_t column = 0; column < header.size(); ++column) {
+        const std::string& name = header[column];
+        for (std::size_t k = 1; k < rows_serial.size(); ++k) {
+            if (named(exact, name)) {
+                EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << name << ", step " << k;
+            }
+            if (named(near, name)) {
+                const double a = std::stod(rows_serial[k][column]);
+                const double b = std::stod(rows_mpi[k][column]);
+                EXPECT_NEAR(a, b, relative * (std::abs(a) + 1e-12)) << name << ", step " << k;
+            }
+        }
+    }
+}
+
 testing::ProcessResult run_on_two_ranks(const std::vector<std::string>& arguments)
 {
     return testing::run_sinew_on_ranks(2, arguments, std::chrono::seconds(60));
@@ -201,25 +231,8 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
     EXPECT_GE(testing::expect_same_element_fields(frame_serial, frame_mpi), 6);
 
     // Same iterations per step and the same energies to the printed precision's tolerance.
-    const auto rows_serial = read_csv(tmp / "serial" / "stats.csv");
-    const auto rows_mpi = read_csv(tmp / "mpi" / "stats.csv");
-    ASSERT_EQ(rows_serial.size(), 6u);
-    ASSERT_EQ(rows_mpi.size(), rows_serial.size());
-    const std::vector<std::string>& header = rows_serial[0];
-    ASSERT_EQ(rows_mpi[0], header);
-    for (std::size_t column = 0; column < header.size(); ++column) {
-        const std::string& name = header[column];
-        for (std::size_t k = 1; k < rows_serial.size(); ++k) {
-            if (name == "iterations" || name == "status") {
-                EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << name << ", step " << k;
-            }
-            if (name == "elastic_energy" || name == "gravity_energy" || name == "kinetic_energy") {
-                const double a = std::stod(rows_serial[k][column]);
-                const double b = std::stod(rows_mpi[k][column]);
-                EXPECT_NEAR(a, b, 1e-7 * std::abs(a) + 1e-12) << name << ", step " << k;
-            }
-        }
-    }
+    expect_same_stats(tmp / "serial", tmp / "mpi", 5, {"iterations", "status"},
+                      {"elastic_energy", "gravity_energy", "kinetic_energy"}, 1e-7);
 }
 
 // The gradient's sum over the ranks where more than two meet: each vertex's contributions are
@@ -446,28 +459,12 @@ TEST(DistributedSystem, AGradientFallbackOnTwoRanksTakesTheSerialGradientDescent
     ASSERT_EQ(mpi.exit_code, 0) << mpi.describe();
     EXPECT_THAT(mpi.err, HasSubstr("falls back to −g")) << mpi.describe();
 
-    const auto rows_serial = read_csv(tmp / "serial" / "stats.csv");
+    expect_same_stats(tmp / "serial", tmp / "mpi", 2, {"iterations", "backtracks", "status"},
+                      {"residual", "initial_residual", "elastic_energy", "gravity_energy", "kinetic_energy"}, 1e-9);
     const auto rows_mpi = read_csv(tmp / "mpi" / "stats.csv");
-    ASSERT_EQ(rows_serial.size(), 3u);
-    ASSERT_EQ(rows_mpi.size(), rows_serial.size());
-    const std::vector<std::string>& header = rows_serial[0];
-    ASSERT_EQ(rows_mpi[0], header);
-    for (std::size_t column = 0; column < header.size(); ++column) {
-        const std::string& name = header[column];
-        for (std::size_t k = 1; k < rows_serial.size(); ++k) {
-            if (name == "iterations" || name == "backtracks" || name == "status") {
-                EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << name << ", step " << k;
-            }
-            if (name == "solve_fallbacks") {
-                EXPECT_EQ(rows_mpi[k][column], "15") << "every Newton direction failed";
-            }
-            if (name == "residual" || name == "initial_residual" || name.ends_with("_energy")) {
-                const double a = std::stod(rows_serial[k][column]);
-                const double b = std::stod(rows_mpi[k][column]);
-                EXPECT_NEAR(a, b, 1e-9 * std::abs(a) + 1e-15) << name << ", step " << k;
-            }
-        }
-    }
+    const auto fallbacks = std::find(rows_mpi[0].begin(), rows_mpi[0].end(), "solve_fallbacks") - rows_mpi[0].begin();
+    for (std::size_t k = 1; k < rows_mpi.size(); ++k)
+        EXPECT_EQ(rows_mpi[k][static_cast<std::size_t>(fallbacks)], "15") << "every Newton direction failed, step " << k;
 }
 
 // A signal to the ranks stops them after the same step with rank 0's checkpoint (the ranks

@@ -15,6 +15,7 @@
 #include <sinew/materials/lame.hpp>
 
 #include "support/finite_difference.hpp"
+#include "support/part_sums.hpp"
 #include "unit/fem/fem_fixtures.hpp"
 
 namespace sinew::energies {
@@ -297,32 +298,7 @@ TEST(VertexTerms, PartsOnDisjointVerticesSumToTheWholeTerm)
     EXPECT_EQ(gravity.value(x), 0.0);
 }
 
-/// Stands for `copies` processes that each hold the same part, and for another process whose
-/// step bound is `other_bound`; counts the exchanges.
-class CopiesOfOnePart final : public PartSums {
-public:
-    explicit CopiesOfOnePart(int copies, double other_bound) : m_copies(copies), m_other_bound(other_bound) {}
-    void sum(std::span<double> values) const override
-    {
-        ++exchanges;
-        for (double& v : values) v *= m_copies;
-    }
-    void add(const VecX& part, VecX& total) const override
-    {
-        ++exchanges;
-        total += m_copies * part;
-    }
-    double min(double value) const override
-    {
-        ++exchanges;
-        return std::min(value, m_other_bound);
-    }
-    mutable int exchanges = 0;
-
-private:
-    int m_copies;
-    double m_other_bound;
-};
+using testing::CopiesOfOnePart;
 
 // A potential whose terms are a process's parts sums each evaluation once, all terms together
 // (one exchange, whatever the number of terms), and adds the sum to what the gradient held;
