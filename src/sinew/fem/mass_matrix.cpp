@@ -79,7 +79,7 @@ std::array<Vec3, 4> element_momentum(double element_mass, const std::array<Vec3,
 {
     const Vec3 sum = w[0] + w[1] + w[2] + w[3];
     std::array<Vec3, 4> momentum;
-    for (int a = 0; a < 4; ++a) momentum[static_cast<std::size_t>(a)] = element_mass / 20 * (sum + w[static_cast<std::size_t>(a)]);
+    for (std::size_t a = 0; a < 4; ++a) momentum[a] = element_mass / 20 * (sum + w[a]);
     return momentum;
 }
 

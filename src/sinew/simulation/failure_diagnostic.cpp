@@ -116,20 +116,23 @@ FailureDiagnostic diagnose_elements(const Model& model, const VecX& q, std::span
 namespace {
 
 // JSON has no NaN or ∞: they are written as strings, which a reader can still tell apart.
-nlohmann::json number(double x)
+nlohmann::json json_number(double x)
 {
     if (std::isfinite(x)) return x;
     return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
 }
 
-nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({number(v.x()), number(v.y()), number(v.z())}); }
+nlohmann::json vec(const Vec3& v)
+{
+    return nlohmann::json::array({json_number(v.x()), json_number(v.y()), json_number(v.z())});
+}
 
 nlohmann::json element_json(const ElementDiagnostic& r)
 {
     return {{"element", r.element},
             {"material", r.material},
-            {"volume_ratio", number(r.volume_ratio)},
-            {"energy_density", number(r.energy_density)},
+            {"volume_ratio", json_number(r.volume_ratio)},
+            {"energy_density", json_number(r.energy_density)},
             {"rest_centroid", vec(r.rest_centroid)},
             {"centroid", vec(r.centroid)}};
 }

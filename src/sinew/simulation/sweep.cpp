@@ -67,7 +67,7 @@ std::string csv_field(const std::string& text)
     return quoted + "\"";
 }
 
-std::string number(double value)
+std::string exact_text(double value)
 {
     return fmt::format("{:.17g}", value);
 }
@@ -283,7 +283,7 @@ void write_sweep_csv(const fs::path& path, const std::vector<SweepAxis>& axes, c
             text += "," + csv_field(axes[k].values[static_cast<std::size_t>(r.choice[k])].dump());
         // Energies round-trip (17 digits); times to the millisecond.
         text += fmt::format(",{},{},{},{:.3f},{},{},{}\n", to_string(r.status), r.steps, r.newton_iterations,
-                            r.wall_seconds, number(r.final_energy), r.rank, csv_field(r.message));
+                            r.wall_seconds, exact_text(r.final_energy), r.rank, csv_field(r.message));
     }
     if (path.has_parent_path()) fs::create_directories(path.parent_path());
     write_file_atomically(path, text);
