@@ -178,8 +178,9 @@ double ContactPotential::min_distance(const VecX& x) const
 {
     // Within d̂ the obstacles' searches are culled (a mesh obstacle's grid): when some vertex is
     // that close, the smallest gap is the smallest found there, exactly.
+    const std::vector<int>& vertices = term_vertices();
     double best = std::numeric_limits<double>::infinity();
-    for (int v : m_vertices)
+    for (int v : vertices)
         for (const ContactObstacle& o : m_obstacles) {
             Proximity near;
             if (o.obstacle->proximity(x.segment<3>(3 * v), m_dhat, near)) best = std::min(best, near.distance);
@@ -189,10 +190,10 @@ double ContactPotential::min_distance(const VecX& x) const
     // distance, each search cut off at the smallest gap found so far. An unbounded search of a
     // mesh obstacle visits every triangle; so only the first few do, and the vertices whose
     // bound reaches the gap found are not searched at all.
-    std::vector<std::pair<double, int>> order(m_vertices.size());
+    std::vector<std::pair<double, int>> order(vertices.size());
     for (const ContactObstacle& o : m_obstacles) {
-        for (std::size_t i = 0; i < m_vertices.size(); ++i)
-            order[i] = {o.obstacle->distance_lower_bound(x.segment<3>(3 * m_vertices[i])), m_vertices[i]};
+        for (std::size_t i = 0; i < vertices.size(); ++i)
+            order[i] = {o.obstacle->distance_lower_bound(x.segment<3>(3 * vertices[i])), vertices[i]};
         std::sort(order.begin(), order.end());
         for (const auto& [bound, v] : order) {
             if (bound >= best) break;
@@ -215,7 +216,7 @@ std::vector<Vec3> ContactPotential::obstacle_forces(const VecX& x) const
 std::vector<ContactPotential::Pair> ContactPotential::active_pairs(const VecX& x) const
 {
     std::vector<Pair> pairs;
-    for (int v : m_vertices)
+    for (int v : term_vertices())
         for (std::size_t o = 0; o < m_obstacles.size(); ++o) {
             Proximity near;
             if (m_obstacles[o].obstacle->proximity(x.segment<3>(3 * v), m_dhat, near) && near.distance > 0)

@@ -46,14 +46,15 @@ public:
     int add_obstacle(std::unique_ptr<Obstacle> obstacle, double friction);
     std::vector<ContactObstacle>& obstacles() { return m_obstacles; }
     const std::vector<ContactObstacle>& obstacles() const { return m_obstacles; }
-    /// Every vertex that can touch; the per-step queries below (min_distance, active_pairs,
-    /// obstacle_forces) cover them all.
+    /// Every vertex that can touch.
     const std::vector<int>& surface_vertices() const { return m_vertices; }
 
     /// Restricts value, gradients, Hessian and max_step_size (the terms evaluated at every
-    /// iterate) to `vertices`, a subset of surface_vertices(): a rank of a distributed run
-    /// evaluates the vertices it owns, and the ranks' parts sum to the whole body's
-    /// (distributed/surface_share.hpp). Throws Error for a vertex off the surface or repeated.
+    /// iterate) and the per-step queries (min_distance, active_pairs, obstacle_forces) to
+    /// `vertices`, a subset of surface_vertices(): a rank of a distributed run evaluates the
+    /// vertices it owns, and the ranks' parts sum to the whole body's
+    /// (distributed/surface_share.hpp), the smallest of their gaps is the body's
+    /// (Model::contact_measures). Throws Error for a vertex off the surface or repeated.
     void keep_terms_of(std::vector<int> vertices);
     /// The vertices the terms cover: surface_vertices() unless keep_terms_of() chose some.
     const std::vector<int>& term_vertices() const { return m_kept ? m_term_vertices : m_vertices; }
@@ -63,7 +64,8 @@ public:
     double stiffness() const { return m_kappa; }
     void set_stiffness(double kappa);
 
-    /// Smallest vertex–obstacle distance at x (+∞ without obstacles).
+    /// Smallest distance from a term vertex to an obstacle at x (+∞ without obstacles or
+    /// without term vertices).
     double min_distance(const VecX& x) const;
     /// Smallest distance seen at any gradient evaluation so far (every Newton iterate) and at
     /// how many value evaluations a trial point touched or crossed an obstacle (must stay 0:
@@ -74,12 +76,13 @@ public:
     /// vertices (keep_terms_of) have combined theirs.
     void adopt_records(double min_distance_seen, long infeasible_evaluations) const;
 
-    /// The force each obstacle's barrier exerts on the body at x, summed over its vertices
-    /// (−κ b′(d) ∇d per pair): the contact force a measuring plate or the ground would feel,
+    /// The force each obstacle's barrier exerts on the term vertices at x (−κ b′(d) ∇d per
+    /// pair): on the whole body, the contact force a measuring plate or the ground would feel,
     /// with the opposite sign.
     std::vector<Vec3> obstacle_forces(const VecX& x) const;
 
-    /// The pairs closer than d̂ at x: (vertex, obstacle, proximity).
+    /// The pairs of a term vertex and an obstacle closer than d̂ at x: (vertex, obstacle,
+    /// proximity).
     struct Pair {
         int vertex;
         int obstacle;

@@ -41,7 +41,10 @@ simulation::KeptElements BodySplit::make(const mesh::TetMesh& mesh, const fem::D
         m_partition = partition_elements(mesh.X, mesh.T, m_session.size());
     m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, dofs);
     m_vertex_sum = std::make_unique<VertexSum>(m_session, *m_ownership);
-    return {own_elements(), [sum = m_vertex_sum.get()](const VecX& own, VecX& total) { sum->add(own, total); }};
+    const Session& session = m_session;
+    return {own_elements(), [sum = m_vertex_sum.get()](const VecX& own, VecX& total) { sum->add(own, total); },
+            [&session](double value) { return session.min(value); },
+            [&session](double value) { return session.sum(value); }};
 }
 
 void BodySplit::require_made() const

@@ -172,6 +172,8 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
         kept_as = places_among(kept.elements, nt);
         m_elastic_elements = std::move(kept.elements);
         m_sum_over_processes = std::move(kept.sum);
+        m_min_over_processes = std::move(kept.min);
+        m_total_over_processes = std::move(kept.total);
         m_elastic_is_whole = false;
         kept_tets.resize(static_cast<Eigen::Index>(m_elastic_elements.size()), 4);
         for (std::size_t k = 0; k < m_elastic_elements.size(); ++k)
@@ -401,14 +403,18 @@ void Model::begin_step(const time_integration::State& state, double h)
     m_step_begin = state.t;
     m_step_end = t_end;
 
-    // Friction pairs and their obstacle motion are lagged at the start of the step.
+    // Friction pairs and their obstacle motion are lagged at the start of the step: the pairs
+    // of the contact term's vertices (a process's own, whose friction it evaluates), while
+    // the stiffness follows the whole body's pairs and gap.
     place_obstacles(state.t);
     const std::vector<contact::ContactPotential::Pair> pairs = m_contact->active_pairs(state.q);
-    const double min_distance = m_contact->min_distance(state.q);
+    const ContactMeasures whole = combine(m_contact->min_distance(state.q), pairs.size());
+    const double min_distance = whole.min_distance;
+    const bool in_contact = whole.active_pairs > 0;
 
     if (m_adaptive_stiffness) {
         double kappa = m_contact->stiffness();
-        if (!pairs.empty() && !m_had_contact) {
+        if (in_contact && !m_had_contact) {
             // First contact: the κ that best balances the other forces at the start of the
             // step, κ = −g_Bᵀg / ‖g_B‖² over the free DOFs (g_B the barrier gradient at κ = 1).
             // The other forces are the whole body's also where the model keeps some elements
@@ -440,7 +446,7 @@ void Model::begin_step(const time_integration::State& state, double h)
         }
         m_contact->set_stiffness(std::clamp(kappa, m_kappa_min, m_kappa_max));
     }
-    m_had_contact = m_had_contact || !pairs.empty();
+    m_had_contact = m_had_contact || in_contact;
     m_previous_min_distance = min_distance;
 
     std::vector<Vec3> motion(pairs.size());
@@ -459,6 +465,21 @@ std::optional<Model::ContactState> Model::contact_state() const
     if (!m_contact) return std::nullopt;
     return ContactState{m_contact->stiffness(), m_had_contact, m_previous_min_distance, m_contact->min_distance_seen(),
                         m_contact->infeasible_evaluations()};
+}
+
+Model::ContactMeasures Model::contact_measures(const VecX& q) const
+{
+    if (!m_contact) fail("Model: contact measures of a model without contact terms");
+    return combine(m_contact->min_distance(q), m_contact->active_pairs(q).size());
+}
+
+Model::ContactMeasures Model::combine(double min_distance, std::size_t active_pairs) const
+{
+    const auto pairs = static_cast<double>(active_pairs);
+    if (m_contact->keeps_all_terms()) return {min_distance, static_cast<long>(active_pairs)};
+    if (!m_min_over_processes || !m_total_over_processes)
+        fail("Model: a contact term that keeps some vertices needs a model built across processes");
+    return {m_min_over_processes(min_distance), std::lround(m_total_over_processes(pairs))};
 }
 
 void Model::restore_contact_state(const ContactState& state)
@@ -487,6 +508,8 @@ void Model::make_feasible_start(VecX& q)
         contact::Obstacle& obstacle = *obstacles[o].obstacle;
         const contact::Pose from = m_obstacle_motion[o].pose(m_step_begin);
         const contact::Pose to = m_obstacle_motion[o].pose(m_step_end);
+        // Every surface vertex, also where the contact term keeps some: every process
+        // steps the whole state, and must start its solve from the same one.
         for (int v : m_contact->surface_vertices()) {
             const Vec3 p = q.segment<3>(3 * v);
             contact::Proximity at_start, at_end;

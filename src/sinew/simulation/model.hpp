@@ -74,11 +74,20 @@ struct ScriptedSpring {
 /// process (collective).
 using SumOverProcesses = std::function<void(const VecX& own, VecX& total)>;
 
+/// How processes combine a number each computes on its part (collective): the smallest of
+/// their values, or their sum, on every process.
+using CombineOverProcesses = std::function<double(double value)>;
+
 /// The elements a process keeps (a rank of a distributed run: its partition's) and how the
 /// processes sum their parts.
 struct KeptElements {
     std::vector<int> elements;  ///< distinct tet indices, in the order elastic() is to have them
     SumOverProcesses sum;
+    /// For the once-per-step contact queries of a contact term that evaluates some surface
+    /// vertices (ContactPotential::keep_terms_of): the processes' smallest gap and their
+    /// count of active pairs. Needed only where the contact term keeps some vertices.
+    CombineOverProcesses min;
+    CombineOverProcesses total;
 };
 
 /// Chooses the kept elements once the mesh (on its rest shape, transformed as the scene says)
@@ -210,6 +219,17 @@ public:
     };
     /// Without contact terms: nothing to keep.
     std::optional<ContactState> contact_state() const;
+
+    /// The whole body's smallest vertex–obstacle gap at q (+∞ without obstacles) and its count
+    /// of pairs closer than d̂: the stats' columns and what adapts the barrier stiffness. The
+    /// contact term finds them on its term vertices (a process's own, where it keeps some:
+    /// ContactPotential::keep_terms_of), and the processes combine theirs, so this is
+    /// collective there. Throws Error where the model has no contact terms.
+    struct ContactMeasures {
+        double min_distance = 0;
+        long active_pairs = 0;
+    };
+    ContactMeasures contact_measures(const VecX& q) const;
     /// Throws Error where the model has no contact terms.
     void restore_contact_state(const ContactState& state);
 
@@ -223,6 +243,9 @@ public:
 
 private:
     void build_contact(const scene::Scene& scene, const AcrossProcesses& processes);
+    /// The whole body's measures from this process's: combined over the processes where the
+    /// contact term keeps some vertices.
+    ContactMeasures combine(double min_distance, std::size_t active_pairs) const;
 
     mesh::TetMesh m_mesh;
     int m_num_tets = 0;
@@ -240,6 +263,7 @@ private:
     bool m_elastic_is_whole = true;
     std::vector<int> m_elastic_elements;  // the kept ones (empty while whole)
     SumOverProcesses m_sum_over_processes;
+    CombineOverProcesses m_min_over_processes, m_total_over_processes;
     energies::Gravity* m_gravity = nullptr;
     energies::NodalForces* m_forces = nullptr;
     energies::SpringHandles* m_handles = nullptr;

@@ -223,9 +223,10 @@ void Simulation::record_stats(const time_integration::StepReport& report)
         row.push_back(StatsTable::format_value(seconds));
     row.push_back(StatsTable::format_value(report.error_estimate));
     if (const contact::ContactPotential* contact = m_model->contact()) {
-        row.push_back(StatsTable::format_value(contact->min_distance(m_state.q)));
+        const Model::ContactMeasures measures = m_model->contact_measures(m_state.q);  // collective on ranks
+        row.push_back(StatsTable::format_value(measures.min_distance));
         row.push_back(StatsTable::format_value(contact->min_distance_seen()));
-        row.push_back(std::to_string(contact->active_pairs(m_state.q).size()));
+        row.push_back(std::to_string(measures.active_pairs));
         row.push_back(StatsTable::format_value(contact->stiffness()));
     }
     m_stats.add_row(std::move(row));

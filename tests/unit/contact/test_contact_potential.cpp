@@ -276,7 +276,9 @@ TEST(ContactPotential, AtTheStepEndOfAMidpointStepItsDerivativesAreTheChainRules
 // A distributed run gives each rank the surface vertices it owns (keep_terms_of,
 // keep_pairs_of) and sums the parts (distributed/surface_share.hpp): for any split of the
 // surface, the parts' values, gradients and Hessians must sum to the whole body's, each
-// gradient block must come from one part alone, and the step bound must be the smallest part's.
+// gradient block must come from one part alone, and the step bound must be the smallest part's;
+// the per-step queries (the active pairs, the smallest gap, the obstacles' forces) are the part's,
+// and the parts' together are the whole body's.
 // The smallest gap is exact whether some vertex is within d̂ (where the searches are culled) or
 // every vertex is far (where each search is cut off at the gap found so far, and a mesh
 // obstacle's bounding box orders and skips the vertices): the minimum over every vertex and
@@ -333,20 +335,51 @@ TEST(ContactPotential, PartsKeepingSomeVerticesSumToTheWhole)
     constexpr int parts = 3;
     std::vector<std::unique_ptr<ContactPotential>> part;
     std::vector<FrictionPotential> friction(parts + 1, FrictionPotential(0.01));
+    std::vector<int> part_of(static_cast<std::size_t>(nv), -1);
     for (int p = 0; p < parts; ++p) {
         std::vector<int> kept;
-        for (std::size_t i = static_cast<std::size_t>(p); i < surface.size(); i += parts) kept.push_back(surface[i]);
+        for (std::size_t i = static_cast<std::size_t>(p); i < surface.size(); i += parts) {
+            kept.push_back(surface[i]);
+            part_of[static_cast<std::size_t>(surface[i])] = p;
+        }
         part.push_back(make_contact());
         part.back()->keep_terms_of(kept);
         EXPECT_FALSE(part.back()->keeps_all_terms());
         EXPECT_EQ(part.back()->term_vertices(), kept);
-        EXPECT_EQ(part.back()->surface_vertices(), surface) << "the per-step queries still cover the surface";
-        friction[static_cast<std::size_t>(p)].keep_pairs_of([p](int v) { return v % parts == p; });
+        EXPECT_EQ(part.back()->surface_vertices(), surface) << "what can touch is still the whole surface";
+        friction[static_cast<std::size_t>(p)].keep_pairs_of([&part_of, p](int v) {
+            return part_of[static_cast<std::size_t>(v)] == p;
+        });
     }
+    // The per-step queries cover each part's vertices: its pairs are the whole's pairs of its
+    // vertices, in the same order, and the smallest of the parts' gaps is the whole's.
     const auto pairs = whole->active_pairs(x);
-    const std::vector<Vec3> motion(pairs.size(), Vec3::Zero());
-    for (FrictionPotential& f : friction) f.lag(*whole, pairs, motion, x, 0.01);
+    std::size_t pairs_in_parts = 0;
+    double smallest_gap = std::numeric_limits<double>::infinity();
+    Vec3 force_sum = Vec3::Zero();
+    for (int p = 0; p < parts; ++p) {
+        const ContactPotential& contact = *part[static_cast<std::size_t>(p)];
+        std::vector<int> expected, found;
+        for (const ContactPotential::Pair& pair : pairs)
+            if (part_of[static_cast<std::size_t>(pair.vertex)] == p) expected.push_back(pair.vertex);
+        for (const ContactPotential::Pair& pair : contact.active_pairs(x)) found.push_back(pair.vertex);
+        EXPECT_EQ(found, expected) << "part " << p;
+        EXPECT_FALSE(found.empty()) << "part " << p << " must have active pairs";
+        pairs_in_parts += found.size();
+        smallest_gap = std::min(smallest_gap, contact.min_distance(x));
+        for (const Vec3& f : contact.obstacle_forces(x)) force_sum += f;
+        // Each part lags the friction pairs it finds, as a rank does (Model::begin_step).
+        const auto own_pairs = contact.active_pairs(x);
+        friction[static_cast<std::size_t>(p)].lag(contact, own_pairs, std::vector<Vec3>(own_pairs.size(), Vec3::Zero()),
+                                                  x, 0.01);
+    }
+    EXPECT_EQ(pairs_in_parts, pairs.size());
+    EXPECT_EQ(smallest_gap, whole->min_distance(x)) << "each gap is found by one part, exactly";
+    Vec3 whole_force = Vec3::Zero();
+    for (const Vec3& f : whole->obstacle_forces(x)) whole_force += f;
+    EXPECT_LT((force_sum - whole_force).norm(), 1e-12 * whole_force.norm());
     FrictionPotential& whole_friction = friction.back();  // keeps every pair
+    whole_friction.lag(*whole, pairs, std::vector<Vec3>(pairs.size(), Vec3::Zero()), x, 0.01);
 
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-2e-3, 2e-3);
@@ -403,6 +436,8 @@ TEST(ContactPotential, PartsKeepingSomeVerticesSumToTheWhole)
     for (auto& o : test_obstacles()) none.add_obstacle(std::move(o), 0.3);
     none.keep_terms_of({});
     EXPECT_EQ(none.value(y), 0);
+    EXPECT_TRUE(none.active_pairs(y).empty());
+    EXPECT_EQ(none.min_distance(y), std::numeric_limits<double>::infinity()) << "nothing of a part's to be near";
     EXPECT_EQ(none.max_step_size(y, dx), 1.0) << "a part with no vertices bounds nothing";
 }
 

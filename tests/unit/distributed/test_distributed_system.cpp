@@ -328,6 +328,13 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
             if (name == "iterations" || name == "status" || name == "substeps" || name == "contact_pairs") {
                 EXPECT_EQ(rows_mpi[k][column], rows_serial[k][column]) << name << ", step " << k;
             }
+            if (name == "contact_distance") {
+                // The smallest gap: each rank's smallest over the surface vertices it owns, then
+                // the ranks' smallest. The gap moves with the positions.
+                EXPECT_NEAR(std::stod(rows_mpi[k][column]), std::stod(rows_serial[k][column]),
+                            testing::TWO_RANK_POSITION_TOLERANCE)
+                    << name << ", step " << k;
+            }
             if (name.ends_with("_energy") || name == "barrier_stiffness") {
                 const double a = std::stod(rows_serial[k][column]);
                 const double b = std::stod(rows_mpi[k][column]);

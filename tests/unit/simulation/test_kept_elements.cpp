@@ -6,6 +6,7 @@
 // body's, and every element is checked whichever a model keeps.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <sinew/common/error.hpp>
+#include <sinew/contact/contact_potential.hpp>
 #include <sinew/energies/vertex_term.hpp>
 
 #include "support/paths.hpp"
@@ -42,7 +44,10 @@ simulation::AcrossProcesses keeping(std::vector<int> elements, simulation::SumOv
     simulation::AcrossProcesses processes;
     processes.choose_elements = [elements = std::move(elements), sum = std::move(sum)](const mesh::TetMesh&,
                                                                                         const fem::DofMap&) {
-        return simulation::KeptElements{elements, sum};
+        simulation::KeptElements kept;
+        kept.elements = elements;
+        kept.sum = sum;
+        return kept;
     };
     return processes;
 }
@@ -85,7 +90,10 @@ TEST(KeptElements, ComplementarySetsSumToTheWholeBodyElementByElement)
         ++chosen;
         EXPECT_EQ(mesh.num_tets(), nt);
         EXPECT_EQ(dofs.num_free(), whole.dofs().num_free());
-        return simulation::KeptElements{split.first, add_this_process_part};
+        simulation::KeptElements kept;
+        kept.elements = split.first;
+        kept.sum = add_this_process_part;
+        return kept;
     };
     simulation::Simulation a_simulation(scene, first);
     EXPECT_EQ(chosen, 1);
@@ -182,6 +190,66 @@ TEST(KeptElements, TheTermsAreAllTheWholeBodysOrAllAProcesssPart)
         }
     EXPECT_GE(vertex_terms, 3) << "gravity, nodal forces and springs";
     EXPECT_FALSE(kept.terms_are_whole());
+}
+
+// Contact evaluated by each process on some surface vertices (a rank's own): the once-per-step
+// queries (the smallest gap, the active pairs, which adapt the barrier stiffness and fill the
+// stats) are each process's, combined over the processes into the whole body's.
+TEST(KeptElements, AContactTermKeepingSomeVerticesCombinesItsStepMeasuresOverTheProcesses)
+{
+    const scene::Scene scene = scene_from_text(R"~({
+        "mesh": {"box": {"min": [0, 0.0004, 0], "max": [0.2, 0.05, 0.1], "cells": [4, 1, 2]}},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4}],
+        "contact": {"dhat": 0.005, "obstacles": [{"plane": {"point": [0, 0, 0], "normal": [0, 1, 0]}}]}
+    })~");
+    const simulation::Simulation whole_simulation(scene);
+    const simulation::Model& whole = whole_simulation.model();
+    VecX q = whole.rest_positions();
+    for (Eigen::Index i = 1; i < q.size(); i += 3) q[i] -= 1e-5 * static_cast<double>(i % 7);  // unequal gaps
+    const simulation::Model::ContactMeasures expected = whole.contact_measures(q);
+    ASSERT_GT(expected.active_pairs, 2) << "the bottom face is within d̂";
+
+    // Two processes, each keeping half the elements and every other surface vertex; each
+    // combines its measures with the other's (found on the other's vertices alone).
+    const ElementSplit split = split_every_third(whole.num_tets());
+    std::array<simulation::Model*, 2> models{};
+    const auto process = [&](int index, std::vector<int> elements) {
+        simulation::AcrossProcesses processes;
+        processes.choose_elements = [&, index, elements](const mesh::TetMesh&, const fem::DofMap&) {
+            const auto other = [&models, index] { return models[static_cast<std::size_t>(1 - index)]->contact(); };
+            return simulation::KeptElements{
+                .elements = elements,
+                .sum = add_this_process_part,
+                .min = [&q, other](double value) { return std::min(value, other()->min_distance(q)); },
+                .total = [&q, other](double value) {
+                    return value + static_cast<double>(other()->active_pairs(q).size());
+                }};
+        };
+        return processes;
+    };
+    simulation::Simulation a_simulation(scene, process(0, split.first));
+    simulation::Simulation b_simulation(scene, process(1, split.second));
+    models = {&a_simulation.model(), &b_simulation.model()};
+    const std::vector<int>& surface = whole.contact()->surface_vertices();
+    for (int p = 0; p < 2; ++p) {
+        std::vector<int> kept;
+        for (std::size_t i = static_cast<std::size_t>(p); i < surface.size(); i += 2) kept.push_back(surface[i]);
+        models[static_cast<std::size_t>(p)]->contact()->keep_terms_of(kept);
+    }
+    for (const simulation::Model* model : models) {
+        const simulation::Model::ContactMeasures measures = model->contact_measures(q);
+        EXPECT_EQ(measures.min_distance, expected.min_distance) << "the smallest of the processes' gaps, exactly";
+        EXPECT_EQ(measures.active_pairs, expected.active_pairs);
+        EXPECT_LT(static_cast<long>(model->contact()->active_pairs(q).size()), expected.active_pairs)
+            << "each process finds its own vertices' pairs alone";
+    }
+
+    // Keeping some vertices without the processes to combine with is refused.
+    simulation::Simulation lone(scene, keeping(split.first));
+    lone.model().contact()->keep_terms_of({surface[0]});
+    EXPECT_THROW(static_cast<void>(lone.model().contact_measures(q)), Error);
+    const simulation::Simulation no_contact(scene_from_text(kTwoMaterialDampedBeam));
+    EXPECT_THROW(static_cast<void>(no_contact.model().contact_measures(q)), Error);
 }
 
 TEST(KeptElements, ElementsOutOfRangeOrRepeatedAreRefused)
