@@ -42,9 +42,18 @@ simulation::KeptElements BodySplit::make(const mesh::TetMesh& mesh, const fem::D
     m_ownership = dof_ownership(mesh.T, mesh.num_vertices(), m_partition, dofs);
     m_vertex_sum = std::make_unique<VertexSum>(m_session, *m_ownership);
     const Session& session = m_session;
-    return {own_elements(), [sum = m_vertex_sum.get()](const VecX& own, VecX& total) { sum->add(own, total); },
-            [&session](double value) { return session.min(value); },
-            [&session](double value) { return session.sum(value); }};
+    simulation::KeptElements kept;
+    kept.elements = own_elements();
+    kept.sum = [sum = m_vertex_sum.get()](const VecX& own, VecX& total) { sum->add(own, total); };
+    kept.min = [&session](double value) { return session.min(value); };
+    kept.total = [&session](double value) { return session.sum(value); };
+    kept.sum_on_own_vertices = [sum = m_vertex_sum.get()](const VecX& own, VecX& total) {
+        sum->add_to_own_vertices(own, total);
+    };
+    for (int v = 0; v < mesh.num_vertices(); ++v)
+        if (m_ownership->owner_of_vertex[static_cast<std::size_t>(v)] == m_session.rank())
+            kept.owned_vertices.push_back(v);
+    return kept;
 }
 
 void BodySplit::require_made() const

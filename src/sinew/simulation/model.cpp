@@ -174,6 +174,8 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
         m_sum_over_processes = std::move(kept.sum);
         m_min_over_processes = std::move(kept.min);
         m_total_over_processes = std::move(kept.total);
+        m_sum_on_own_vertices = std::move(kept.sum_on_own_vertices);
+        m_owned_vertices = std::move(kept.owned_vertices);
         m_elastic_is_whole = false;
         kept_tets.resize(static_cast<Eigen::Index>(m_elastic_elements.size()), 4);
         for (std::size_t k = 0; k < m_elastic_elements.size(); ++k)
@@ -415,31 +417,7 @@ void Model::begin_step(const time_integration::State& state, double h)
     if (m_adaptive_stiffness) {
         double kappa = m_contact->stiffness();
         if (in_contact && !m_had_contact) {
-            // First contact: the κ that best balances the other forces at the start of the
-            // step, κ = −g_Bᵀg / ‖g_B‖² over the free DOFs (g_B the barrier gradient at κ = 1).
-            // The other forces are the whole body's also where the model keeps some elements
-            // and its vertex terms count some vertices (every rank of a distributed run must
-            // choose the same κ).
-            VecX g_other = VecX::Zero(state.q.size()), g_barrier = VecX::Zero(state.q.size());
-            for (const auto& term : m_potential.terms())
-                if (term.get() != m_contact && term.get() != m_friction) term->add_gradient(state.q, 1.0, g_other);
-            if (!terms_are_whole()) {
-                const VecX own = std::move(g_other);
-                g_other = VecX::Zero(state.q.size());
-                m_sum_over_processes(own, g_other);
-            }
-            if (m_contact->keeps_all_terms()) {
-                m_contact->add_gradient(state.q, 1.0 / kappa, g_barrier);
-            } else {
-                // The contact term evaluates some surface vertices (a rank's): sum the parts.
-                if (!m_sum_over_processes)
-                    fail("Model: a contact term that keeps some vertices needs a model built across processes");
-                VecX own = VecX::Zero(state.q.size());
-                m_contact->add_gradient(state.q, 1.0 / kappa, own);
-                m_sum_over_processes(own, g_barrier);
-            }
-            const VecX a = dofs().restrict_to_free(g_barrier), b = dofs().restrict_to_free(g_other);
-            if (a.squaredNorm() > 0) kappa = std::max(kappa, -a.dot(b) / a.squaredNorm());
+            kappa = balanced_stiffness(state.q, kappa);
         } else if (min_distance < 1e-2 * m_contact->dhat() && min_distance < m_previous_min_distance) {
             // Vertices keep closing in on an obstacle: stiffen (IPC §4.3's doubling rule).
             kappa *= 2;
@@ -465,6 +443,40 @@ std::optional<Model::ContactState> Model::contact_state() const
     if (!m_contact) return std::nullopt;
     return ContactState{m_contact->stiffness(), m_had_contact, m_previous_min_distance, m_contact->min_distance_seen(),
                         m_contact->infeasible_evaluations()};
+}
+
+double Model::balanced_stiffness(const VecX& q, double kappa) const
+{
+    VecX g_other = VecX::Zero(q.size()), g_barrier = VecX::Zero(q.size());
+    for (const auto& term : m_potential.terms())
+        if (term.get() != m_contact && term.get() != m_friction) term->add_gradient(q, 1.0, g_other);
+    m_contact->add_gradient(q, 1.0 / kappa, g_barrier);
+    double barrier_dot_other = 0, barrier_squared = 0;
+    if (m_contact->keeps_all_terms() && terms_are_whole()) {
+        const VecX a = dofs().restrict_to_free(g_barrier), b = dofs().restrict_to_free(g_other);
+        barrier_dot_other = a.dot(b);
+        barrier_squared = a.squaredNorm();
+    } else {
+        // Each process holds its parts of both forces: summed on the vertices' owners, each
+        // owner counts its vertices' free DOFs, and the processes add their dot products
+        // (every process then chooses the same κ).
+        if (m_contact->keeps_all_terms() || terms_are_whole() || !m_sum_on_own_vertices || !m_total_over_processes)
+            fail("Model: a contact term that keeps some vertices needs a model whose terms are all a process's part, "
+                 "built across processes");
+        VecX other = VecX::Zero(q.size()), barrier = VecX::Zero(q.size());
+        m_sum_on_own_vertices(g_other, other);
+        m_sum_on_own_vertices(g_barrier, barrier);
+        const fem::DofMap& map = dofs();
+        for (int v : m_owned_vertices)
+            for (int i = 3 * v; i < 3 * v + 3; ++i)
+                if (!map.is_fixed(i)) {
+                    barrier_dot_other += barrier[i] * other[i];
+                    barrier_squared += barrier[i] * barrier[i];
+                }
+        barrier_dot_other = m_total_over_processes(barrier_dot_other);
+        barrier_squared = m_total_over_processes(barrier_squared);
+    }
+    return barrier_squared > 0 ? std::max(kappa, -barrier_dot_other / barrier_squared) : kappa;
 }
 
 Model::ContactMeasures Model::contact_measures(const VecX& q) const

@@ -88,6 +88,13 @@ struct KeptElements {
     /// count of active pairs. Needed only where the contact term keeps some vertices.
     CombineOverProcesses min;
     CombineOverProcesses total;
+    /// For the first contact's barrier stiffness, a ratio of dot products of the body's
+    /// forces: `sum` on the process's own vertices alone (those of its elements; total's other
+    /// entries are left as they are), and the vertices whose sums the process owns, which it
+    /// counts in the dot products (summed over the processes with `total`). Needed only
+    /// where the contact term keeps some vertices.
+    SumOverProcesses sum_on_own_vertices;
+    std::vector<int> owned_vertices;
 };
 
 /// Chooses the kept elements once the mesh (on its rest shape, transformed as the scene says)
@@ -133,8 +140,9 @@ public:
     /// Every element is still checked (a degenerate tet, an impossible parameter anywhere is
     /// refused by every process alike), and the mass, the stiffness and density scales are
     /// the whole body's. The potential and the damping are then this process's part of the
-    /// body's; where the model needs the whole body's elastic forces (the first contact's
-    /// barrier stiffness, whole_elastic_gradient()) it sums them with the chosen `sum`.
+    /// body's; where the model needs the whole body's forces it sums them with the chosen
+    /// `sum` (whole_elastic_gradient()) or `sum_on_own_vertices` (the first contact's barrier
+    /// stiffness, whose dot products `total` adds).
     /// Throws Error when the chosen elements are out of range or repeated, or `sum` is null.
     explicit Model(const scene::Scene& scene, const AcrossProcesses& processes = {});
     Model(const Model&) = delete;
@@ -246,6 +254,10 @@ private:
     /// The whole body's measures from this process's: combined over the processes where the
     /// contact term keeps some vertices.
     ContactMeasures combine(double min_distance, std::size_t active_pairs) const;
+    /// The κ that best balances the barrier against the other forces at q, κ = −g_Bᵀg / ‖g_B‖²
+    /// over the free DOFs (g_B the barrier gradient at κ = 1, g the other terms'); `kappa`
+    /// where it is larger or the barrier exerts nothing.
+    double balanced_stiffness(const VecX& q, double kappa) const;
 
     mesh::TetMesh m_mesh;
     int m_num_tets = 0;
@@ -264,6 +276,8 @@ private:
     std::vector<int> m_elastic_elements;  // the kept ones (empty while whole)
     SumOverProcesses m_sum_over_processes;
     CombineOverProcesses m_min_over_processes, m_total_over_processes;
+    SumOverProcesses m_sum_on_own_vertices;
+    std::vector<int> m_owned_vertices;
     energies::Gravity* m_gravity = nullptr;
     energies::NodalForces* m_forces = nullptr;
     energies::SpringHandles* m_handles = nullptr;

@@ -217,13 +217,14 @@ TEST(KeptElements, AContactTermKeepingSomeVerticesCombinesItsStepMeasuresOverThe
         simulation::AcrossProcesses processes;
         processes.choose_elements = [&, index, elements](const mesh::TetMesh&, const fem::DofMap&) {
             const auto other = [&models, index] { return models[static_cast<std::size_t>(1 - index)]->contact(); };
-            return simulation::KeptElements{
-                .elements = elements,
-                .sum = add_this_process_part,
-                .min = [&q, other](double value) { return std::min(value, other()->min_distance(q)); },
-                .total = [&q, other](double value) {
-                    return value + static_cast<double>(other()->active_pairs(q).size());
-                }};
+            simulation::KeptElements kept;
+            kept.elements = elements;
+            kept.sum = add_this_process_part;
+            kept.min = [&q, other](double value) { return std::min(value, other()->min_distance(q)); };
+            kept.total = [&q, other](double value) {
+                return value + static_cast<double>(other()->active_pairs(q).size());
+            };
+            return kept;
         };
         return processes;
     };
