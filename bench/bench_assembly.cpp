@@ -14,13 +14,20 @@
 ///                      force, a spring) and the inertia ½ΔvᵀMΔv, M Δv, on every vertex; and
 ///                      `vertex_terms_owned64` on a 64th of them, what one of 64 distributed
 ///                      ranks counts (VertexTerm::count_only, Mass::part_kinetic_energy)
+///   contact_step_queries  what a step's start asks of the contact term (the active pairs
+///                      and the smallest gap, Model::contact_measures) against a ground
+///                      plane and a sphere touching the bent body, on every surface vertex;
+///                      and `contact_step_queries_owned64` on a 64th of the surface vertices,
+///                      what one of 64 ranks queries
 /// all at the bent state of bench_support.hpp, with 1 and all threads for the last two.
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
+#include <sinew/contact/contact_potential.hpp>
 #include <sinew/energies/gravity.hpp>
+#include <sinew/mesh/boundary_faces.hpp>
 #include <sinew/energies/nodal_forces.hpp>
 #include <sinew/energies/spring_handles.hpp>
 
@@ -31,7 +38,17 @@ namespace {
 
 using materials::PsdProjection;
 
-enum class Pass { ENERGY, GRADIENT, GRAD_HESS_CLAMP, PSI_GRAD_HESS_CLAMP, OBJECTIVE, VERTEX_TERMS, VERTEX_TERMS_OWNED64 };
+enum class Pass {
+    ENERGY,
+    GRADIENT,
+    GRAD_HESS_CLAMP,
+    PSI_GRAD_HESS_CLAMP,
+    OBJECTIVE,
+    VERTEX_TERMS,
+    VERTEX_TERMS_OWNED64,
+    CONTACT_STEP_QUERIES,
+    CONTACT_STEP_QUERIES_OWNED64
+};
 
 /// The 64th of the body's vertices that a rank of 64 owns: a range in the middle of the numbering.
 std::vector<int> owned_by_one_of_64(const Problem& p)
@@ -60,6 +77,29 @@ std::vector<std::unique_ptr<energies::VertexTerm>> vertex_terms(const Problem& p
     return terms;
 }
 
+/// A contact term on the body's surface vertices (or a 64th of them), with a ground plane
+/// just under the bent body's lowest point and a sphere resting on its top: a few pairs active.
+std::unique_ptr<contact::ContactPotential> contact_term(const Problem& p, bool one_of_64)
+{
+    const VecX& x = p.q_bent;
+    const auto ys = Eigen::Map<const VecX, 0, Eigen::InnerStride<3>>(x.data() + 1, x.size() / 3);
+    const double L = p.model->system().length_scale, dhat = 1e-3 * L;
+    const VecXi boundary = mesh::boundary_vertices(p.model->mesh().T);
+    std::vector<int> surface(boundary.data(), boundary.data() + boundary.size());
+    auto contact = std::make_unique<contact::ContactPotential>(surface, dhat, 1.0);
+    contact->add_obstacle(contact::make_half_space(Vec3(0, ys.minCoeff() - 0.5 * dhat, 0), Vec3(0, 1, 0)), 0.0);
+    const Vec3 top = x.segment<3>(3 * static_cast<Eigen::Index>(std::max_element(ys.begin(), ys.end()) - ys.begin()));
+    contact->add_obstacle(contact::make_sphere(top + Vec3(0, 0.1 * L + 0.5 * dhat, 0), 0.1 * L), 0.0);
+    if (one_of_64) {
+        // A 64th of the surface, as a rank of a balanced partition owns (a 64th of the
+        // vertices numbered in a row would hold nearly none of a box's surface).
+        const std::size_t n = surface.size(), first = n / 2, count = std::max<std::size_t>(1, n / 64);
+        contact->keep_terms_of(std::vector<int>(surface.begin() + static_cast<std::ptrdiff_t>(first),
+                                                surface.begin() + static_cast<std::ptrdiff_t>(first + count)));
+    }
+    return contact;
+}
+
 void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int threads)
 {
     const Problem& p = problem(mesh_case);
@@ -75,6 +115,8 @@ void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int
     VecX g_free;
     const std::vector<int> owned64 = owned_by_one_of_64(p);
     const auto vertex = vertex_terms(p, pass == Pass::VERTEX_TERMS_OWNED64 ? &owned64 : nullptr);
+    const bool queries = pass == Pass::CONTACT_STEP_QUERIES || pass == Pass::CONTACT_STEP_QUERIES_OWNED64;
+    const auto contact = queries ? contact_term(p, pass == Pass::CONTACT_STEP_QUERIES_OWNED64) : nullptr;
     double energy = 0;
     for (auto _ : state) {
         switch (pass) {
@@ -113,6 +155,10 @@ void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int
                 for (const auto& term : vertex) term->add_gradient(x, 1.0, g);
                 break;
             }
+            case Pass::CONTACT_STEP_QUERIES:
+            case Pass::CONTACT_STEP_QUERIES_OWNED64:
+                energy = contact->min_distance(x) + static_cast<double>(contact->active_pairs(x).size());
+                break;
         }
         benchmark::DoNotOptimize(energy);
         benchmark::ClobberMemory();
@@ -120,6 +166,10 @@ void assembly(benchmark::State& state, const MeshCase& mesh_case, Pass pass, int
     state.SetItemsProcessed(state.iterations() * p.num_tets());
     state.counters["tets"] = p.num_tets();
     state.counters["nonzeros"] = static_cast<double>(H.nonZeros());
+    if (contact) {
+        state.counters["surface_vertices"] = static_cast<double>(contact->term_vertices().size());
+        state.counters["pairs"] = static_cast<double>(contact->active_pairs(x).size());
+    }
 }
 
 }  // namespace
@@ -134,6 +184,8 @@ void register_assembly_benchmarks()
         {Pass::OBJECTIVE, "objective"},
         {Pass::VERTEX_TERMS, "vertex_terms"},
         {Pass::VERTEX_TERMS_OWNED64, "vertex_terms_owned64"},
+        {Pass::CONTACT_STEP_QUERIES, "contact_step_queries"},
+        {Pass::CONTACT_STEP_QUERIES_OWNED64, "contact_step_queries_owned64"},
     };
     for (const MeshCase& mesh_case : all_cases())
         for (const auto& [pass, label] : passes) {
