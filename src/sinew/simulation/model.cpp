@@ -327,6 +327,17 @@ void Model::build_contact(const scene::Scene& scene, const AcrossProcesses& proc
     const double dhat = scene.contact.dhat * L;
     const VecXi surface = mesh::boundary_vertices(m_mesh.T);
     std::vector<int> vertices(surface.data(), surface.data() + surface.size());
+    // The feasible start moves the surface vertices this process holds: every one, or those
+    // of its kept elements, which are all its step's objective reads.
+    if (m_elastic_is_whole) {
+        m_feasible_start_vertices = vertices;
+    } else {
+        std::vector<bool> held(static_cast<std::size_t>(m_mesh.num_vertices()), false);
+        for (int e : m_elastic_elements)
+            for (int a = 0; a < 4; ++a) held[static_cast<std::size_t>(m_mesh.T(e, a))] = true;
+        for (int v : vertices)
+            if (held[static_cast<std::size_t>(v)]) m_feasible_start_vertices.push_back(v);
+    }
 
     // κ_min: a surface vertex's share of the body's weight (or of a stress that strains the
     // body visibly, without gravity) held at one d̂: the barrier is never too soft to stop the
@@ -520,9 +531,10 @@ void Model::make_feasible_start(VecX& q)
         contact::Obstacle& obstacle = *obstacles[o].obstacle;
         const contact::Pose from = m_obstacle_motion[o].pose(m_step_begin);
         const contact::Pose to = m_obstacle_motion[o].pose(m_step_end);
-        // Every surface vertex, also where the contact term keeps some: every process
-        // steps the whole state, and must start its solve from the same one.
-        for (int v : m_contact->surface_vertices()) {
+        // Where the model keeps some elements, the surface vertices of those (each process
+        // moves its own and its ghosts alike, a vertex's ride a function of its position
+        // alone): the solve reads no other, and its result is made whole from the owners.
+        for (int v : m_feasible_start_vertices) {
             const Vec3 p = q.segment<3>(3 * v);
             contact::Proximity at_start, at_end;
             obstacle.set_pose(from);

@@ -208,7 +208,8 @@ public:
     /// Clears the path of the obstacles that move during the step begun last: a surface vertex
     /// that an obstacle at its end-of-step pose would reach (closer than at the start, and
     /// within d̂) rides along with it, rigidly, keeping its start distance. The system's
-    /// make_feasible_start.
+    /// make_feasible_start. Where the model keeps some elements, it moves their surface
+    /// vertices alone (those the process's solve reads; the others' are left as they are).
     void make_feasible_start(VecX& q);
 
     /// Puts every obstacle at its pose at time t (the system's place_obstacles).
@@ -285,6 +286,7 @@ private:
     std::vector<ScriptedSpring> m_scripted_springs;
     contact::ContactPotential* m_contact = nullptr;
     contact::FrictionPotential* m_friction = nullptr;
+    std::vector<int> m_feasible_start_vertices;  // the surface vertices make_feasible_start moves
     std::vector<ObstacleMotion> m_obstacle_motion;
     /// Adaptive barrier stiffness (docs/contact.md): bounds, and the last minimum distance.
     bool m_adaptive_stiffness = false;

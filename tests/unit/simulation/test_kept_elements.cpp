@@ -253,6 +253,46 @@ TEST(KeptElements, AContactTermKeepingSomeVerticesCombinesItsStepMeasuresOverThe
     EXPECT_THROW(static_cast<void>(no_contact.model().contact_measures(q)), Error);
 }
 
+// An obstacle that moves into the body during a step clears its path first (the feasible
+// start): a model that keeps some elements moves the surface vertices of those alone, each
+// as the whole model does (its solve reads no other; the result is made whole from the
+// vertices' owners, which hold them).
+TEST(KeptElements, TheFeasibleStartMovesTheKeptElementsSurfaceVerticesAsTheWholeModelDoes)
+{
+    const scene::Scene scene = scene_from_text(R"~({
+        "mesh": {"box": {"min": [0, 0, 0], "max": [0.2, 0.05, 0.1], "cells": [4, 1, 2]}},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": 1e5, "poisson_ratio": 0.4}],
+        "contact": {"dhat": 0.01, "obstacles": [{"box": {"min": [-0.1, 0.06, -0.1], "max": [0.3, 0.2, 0.2]},
+            "keyframes": [{"time": 0, "translation": [0, 0, 0]}, {"time": 0.01, "translation": [0, -0.0105, 0]}]}]}
+    })~");
+    simulation::Simulation whole_simulation(scene);
+    simulation::Model& whole = whole_simulation.model();
+    const ElementSplit split = split_every_third(whole.num_tets());
+    simulation::Simulation kept_simulation(scene, keeping(split.first));
+    simulation::Model& kept = kept_simulation.model();
+    const VecX& rest = whole.rest_positions();
+    const time_integration::State start{rest, VecX::Zero(rest.size()), 0.0};
+    whole.begin_step(start, 0.01);
+    kept.begin_step(start, 0.01);
+    VecX q_whole = rest, q_kept = rest;
+    whole.make_feasible_start(q_whole);
+    kept.make_feasible_start(q_kept);
+
+    std::vector<bool> held(static_cast<std::size_t>(whole.mesh().num_vertices()), false);
+    for (int e : split.first)
+        for (int a = 0; a < 4; ++a) held[static_cast<std::size_t>(whole.mesh().T(e, a))] = true;
+    int moved_held = 0, moved_elsewhere = 0;
+    for (int v = 0; v < whole.mesh().num_vertices(); ++v) {
+        const Vec3 moved = q_whole.segment<3>(3 * v);
+        const bool moves = moved != rest.segment<3>(3 * v);
+        const bool is_held = held[static_cast<std::size_t>(v)];
+        (is_held ? moved_held : moved_elsewhere) += moves;
+        EXPECT_EQ(Vec3(q_kept.segment<3>(3 * v)), is_held ? moved : Vec3(rest.segment<3>(3 * v))) << "vertex " << v;
+    }
+    EXPECT_GT(moved_held, 0) << "the box must reach kept elements' vertices";
+    EXPECT_GT(moved_elsewhere, 0) << "and others'";
+}
+
 TEST(KeptElements, ElementsOutOfRangeOrRepeatedAreRefused)
 {
     const scene::Scene scene = scene_from_text(kTwoMaterialDampedBeam);
