@@ -51,8 +51,8 @@ DistributedSettings prepare_scene(scene::Scene& scene, int num_ranks)
                                           num_ranks == 1 ? "" : "s");
     // The implicit schemes are all a minimization per step (docs/solver.md), whose Newton
     // systems PETSc solves. The explicit ones need only the potential's gradient, which the
-    // distributed elastic term sums over the ranks, and the mass, which is replicated: each rank
-    // computes the same acceleration (a consistent mass matrix is factored once per rank).
+    // distributed elastic term sums over the ranks, and the mass: each rank computes the same
+    // acceleration (a consistent mass's M_ff solved by KSP, DistributedSystem).
     if (scene.partitioner == "metis" && !has_metis())
         throw SceneError("/solver/partitioner", where + "was built without METIS (Debian: libmetis-dev, then "
                                                         "rebuild): use rcb or petsc");
@@ -152,6 +152,15 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     // The step objectives' gradients and directions reach the rank's element vertices alone
     // (add_to_own_vertices, DistributedHessian::solve); each solve's result is made whole once.
     m_system.complete_free = [hessian = m_hessian.get()](VecX& free) { hessian->complete(free); };
+    // A consistent mass's accelerations (the explicit schemes, Newmark's first): M_ff's shares
+    // summed and solved by KSP like a Newton matrix, in a matrix of their own, instead of
+    // every rank factorizing the whole M_ff.
+    if (model.mass().lumping() == fem::MassLumping::CONSISTENT)
+        m_system.make_mass_solver = [this, &model] {
+            m_mass = std::make_unique<DistributedHessian>(m_session, *m_pattern, m_split.ownership(),
+                                                          &model.rest_positions());
+            return std::make_unique<PetscLinearSolver>(*m_mass);
+        };
     // Damping's value and gradient: αM counted on the owned vertices like the inertia, βK the
     // ranks' elements' (no rank assembles the whole body's K, which the model's own damping
     // would do every step).
@@ -230,7 +239,10 @@ std::string DistributedSystem::rank_report() const
                              static_cast<double>(s.completions),
                              s.complete_seconds,
                              s.complete_doubles_received * sizeof(double) / 1e6,
-                             s.scatter_doubles_received * sizeof(double) / 1e6};
+                             s.scatter_doubles_received * sizeof(double) / 1e6,
+                             m_mass != nullptr ? static_cast<double>(m_mass->statistics().solves) : 0.0,
+                             m_mass != nullptr ? static_cast<double>(m_mass->statistics().ksp_iterations) : 0.0,
+                             m_mass != nullptr ? m_mass->statistics().solve_seconds : 0.0};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -246,6 +258,9 @@ std::string DistributedSystem::rank_report() const
                                   "served too slowly)",
                                   v[16], v[17]);
         if (m_damping != nullptr) report += fmt::format("; damping K {:.3f} s", v[9]);
+        if (v[25] > 0)
+            report += fmt::format("; consistent mass: {:.0f} acceleration solves {:.3f} s ({:.1f} iterations each)",
+                                  v[25], v[27], v[26] / v[25]);
         if (!m_surface_terms.empty())
             report += fmt::format("; contact and friction on {:.0f} of the {} surface vertices {:.3f} s (exchanges "
                                   "{:.3f} s)",

@@ -94,6 +94,7 @@ private:
     std::vector<int> m_elements_per_rank;  // the partition's, which need not keep every rank's list
     std::unique_ptr<fem::HessianPattern> m_pattern;  // the rank's share (the system's pattern)
     std::unique_ptr<DistributedHessian> m_hessian;
+    std::unique_ptr<DistributedHessian> m_mass;  // a consistent mass's M_ff, made at its first acceleration
     class RankParts;
     std::unique_ptr<RankParts> m_part_sums;  // the sums of m_potential's parts
     std::vector<int> m_own_vertices;         // what the vertex terms and the inertia count

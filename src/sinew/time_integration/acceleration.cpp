@@ -1,6 +1,9 @@
 #include <sinew/time_integration/acceleration.hpp>
 
+#include <span>
+
 #include <sinew/common/error.hpp>
+#include <sinew/time_integration/incremental_potential.hpp>
 
 namespace sinew::time_integration {
 
@@ -18,16 +21,27 @@ VecX AccelerationSolver::acceleration(const MechanicalSystem& system, const VecX
         }
         return a;
     }
+    const bool shared = static_cast<bool>(system.make_mass_solver);
     if (m_mass_pattern != system.pattern) {
-        // From the mass itself, not the Hessian pattern: a distributed run's pattern holds only
-        // its rank's share, and every rank solves with the whole M_ff.
-        const optimization::SparseMatrix M = system.mass->free_matrix(dofs);
-        m_mass_solver = optimization::make_linear_solver("cholmod");
+        optimization::SparseMatrix M;
+        if (shared) {
+            // The pattern is this process's share (its elements): M_ff's share in its layout,
+            // which the processes' solver sums; no process builds the whole M_ff.
+            M = system.pattern->make_matrix();
+            mass_hessian_entries(system).assign_to(std::span<double>(M.valuePtr(), static_cast<std::size_t>(M.nonZeros())));
+            m_mass_solver = system.make_mass_solver();
+        } else {
+            M = system.mass->free_matrix(dofs);
+            m_mass_solver = optimization::make_linear_solver("cholmod");
+        }
         m_mass_solver->analyze_pattern(M);
         if (!m_mass_solver->factorize(M)) fail("the consistent mass matrix is not positive definite");
         m_mass_pattern = system.pattern;
     }
-    dofs.scatter_free(m_mass_solver->solve(dofs.restrict_to_free(force)), a);
+    VecX a_free = m_mass_solver->solve(dofs.restrict_to_free(force));
+    if (m_mass_solver->solve_found_indefinite()) fail("the consistent mass matrix is not positive definite");
+    if (shared && system.complete_free) system.complete_free(a_free);
+    dofs.scatter_free(a_free, a);
     return a;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 /// @file
 /// Accelerations a = M⁻¹(−∇V(q)) on the free DOFs, for explicit schemes and for Newmark's
-/// initial acceleration. With a consistent mass, M_ff is factorized once per pattern.
+/// initial acceleration. With a consistent mass, M_ff is factorized once per pattern: the
+/// whole M_ff by CHOLMOD, or, where the system's pattern is a process's share
+/// (MechanicalSystem::make_mass_solver), the share by the processes' solver.
 
 #include <memory>
 

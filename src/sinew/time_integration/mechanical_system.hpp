@@ -4,10 +4,15 @@
 /// Hessian pattern, prescribed motion, and the scales that make tolerances dimensionless.
 
 #include <functional>
+#include <memory>
 
 #include <sinew/energies/potential.hpp>
 #include <sinew/fem/hessian_pattern.hpp>
 #include <sinew/fem/mass_matrix.hpp>
+
+namespace sinew::optimization {
+class LinearSolver;
+}
 
 namespace sinew::time_integration {
 
@@ -67,6 +72,12 @@ struct MechanicalSystem {
     /// DOFs of this process's elements (the sums over the processes reach no others), and this
     /// makes a free vector whole, every entry its owner's (collective), once a solve is done.
     std::function<void(VecX& free)> complete_free;
+    /// Where the pattern is a process's share (a body spread over processes): makes a solver
+    /// of the matrix the processes' shares sum to, for a consistent mass's accelerations
+    /// (AccelerationSolver factorizes M_ff's share in the pattern's layout with it, once; its
+    /// solutions, current on the process's element DOFs, are made whole by complete_free).
+    /// Null: the whole M_ff, factorized by CHOLMOD.
+    std::function<std::unique_ptr<optimization::LinearSolver>()> make_mass_solver;
     /// Damping, a dissipation term of the implicit step objectives (null: none). Whoever steps
     /// the system calls its begin_step(qₙ) at the start of every step (Simulation::advance).
     Damping* damping = nullptr;

@@ -282,8 +282,8 @@ TEST(DistributedSystem, FourRanksMeetingAtAVertexMatchTheSerialRun)
 // agree to the KSP's 1e-10, as the cantilever above, so the same argument gives 1e-9·L per step
 // and 1e-8 m over 5 steps with a margin of two on the 1 m beams; the contact block is 0.15 m
 // across, so its bound, 1e-8 m, has a margin of more than ten. The explicit scene solves no
-// system on PETSc: its ranks differ from the serial run by the rounding of the gradient's sum
-// over ranks only. What makes a replicated term
+// Newton system: its consistent mass's M_ff is summed from the ranks' shares and solved by KSP
+// to the same 1e-10, once per step, where the serial run factorizes it. What makes a replicated term
 // go wrong on two ranks (a Hessian part added by both ranks or by none, ranks that decide
 // differently) changes the iterates far more than that, or makes the ranks hang.
 struct ReplicatedCase {
@@ -344,6 +344,17 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
     }
     EXPECT_TRUE(active) << c.active_column << " is zero at the last step: the scene does not test its term";
 
+    if (std::string(c.scene) == "explicit.json") {
+        // Each step's acceleration solved M_ff over the ranks; no rank factorized the whole.
+        const std::string report = mpi.err + mpi.out;
+        const std::regex solves(R"(consistent mass: (\d+) acceleration solves)");
+        int ranks = 0;
+        for (auto it = std::sregex_iterator(report.begin(), report.end(), solves); it != std::sregex_iterator(); ++it) {
+            EXPECT_EQ(std::stoi((*it)[1]), 5) << "one per step";
+            ++ranks;
+        }
+        EXPECT_EQ(ranks, 2) << report;
+    }
     if (std::string(c.scene) != "contact.json") return;
     // Each rank evaluated contact and friction on the surface vertices it owns, which together
     // are the surface, each once; the records of those evaluations are still the whole body's.
