@@ -44,21 +44,37 @@ Mat12 consistent_element_mass(double density, double volume)
 }
 
 Mass::Mass(const Tets& T, int num_vertices, const VecX& volume, const VecX& density,
-           MassLumping lumping)
+           MassLumping lumping, bool whole_matrix)
     : m_lumping(lumping),
       m_vertex_masses(lumped_vertex_masses(T, num_vertices, volume, density)),
       m_total(m_vertex_masses.sum())
 {
     if (lumping == MassLumping::CONSISTENT) {
-        m_consistent = consistent_mass_matrix(T, num_vertices, volume, density);
+        m_has_whole_matrix = whole_matrix;
+        if (whole_matrix) m_consistent = consistent_mass_matrix(T, num_vertices, volume, density);
         m_element_mass = density.cwiseProduct(volume);
     }
+}
+
+void Mass::require_whole_matrix(const char* operation) const
+{
+    if (!m_has_whole_matrix)
+        fail("Mass::{}: this consistent mass keeps its element masses alone (a process's parts), not the whole "
+             "matrix",
+             operation);
+}
+
+const Eigen::SparseMatrix<double>& Mass::consistent_matrix() const
+{
+    require_whole_matrix("consistent_matrix");
+    return m_consistent;
 }
 
 VecX Mass::multiply(const VecX& v) const
 {
     if (m_lumping == MassLumping::LUMPED)
         return (as_points(v).array().colwise() * m_vertex_masses.array()).reshaped<Eigen::RowMajor>();
+    require_whole_matrix("multiply");
     // M = M_scalar ⊗ I₃ applied to the #V×3 view: each coordinate column separately.
     Points Mv = m_consistent * as_points(v);
     return flatten(Mv);
@@ -148,6 +164,7 @@ Eigen::SparseMatrix<double> Mass::free_matrix(const DofMap& dofs) const
         entries.reserve(static_cast<std::size_t>(n));
         for (int k = 0; k < n; ++k) entries.emplace_back(k, k, m_vertex_masses[dofs.full_index(k) / 3]);
     } else {
+        require_whole_matrix("free_matrix");
         entries.reserve(static_cast<std::size_t>(m_consistent.nonZeros()) * 3 / 2 + 3);
         for (Eigen::Index b = 0; b < m_consistent.outerSize(); ++b)
             for (Eigen::SparseMatrix<double>::InnerIterator it(m_consistent, b); it; ++it) {

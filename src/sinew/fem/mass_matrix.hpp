@@ -33,8 +33,12 @@ class Mass {
 public:
     /// @param T  #T×4 tets;  @param num_vertices  #V
     /// @param volume  #T rest volumes;  @param density  #T densities (kg/m³)
+    /// @param whole_matrix  false: a consistent mass keeps its element masses alone, for its
+    ///        parts (part_kinetic_energy, add_part_momentum, add_to_hessian), and never builds
+    ///        the whole #V×#V matrix, which a process of a body spread over processes does not
+    ///        use; multiply, kinetic_energy, free_matrix and consistent_matrix then throw Error
     Mass(const Tets& T, int num_vertices, const VecX& volume, const VecX& density,
-         MassLumping lumping);
+         MassLumping lumping, bool whole_matrix = true);
 
     MassLumping lumping() const { return m_lumping; }
     /// #V lumped vertex masses.
@@ -66,14 +70,18 @@ public:
     /// body's solves use: for solving with the mass alone (accelerations).
     Eigen::SparseMatrix<double> free_matrix(const class DofMap& dofs) const;
     /// The consistent scalar matrix (#V×#V); empty when lumped.
-    const Eigen::SparseMatrix<double>& consistent_matrix() const { return m_consistent; }
+    const Eigen::SparseMatrix<double>& consistent_matrix() const;
 
 private:
+    /// Throws Error where a consistent mass was built without its whole matrix.
+    void require_whole_matrix(const char* operation) const;
+
     MassLumping m_lumping;
     VecX m_vertex_masses;
     double m_total;
     Eigen::SparseMatrix<double> m_consistent;
     VecX m_element_mass;  // ρW per tet, for the consistent element blocks
+    bool m_has_whole_matrix = true;
 };
 
 /// Consistent element mass ρW/20·(1 + δ_ab) ⊗ I₃ as a 12×12 matrix (element DOF order).

@@ -258,7 +258,9 @@ Model::Model(const scene::Scene& scene, const AcrossProcesses& processes)
     m_parameter_fields.push_back({"shear_modulus", std::move(shear_modulus)});
     m_parameter_fields.push_back({"bulk_modulus", std::move(bulk_modulus)});
 
-    m_mass = std::make_unique<fem::Mass>(m_mesh.T, nv, volumes, density_of_tet, scene.time.mass);
+    // A process that keeps some elements evaluates its mass's parts alone (the processes' parts
+    // sum to the whole): a consistent mass's whole matrix would be O(#V) on every process.
+    m_mass = std::make_unique<fem::Mass>(m_mesh.T, nv, volumes, density_of_tet, scene.time.mass, m_elastic_is_whole);
     const double total_volume = volumes.sum();
     // The per-element output arrays: the kept elements', in their order.
     m_material_of_element.resize(num_kept);

@@ -200,6 +200,20 @@ time_integration::StepReport Simulation::step()
     return report;
 }
 
+double Simulation::kinetic_energy() const
+{
+    // On a body spread over processes, each counts its part (its owned vertices' rows, or its
+    // elements' blocks of a consistent mass, which keeps no whole matrix there), summed.
+    const time_integration::MechanicalSystem* stepped = m_system_override;
+    if (stepped != nullptr && stepped->counted_vertices != nullptr && stepped->potential->part_sums() != nullptr) {
+        double part[] = {m_model->mass().part_kinetic_energy(m_state.v, nullptr, *stepped->counted_vertices,
+                                                             *stepped->pattern)};
+        stepped->potential->part_sums()->sum(part);
+        return part[0];
+    }
+    return m_model->mass().kinetic_energy(m_state.v);
+}
+
 void Simulation::record_stats(const time_integration::StepReport& report)
 {
     using output::StatsTable;
@@ -213,7 +227,7 @@ void Simulation::record_stats(const time_integration::StepReport& report)
                                     std::to_string(report.solve.cg_iterations),
                                     StatsTable::format_value(report.solve.measure),
                                     StatsTable::format_value(report.solve.initial_measure),
-                                    StatsTable::format_value(m_model->mass().kinetic_energy(m_state.v))};
+                                    StatsTable::format_value(kinetic_energy())};
     // The stepped view's terms (the same terms; spread over ranks on the distributed path).
     const energies::Potential& potential =
         m_system_override != nullptr ? *m_system_override->potential : m_model->potential();

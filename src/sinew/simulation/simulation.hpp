@@ -167,6 +167,8 @@ public:
     const DisplayMesh* display() const { return m_display.get(); }
 
 private:
+    /// ½ vᵀMv of the state, on every process (collective where the stepped system is a part).
+    double kinetic_energy() const;
     void record_stats(const time_integration::StepReport& report);
     /// everything false: only this process's frame piece (pieces scenes), or its part in
     /// gathering the whole frame's element fields (a model that keeps some elements only).

@@ -275,6 +275,32 @@ TEST(MassMatrix, PartsOfTheProcessesSumToTheWholeKineticEnergyAndMomentum)
         }
         const HessianPattern nothing(mesh.T, n, dofs, HessianShare{{}, std::vector<char>(static_cast<std::size_t>(n), 0)});
         EXPECT_EQ(mass.part_kinetic_energy(v, &u, {}, nothing), 0.0);
+
+        // A mass built for its parts alone (a distributed run's rank) gives the same parts and
+        // shares, bit for bit, and refuses what needs a consistent mass's whole matrix.
+        const Mass parts_only(mesh.T, n, volume, density, lumping, false);
+        for (int r = 0; r < 2; ++r) {
+            const HessianPattern& share = shares[static_cast<std::size_t>(r)];
+            const std::vector<int>& own = vertices[static_cast<std::size_t>(r)];
+            EXPECT_EQ(parts_only.part_kinetic_energy(v, &u, own, share), mass.part_kinetic_energy(v, &u, own, share));
+            VecX a = VecX::Zero(3 * n), b = VecX::Zero(3 * n);
+            parts_only.add_part_momentum(v, &u, 1.0, own, share, a);
+            mass.add_part_momentum(v, &u, 1.0, own, share, b);
+            EXPECT_EQ(a, b);
+            Eigen::SparseMatrix<double> H_parts = share.make_matrix(), H = share.make_matrix();
+            parts_only.add_to_hessian(share, 1.0, std::span<double>(H_parts.valuePtr(), static_cast<std::size_t>(H_parts.nonZeros())));
+            mass.add_to_hessian(share, 1.0, std::span<double>(H.valuePtr(), static_cast<std::size_t>(H.nonZeros())));
+            EXPECT_EQ(MatX(H_parts), MatX(H));
+        }
+        EXPECT_EQ(parts_only.vertex_masses(), mass.vertex_masses());
+        if (lumping == MassLumping::CONSISTENT) {
+            EXPECT_THROW(static_cast<void>(parts_only.multiply(v)), Error);
+            EXPECT_THROW(static_cast<void>(parts_only.kinetic_energy(v)), Error);
+            EXPECT_THROW(static_cast<void>(parts_only.free_matrix(dofs)), Error);
+            EXPECT_THROW(static_cast<void>(parts_only.consistent_matrix()), Error);
+        } else {
+            EXPECT_EQ(parts_only.multiply(v), mass.multiply(v)) << "a lumped mass has no whole matrix to leave out";
+        }
     }
 }
 
