@@ -70,7 +70,10 @@ DistributedSettings prepare_scene(scene::Scene& scene, int num_ranks)
     // time.max_wall_seconds needs nothing either: the ranks agree after each step whether any
     // is past it (RunOptions::any_process).
     if (scene.threads == 0) scene.threads = 1;
-    if (is_explicit) return settings;  // no Newton system: the solver settings below do not apply
+    if (is_explicit) {  // no Newton system: the solver settings below do not apply
+        settings.newton_solves = false;
+        return settings;
+    }
 
     optimization::OptimizerSettings& o = scene.integrator_options.optimizer;
     if (o.method != optimization::DescentMethod::NEWTON)
@@ -109,8 +112,9 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), model.dofs(),
                                                       hessian_share(partition, ownership, session.rank()));
     m_system.pattern = m_pattern.get();
-    m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions(),
-                                                     settings.reuse_preconditioner);
+    if (settings.newton_solves)
+        m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions(),
+                                                         settings.reuse_preconditioner);
     // Contact and friction are evaluated by each rank on the surface vertices it owns.
     std::vector<int> own_surface;
     if (contact::ContactPotential* contact = model.contact()) {
@@ -151,16 +155,15 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     m_system.counted_free_dofs = &m_own_free_dofs;
     // The step objectives' gradients and directions reach the rank's element vertices alone
     // (add_to_own_vertices, DistributedHessian::solve); each solve's result is made whole once.
-    m_system.complete_free = [hessian = m_hessian.get()](VecX& free) { hessian->complete(free); };
+    // (With no Newton matrix, the mass's matrix makes its accelerations whole.)
+    m_system.complete_free = [this](VecX& free) { (m_hessian != nullptr ? *m_hessian : mass_matrix()).complete(free); };
     // A consistent mass's accelerations (the explicit schemes, Newmark's first): M_ff's shares
     // summed and solved by KSP like a Newton matrix, in a matrix of their own, instead of
     // every rank factorizing the whole M_ff.
-    if (model.mass().lumping() == fem::MassLumping::CONSISTENT)
-        m_system.make_mass_solver = [this, &model] {
-            m_mass = std::make_unique<DistributedHessian>(m_session, *m_pattern, m_split.ownership(),
-                                                          &model.rest_positions());
-            return std::make_unique<PetscLinearSolver>(*m_mass);
-        };
+    if (model.mass().lumping() == fem::MassLumping::CONSISTENT) {
+        m_rest_positions = &model.rest_positions();
+        m_system.make_mass_solver = [this] { return std::make_unique<PetscLinearSolver>(mass_matrix()); };
+    }
     // Damping's value and gradient: αM counted on the owned vertices like the inertia, βK the
     // ranks' elements' (no rank assembles the whole body's K, which the model's own damping
     // would do every step).
@@ -169,12 +172,24 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
                                                          *m_elastic, split.vertex_sum(), m_own_vertices);
         m_system.damping = m_damping.get();
     }
-    optimization::register_linear_solver(
-        "petsc", [hessian = m_hessian.get()] { return std::make_unique<PetscLinearSolver>(*hessian); });
+    if (m_hessian != nullptr)
+        optimization::register_linear_solver(
+            "petsc", [hessian = m_hessian.get()] { return std::make_unique<PetscLinearSolver>(*hessian); });
     m_set_up_peak_bytes = peak_resident_bytes();
 }
 
-DistributedSystem::~DistributedSystem() { optimization::register_linear_solver("petsc", nullptr); }
+DistributedSystem::~DistributedSystem()
+{
+    if (m_hessian != nullptr) optimization::register_linear_solver("petsc", nullptr);
+}
+
+DistributedHessian& DistributedSystem::mass_matrix()
+{
+    if (m_rest_positions == nullptr) fail("DistributedSystem: the model's mass is lumped; it has no matrix to solve");
+    if (m_mass == nullptr)
+        m_mass = std::make_unique<DistributedHessian>(m_session, *m_pattern, m_split.ownership(), m_rest_positions);
+    return *m_mass;
+}
 
 simulation::ElementExchange DistributedSystem::element_exchange() const
 {
@@ -207,7 +222,7 @@ simulation::ElementExchange DistributedSystem::element_exchange() const
 std::string DistributedSystem::rank_report() const
 {
     const int rank = m_session.rank();
-    const SolveStatistics& s = m_hessian->statistics();
+    const SolveStatistics s = m_hessian != nullptr ? m_hessian->statistics() : SolveStatistics{};
     const DofOwnership& ownership = m_split.ownership();
     const auto surface_seconds = [this](double (SurfaceShare::*seconds)() const) {
         double total = 0;
@@ -253,7 +268,7 @@ std::string DistributedSystem::rank_report() const
                               "matrix assembly {:.3f} s, operator setup {:.3f} s, KSP {:.3f} s ({:.0f} solves, "
                               "{:.1f} iterations each)",
                               r, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[7] > 0 ? v[8] / v[7] : 0.0);
-        if (m_hessian->reuses_preconditioner())
+        if (m_hessian != nullptr && m_hessian->reuses_preconditioner())
             report += fmt::format("; preconditioner set up for {:.0f} of the solves ({:.0f} redone after a kept one "
                                   "served too slowly)",
                                   v[16], v[17]);

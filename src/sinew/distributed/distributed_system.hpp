@@ -48,6 +48,10 @@ struct DistributedSettings {
     /// /solver/reuse_factorization: keep an earlier Newton matrix's preconditioner while CG
     /// still converges quickly with it (DistributedHessian; there is no factorization to reuse).
     bool reuse_preconditioner = false;
+    /// Whether the integrator solves Newton systems (every implicit one). The explicit ones
+    /// solve none, so no rank preallocates the Newton matrix (about 0.55 kB per own tet);
+    /// their consistent mass has a matrix of its own.
+    bool newton_solves = true;
 };
 
 /// Checks that `scene` uses only what the distributed path supports (every integrator: the
@@ -93,8 +97,11 @@ private:
     const BodySplit& m_split;
     std::vector<int> m_elements_per_rank;  // the partition's, which need not keep every rank's list
     std::unique_ptr<fem::HessianPattern> m_pattern;  // the rank's share (the system's pattern)
-    std::unique_ptr<DistributedHessian> m_hessian;
+    std::unique_ptr<DistributedHessian> m_hessian;  // the Newton matrix (null for the explicit integrators)
     std::unique_ptr<DistributedHessian> m_mass;  // a consistent mass's M_ff, made at its first acceleration
+    const VecX* m_rest_positions = nullptr;      // the model's, for m_mass (set for a consistent mass)
+    /// m_mass, made on first use (collective then: every rank's first acceleration).
+    DistributedHessian& mass_matrix();
     class RankParts;
     std::unique_ptr<RankParts> m_part_sums;  // the sums of m_potential's parts
     std::vector<int> m_own_vertices;         // what the vertex terms and the inertia count
