@@ -51,8 +51,8 @@ PetscErrorCode add_both_triangles(Mat A, const optimization::SparseMatrix& share
 
 DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
                                        const DofOwnership& ownership, const VecX* rest_positions,
-                                       bool reuse_preconditioner)
-    : m_session(session), m_ownership(ownership), m_reuse(reuse_preconditioner)
+                                       bool reuse_preconditioner, MatrixRole role)
+    : m_session(session), m_ownership(ownership), m_reuse(reuse_preconditioner), m_role(role)
 {
     const int rank = session.rank();
     m_begin = ownership.ranges[static_cast<std::size_t>(rank)];
@@ -261,6 +261,7 @@ VecX DistributedHessian::solve(const VecX& b)
     m_last_iterations = iterations;
     ++m_statistics.solves;
     m_found_indefinite = reason == KSP_DIVERGED_INDEFINITE_MAT || reason == KSP_DIVERGED_INDEFINITE_PC;
+    m_broke_down = reason < 0 && reason != KSP_DIVERGED_ITS;
 
     const auto scatter_start = Clock::now();
     check(VecScatterBegin(m_to_local, m_x, m_x_local, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
@@ -275,11 +276,15 @@ VecX DistributedHessian::solve(const VecX& b)
         check(VecRestoreArrayRead(m_x_local, &local), "VecRestoreArrayRead");
     }
     if (reason < 0 && !m_warned && m_session.rank() == 0) {
-        warn("PETSc KSP did not converge ({} after {} iterations){}", KSPConvergedReasons[reason], iterations,
-             reason == KSP_DIVERGED_ITS ? ": its last iterate is used"
-             : m_found_indefinite     ? ": the Newton matrix is solved again shifted by δ·I, growing δ, as a "
-                                        "serial factorization's is, or the step falls back to −g"
-                                      : ": this Newton step falls back to −g");
+        if (m_role == MatrixRole::MASS)
+            warn("PETSc KSP did not converge on the consistent mass matrix ({} after {} iterations){}",
+                 KSPConvergedReasons[reason], iterations, reason == KSP_DIVERGED_ITS ? ": its last iterate is used" : "");
+        else
+            warn("PETSc KSP did not converge ({} after {} iterations){}", KSPConvergedReasons[reason], iterations,
+                 reason == KSP_DIVERGED_ITS ? ": its last iterate is used"
+                 : m_found_indefinite     ? ": the Newton matrix is solved again shifted by δ·I, growing δ, as a "
+                                            "serial factorization's is, or the step falls back to −g"
+                                          : ": this Newton step falls back to −g");
         m_warned = true;
     }
     m_statistics.solve_seconds += seconds_since(start);

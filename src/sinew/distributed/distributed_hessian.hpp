@@ -50,6 +50,12 @@ struct SolveStatistics {
     double element_assembly_seconds = 0;  ///< the shares' insertion and assembly (with the ghost rows' communication)
 };
 
+/// What a DistributedHessian's matrix is, for what its warnings say a failed solve leads to.
+enum class MatrixRole {
+    NEWTON,  ///< a Newton matrix: a failed solve is shifted or falls back to −g
+    MASS,    ///< a consistent mass's M_ff: a failed solve ends the run (AccelerationSolver)
+};
+
 class DistributedHessian {
 public:
     /// @param session  the run's PETSc session (outlives this)
@@ -58,8 +64,10 @@ public:
     /// @param rest_positions  3#V rest positions, for GAMG's rigid-body modes (null: none)
     /// @param reuse_preconditioner  keep an earlier matrix's preconditioner while it serves
     /// (REUSE_GROWTH, REUSE_CAP); otherwise each matrix gets its own
+    /// @param role  what the matrix is (its warnings)
     DistributedHessian(const Session& session, const fem::HessianPattern& pattern, const DofOwnership& ownership,
-                       const VecX* rest_positions = nullptr, bool reuse_preconditioner = false);
+                       const VecX* rest_positions = nullptr, bool reuse_preconditioner = false,
+                       MatrixRole role = MatrixRole::NEWTON);
     ~DistributedHessian();
     DistributedHessian(const DistributedHessian&) = delete;
     DistributedHessian& operator=(const DistributedHessian&) = delete;
@@ -92,6 +100,8 @@ public:
     void complete(VecX& free);
     /// Whether the last solve found H or its preconditioner not positive definite.
     bool found_indefinite() const { return m_found_indefinite; }
+    /// Whether the last solve returned zero (KSP broke down, not at its iteration cap).
+    bool broke_down() const { return m_broke_down; }
 
     const SolveStatistics& statistics() const { return m_statistics; }
     bool reuses_preconditioner() const { return m_reuse; }
@@ -119,7 +129,9 @@ private:
     VecScatter m_to_local = nullptr;
     bool m_warned = false;
     bool m_found_indefinite = false;
+    bool m_broke_down = false;
     bool m_reuse = false;  // keep earlier matrices' preconditioners while they serve
+    MatrixRole m_role = MatrixRole::NEWTON;
     bool m_kept = false;  // the next solve uses an earlier matrix's preconditioner
     PetscInt m_fresh_iterations = 0;  // CG iterations of the last solve with its own preconditioner
     PetscInt m_last_iterations = 0;  // CG iterations of the last solve
@@ -143,6 +155,7 @@ public:
     }
     VecX solve(const VecX& b) const override { return m_hessian.solve(b); }
     bool solve_found_indefinite() const override { return m_hessian.found_indefinite(); }
+    bool solve_broke_down() const override { return m_hessian.broke_down(); }
     double mean_abs_diagonal(const optimization::SparseMatrix& /*A*/) const override
     {
         return m_hessian.mean_abs_diagonal();

@@ -187,7 +187,8 @@ DistributedHessian& DistributedSystem::mass_matrix()
 {
     if (m_rest_positions == nullptr) fail("DistributedSystem: the model's mass is lumped; it has no matrix to solve");
     if (m_mass == nullptr)
-        m_mass = std::make_unique<DistributedHessian>(m_session, *m_pattern, m_split.ownership(), m_rest_positions);
+        m_mass = std::make_unique<DistributedHessian>(m_session, *m_pattern, m_split.ownership(), m_rest_positions,
+                                                      false, MatrixRole::MASS);
     return *m_mass;
 }
 

@@ -33,6 +33,9 @@ public:
 
     /// Whether the last solve() found A not positive definite (its result is then unusable).
     virtual bool solve_found_indefinite() const { return false; }
+    /// Whether the last solve() gave no solution at all (an iterative solve that broke down
+    /// returns zero; one stopped at its iteration cap gives its last iterate, a solution).
+    virtual bool solve_broke_down() const { return false; }
     /// The mean |A_jj| of the matrix the last factorize() was given: the scale of the shifts δ·I
     /// tried on a matrix that is not positive definite.
     virtual double mean_abs_diagonal(const SparseMatrix& A) const;

@@ -40,6 +40,9 @@ VecX AccelerationSolver::acceleration(const MechanicalSystem& system, const VecX
     }
     VecX a_free = m_mass_solver->solve(dofs.restrict_to_free(force));
     if (m_mass_solver->solve_found_indefinite()) fail("the consistent mass matrix is not positive definite");
+    if (m_mass_solver->solve_broke_down())
+        fail("the accelerations of the consistent mass: the {} solver gave no solution (see its warning above)",
+             m_mass_solver->name());
     if (shared && system.complete_free) system.complete_free(a_free);
     dofs.scatter_free(a_free, a);
     return a;

@@ -494,6 +494,24 @@ TEST(DistributedSystem, AGradientFallbackOnTwoRanksTakesTheSerialGradientDescent
 // does: a heavy pull on a soft beam that two Newton iterations cannot finish. The serial run
 // projects every element Hessian, as the distributed path does, so that the two unconverged
 // iterates diagnosed are the same (to the KSP's tolerance).
+// A consistent mass's accelerations are solved by KSP over the ranks: a solve that gives no
+// solution (a divergence tolerance no residual meets) ends the run on every rank, naming it,
+// instead of stepping with zero accelerations.
+TEST(DistributedSystem, AConsistentMassSolveThatBreaksDownEndsTheRunNamingIt)
+{
+    SINEW_REQUIRE_CLI();
+    const fs::path tmp = testing::temp_dir("distributed_mass_breakdown");
+    const testing::ProcessResult mpi =
+        run_on_two_ranks({"run", testing::test_data("distributed/explicit.json").string(), "-o", (tmp / "mpi").string(),
+                          "-q", "--petsc-options", "-ksp_divtol 1e-300"});
+    EXPECT_NE(mpi.exit_code, 0) << mpi.describe();
+    EXPECT_THAT(mpi.err, HasSubstr("the accelerations of the consistent mass: the petsc solver gave no solution"))
+        << mpi.describe();
+    EXPECT_THAT(mpi.err, HasSubstr("did not converge on the consistent mass matrix (DIVERGED_DTOL")) << mpi.describe();
+    EXPECT_THAT(mpi.err, ::testing::Not(HasSubstr("Newton"))) << mpi.describe();
+    EXPECT_FALSE(fs::exists(tmp / "mpi" / "frame_00001.vtu")) << "no step taken with zero accelerations";
+}
+
 TEST(DistributedSystem, AFailedStepOnTwoRanksIsDiagnosedAsTheSerialRunIs)
 {
     SINEW_REQUIRE_CLI();
