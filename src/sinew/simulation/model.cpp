@@ -602,6 +602,17 @@ VecX Model::whole_elastic_gradient(const VecX& q) const
     return gradient;
 }
 
+VecX Model::elastic_gradient_on_kept_vertices(const VecX& q) const
+{
+    if (m_elastic_is_whole) return whole_elastic_gradient(q);
+    if (!m_sum_on_own_vertices)
+        fail("Model: the elastic forces on the kept elements' vertices need the processes' sum on their own vertices");
+    VecX own = VecX::Zero(q.size()), gradient = VecX::Zero(q.size());
+    m_elastic->add_gradient(q, 1.0, own);
+    m_sum_on_own_vertices(own, gradient);
+    return gradient;
+}
+
 void Model::prescribe(double t, VecX& q) const
 {
     const fem::DofMap& dofs = m_pattern->dofs();

@@ -175,6 +175,11 @@ public:
     /// ∇V_el(q) of the whole body (3#V), on every process: collective when the model keeps
     /// some elements.
     VecX whole_elastic_gradient(const VecX& q) const;
+    /// The same on the vertices of this process's elements alone (the whole body's sums there,
+    /// zero elsewhere): what a frame piece of its elements writes, with no process receiving
+    /// the whole. Collective where the model keeps some elements (then it needs the processes'
+    /// sum_on_own_vertices: Error otherwise).
+    VecX elastic_gradient_on_kept_vertices(const VecX& q) const;
     /// Whether every term of the potential is the whole body's: false where the model keeps
     /// some elements and its vertex terms count some vertices (energies::VertexTerm::count_only),
     /// a process's part. Throws Error for a mixture of the two.

@@ -322,7 +322,9 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         add_stress_fields(F, elastic.stresses(m_state.q), cell_fields);
         add_parameter_fields(model, cell_fields);
         cell_fields.push_back({"material", 1, as_doubles(model.material_of_element())});  // an int field, below
-        const VecX elastic_gradient = model.whole_elastic_gradient(m_state.q);
+        // A piece of the kept elements needs the forces on their vertices alone.
+        const VecX elastic_gradient = kept && pieces ? model.elastic_gradient_on_kept_vertices(m_state.q)
+                                                     : model.whole_elastic_gradient(m_state.q);
         // In the frame's order: every element's (gathered from the processes when kept), or
         // the piece's, which are those the model keeps when it keeps some.
         if (kept && !pieces)
