@@ -61,7 +61,7 @@ DistributedSettings prepare_scene(scene::Scene& scene, int num_ranks)
     if (!is_explicit && integrator != "backward_euler" && integrator != "bdf2" && integrator != "newmark" &&
         integrator != "implicit_midpoint" && integrator != "quasi_static")
         throw SceneError("/time/integrator", where + "has no integrator named " + integrator);
-    // Contact, friction, springs and Rayleigh damping need nothing here: replicated terms
+    // Contact, friction, springs and Rayleigh damping need nothing here: terms
     // (DistributedSystem) whose Hessian blocks the vertices' owners add, and damping's
     // stiffness part spread like the elastic energy.
     // No rank needs the whole body's Hessian pattern: each assembles its share.

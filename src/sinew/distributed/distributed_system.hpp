@@ -7,8 +7,10 @@
 /// other terms (gravity, nodal forces, springs) evaluated by each rank on
 /// the vertices it owns (energies::VertexTerm::count_only); the step objectives' inertia
 /// counted on the same vertices (MechanicalSystem::counted_vertices) and summed with the
-/// potential's parts, the mass itself replicated; and Rayleigh damping whose stiffness part is spread over the
-/// ranks like the elastic energy (DistributedDamping). A Simulation stepping this
+/// potential's parts (the vertex masses replicated; a consistent mass's M_ff, for the
+/// accelerations, assembled in shares and solved over the ranks like the Hessian:
+/// MechanicalSystem::make_mass_solver); and Rayleigh damping whose stiffness part is spread
+/// over the ranks like the elastic energy (DistributedDamping). A Simulation stepping this
 /// system (Simulation::use_system) runs the serial integrators, minimizer, line search and
 /// stopping test unchanged: every value and gradient they see is the whole body's, the same on
 /// every rank; the Hessian they assemble, on the system's pattern, is the rank's share (its
