@@ -8,8 +8,9 @@ namespace sinew::distributed {
 
 DistributedDamping::DistributedDamping(const Session& session, double alpha, double beta, const fem::Mass& mass,
                                        const DistributedElastic& elastic, const VertexSum& vertex_sum,
-                                       const std::vector<int>& own_vertices)
+                                       const std::vector<int>& own_vertices, const std::vector<int>& held_vertices)
     : m_session(session), m_vertex_sum(vertex_sum), m_alpha(alpha), m_mass(mass), m_own_vertices(own_vertices),
+      m_held_vertices(held_vertices),
       m_share(elastic.local_pattern()),
       m_mass_share(alpha, 0.0, mass, elastic.local_energy(), elastic.local_tets(),
                   elastic.local_pattern().dofs().num_full() / 3, elastic.local_pattern()),
@@ -29,7 +30,7 @@ void DistributedDamping::begin_step(const VecX& q)
 double DistributedDamping::part_value(const VecX& v, double s) const
 {
     double part = s * m_alpha * m_mass.part_kinetic_energy(v, nullptr, m_own_vertices, m_share);
-    if (m_stiffness_part.beta() != 0) part += m_stiffness_part.value(v, s);
+    part += m_stiffness_part.stiffness_value_on(v, s, m_held_vertices);
     return part;
 }
 

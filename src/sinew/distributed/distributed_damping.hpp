@@ -26,10 +26,11 @@ public:
     ///        pattern (the `values`' layout) give K and αM's share
     /// @param vertex_sum  the split's sum over the ranks (BodySplit::vertex_sum)
     /// @param own_vertices  the vertices the rank owns, whose rows of αM it counts
+    /// @param held_vertices  the vertices of the rank's elements, where its velocities are current
     /// All references must outlive this object.
     DistributedDamping(const Session& session, double alpha, double beta, const fem::Mass& mass,
                        const DistributedElastic& elastic, const VertexSum& vertex_sum,
-                       const std::vector<int>& own_vertices);
+                       const std::vector<int>& own_vertices, const std::vector<int>& held_vertices);
 
     /// K of the rank's elements at q (clamped). Not collective.
     void begin_step(const VecX& q) override;
@@ -55,6 +56,7 @@ private:
     double m_alpha;
     const fem::Mass& m_mass;
     const std::vector<int>& m_own_vertices;
+    const std::vector<int>& m_held_vertices;
     const fem::HessianPattern& m_share;  // the rank's elements, whose blocks of a consistent αM it counts
     time_integration::RayleighDamping m_mass_share;      // αM's Hessian share
     time_integration::RayleighDamping m_stiffness_part;  // βK, the rank's elements

@@ -106,7 +106,6 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
         MatNullSpaceDestroy(&rigid);
         VecDestroy(&coordinates);
     }
-    check(VecScatterCreateToAll(m_x, &m_to_all, &m_x_all), "VecScatterCreateToAll");
     // A direction reaches the free DOFs of the rank's element vertices alone.
     std::vector<PetscInt> local_global;
     for (int v : ownership.vertices.at(static_cast<std::size_t>(rank)))
@@ -144,8 +143,6 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
 DistributedHessian::~DistributedHessian()
 {
     KSPDestroy(&m_ksp);
-    VecScatterDestroy(&m_to_all);
-    VecDestroy(&m_x_all);
     VecScatterDestroy(&m_to_local);
     VecDestroy(&m_x_local);
     VecDestroy(&m_x);
@@ -289,23 +286,6 @@ VecX DistributedHessian::solve(const VecX& b)
     }
     m_statistics.solve_seconds += seconds_since(start);
     return d;
-}
-
-void DistributedHessian::complete(VecX& free)
-{
-    const auto start = Clock::now();
-    // Through m_b, which the next solve fills anew (m_x may be its warm start).
-    set_owned_entries_of_b(free);
-    check(VecScatterBegin(m_to_all, m_b, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");
-    check(VecScatterEnd(m_to_all, m_b, m_x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatterEnd");
-    const PetscScalar* all = nullptr;
-    check(VecGetArrayRead(m_x_all, &all), "VecGetArrayRead");
-    const std::vector<int>& G = m_ownership.global_index;
-    for (Eigen::Index i = 0; i < free.size(); ++i) free[i] = all[G[static_cast<std::size_t>(i)]];
-    check(VecRestoreArrayRead(m_x_all, &all), "VecRestoreArrayRead");
-    ++m_statistics.completions;
-    m_statistics.complete_doubles_received += static_cast<double>(free.size() - (m_end - m_begin));
-    m_statistics.complete_seconds += seconds_since(start);
 }
 
 }  // namespace sinew::distributed

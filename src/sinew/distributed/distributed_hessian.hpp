@@ -44,9 +44,6 @@ struct SolveStatistics {
     double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup) and the scatter below
     double scatter_seconds = 0;  ///< each solution scattered to the rank's element DOFs
     double scatter_doubles_received = 0;  ///< their entries other ranks own (the rank's ghosts)
-    int completions = 0;  ///< solves' results made whole on every rank (complete())
-    double complete_seconds = 0;  ///< their gathers
-    double complete_doubles_received = 0;  ///< the entries other ranks own, per completion
     double element_assembly_seconds = 0;  ///< the shares' insertion and assembly (with the ghost rows' communication)
 };
 
@@ -94,10 +91,6 @@ public:
     /// system); one that breaks down returns zero, which the minimizer replaces by −g (after
     /// shifts of H's diagonal, where CG found it indefinite: found_indefinite()). Collective.
     VecX solve(const VecX& b);
-    /// Makes a free vector (serial numbering) whole on every rank, each entry its owner's:
-    /// a solve's result, once its minimization is done (MechanicalSystem::complete_free).
-    /// Collective.
-    void complete(VecX& free);
     /// Whether the last solve found H or its preconditioner not positive definite.
     bool found_indefinite() const { return m_found_indefinite; }
     /// Whether the last solve returned zero (KSP broke down, not at its iteration cap).
@@ -121,8 +114,6 @@ private:
     KSP m_ksp = nullptr;
     Vec m_b = nullptr;
     Vec m_x = nullptr;
-    Vec m_x_all = nullptr;  // every entry, on every rank (complete())
-    VecScatter m_to_all = nullptr;
     std::vector<int> m_local_free;  // the free DOFs of the rank's elements' vertices, ascending
     int m_local_ghosts = 0;         // those another rank owns
     Vec m_x_local = nullptr;        // their entries of m_x (solve())

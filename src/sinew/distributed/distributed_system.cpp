@@ -1,5 +1,7 @@
 #include <sinew/distributed/distributed_system.hpp>
 
+#include <chrono>
+
 #include <fmt/format.h>
 
 #include <sinew/common/error.hpp>
@@ -154,9 +156,15 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
             if (const int k = model.dofs().free_index(3 * v + c); k >= 0) m_own_free_dofs.push_back(k);
     m_system.counted_free_dofs = &m_own_free_dofs;
     // The step objectives' gradients and directions reach the rank's element vertices alone
-    // (add_to_own_vertices, DistributedHessian::solve); each solve's result is made whole once.
-    // (With no Newton matrix, the mass's matrix makes its accelerations whole.)
-    m_system.complete_free = [this](VecX& free) { (m_hessian != nullptr ? *m_hessian : mass_matrix()).complete(free); };
+    // (add_to_own_vertices, DistributedHessian::solve), and so does every solve's result: the
+    // rank holds those entries, current and the same as on every rank that holds them, and no
+    // others. The outputs that need the whole state gather it (element_exchange()).
+    for (int v : ownership.vertices.at(static_cast<std::size_t>(session.rank())))
+        for (int c = 0; c < 3; ++c)
+            if (const int k = model.dofs().free_index(3 * v + c); k >= 0) m_held_free_dofs.push_back(k);
+    m_system.held_free_dofs = &m_held_free_dofs;
+    m_owned_vertices_per_rank.assign(static_cast<std::size_t>(session.size()), 0);
+    for (int owner : ownership.owner_of_vertex) ++m_owned_vertices_per_rank[static_cast<std::size_t>(owner)];
     // A consistent mass's accelerations (the explicit schemes, Newmark's first): M_ff's shares
     // summed and solved by KSP like a Newton matrix, in a matrix of their own, instead of
     // every rank factorizing the whole M_ff.
@@ -169,7 +177,8 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     // would do every step).
     if (const time_integration::RayleighDamping* damping = model.damping()) {
         m_damping = std::make_unique<DistributedDamping>(session, damping->alpha(), damping->beta(), model.mass(),
-                                                         *m_elastic, split.vertex_sum(), m_own_vertices);
+                                                         *m_elastic, split.vertex_sum(), m_own_vertices,
+                                                         ownership.vertices.at(static_cast<std::size_t>(session.rank())));
         m_system.damping = m_damping.get();
     }
     if (m_hessian != nullptr)
@@ -217,6 +226,37 @@ simulation::ElementExchange DistributedSystem::element_exchange() const
                           static_cast<std::size_t>(c)] = by_rank[at++];
         return whole;
     };
+    exchange.gather_vertices = [this](std::span<const double> values, int components) {
+        const auto start = std::chrono::steady_clock::now();
+        const std::vector<int>& owner = m_split.ownership().owner_of_vertex;
+        const int rank = m_session.rank();
+        // Each rank sends its own vertices' values, in increasing index; rank 0 puts every
+        // rank's back in their places, in the same order.
+        std::vector<double> own;
+        own.reserve(static_cast<std::size_t>(components) * m_own_vertices.size());
+        for (int v : m_own_vertices)
+            for (int c = 0; c < components; ++c)
+                own.push_back(values[static_cast<std::size_t>(components) * static_cast<std::size_t>(v) +
+                                     static_cast<std::size_t>(c)]);
+        std::vector<int> counts;
+        for (int vertices : m_owned_vertices_per_rank) counts.push_back(components * vertices);
+        const std::vector<double> by_rank = m_session.gather_to_first(own, counts);
+        ++m_state_gathers;
+        m_state_gather_doubles_sent += static_cast<double>(rank == 0 ? 0 : own.size());
+        std::vector<double> whole;
+        if (rank == 0) {
+            std::vector<std::size_t> next(counts.size(), 0);
+            for (std::size_t r = 1; r < counts.size(); ++r)
+                next[r] = next[r - 1] + static_cast<std::size_t>(counts[r - 1]);
+            whole.resize(owner.size() * static_cast<std::size_t>(components));
+            for (std::size_t v = 0; v < owner.size(); ++v)
+                for (int c = 0; c < components; ++c)
+                    whole[v * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] =
+                        by_rank[next[static_cast<std::size_t>(owner[v])]++];
+        }
+        m_state_gather_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return whole;
+    };
     return exchange;
 }
 
@@ -252,9 +292,9 @@ std::string DistributedSystem::rank_report() const
                              static_cast<double>(m_surface_terms.empty() ? 0 : m_surface_terms.front()->own_vertices()),
                              surface_seconds(&SurfaceShare::evaluation_seconds),
                              surface_seconds(&SurfaceShare::exchange_seconds),
-                             static_cast<double>(s.completions),
-                             s.complete_seconds,
-                             s.complete_doubles_received * sizeof(double) / 1e6,
+                             static_cast<double>(m_state_gathers),
+                             m_state_gather_seconds,
+                             m_state_gather_doubles_sent * sizeof(double) / 1e6,
                              s.scatter_doubles_received * sizeof(double) / 1e6,
                              m_mass != nullptr ? static_cast<double>(m_mass->statistics().solves) : 0.0,
                              m_mass != nullptr ? static_cast<double>(m_mass->statistics().ksp_iterations) : 0.0,
@@ -282,8 +322,8 @@ std::string DistributedSystem::rank_report() const
                                   "{:.3f} s)",
                                   v[18], m_surface_vertices, v[19], v[20]);
         report += fmt::format("; vector exchanges: {:.0f} gradient sums {:.3f} s ({:.3f} MB received), "
-                              "direction scatters {:.3f} s ({:.3f} MB received), {:.0f} solutions made whole {:.3f} s "
-                              "({:.3f} MB received)",
+                              "direction scatters {:.3f} s ({:.3f} MB received), {:.0f} state gathers for outputs "
+                              "{:.3f} s ({:.3f} MB sent to rank 0)",
                               v[12], v[13], v[14], v[15], v[24], v[21], v[22], v[23]);
         report += fmt::format("; peak memory {:.1f} MB once set up, {:.1f} MB so far", v[10], v[11]);
         report += '\n';

@@ -84,9 +84,9 @@ public:
     const ElementPartition& partition() const { return m_split.partition(); }
     const DofOwnership& ownership() const { return m_split.ownership(); }
 
-    /// How the ranks make a frame's element fields and a failure diagnosis whole
-    /// (Simulation::set_element_exchange): element values gathered on rank 0 in mesh order.
-    /// Valid while this object lives.
+    /// How the ranks make a frame's element fields, a failure diagnosis and the state whole
+    /// for outputs (Simulation::set_element_exchange): element values gathered on rank 0 in
+    /// mesh order, and vertex values, each from its owner. Valid while this object lives.
     simulation::ElementExchange element_exchange() const;
 
     /// One line per rank (elements, owned and ghost DOFs, seconds in element loops, matrix
@@ -108,6 +108,11 @@ private:
     std::unique_ptr<RankParts> m_part_sums;  // the sums of m_potential's parts
     std::vector<int> m_own_vertices;         // what the vertex terms and the inertia count
     std::vector<int> m_own_free_dofs;        // their free DOFs: what the step objectives' dot products count
+    std::vector<int> m_held_free_dofs;       // the free DOFs of the rank's elements' vertices (held_free_dofs)
+    std::vector<int> m_owned_vertices_per_rank;  // how many vertices each rank owns (the state's gathers)
+    mutable int m_state_gathers = 0;             // the whole state gathered on rank 0 for outputs
+    mutable double m_state_gather_seconds = 0;
+    mutable double m_state_gather_doubles_sent = 0;
     energies::Potential m_potential;
     const DistributedElastic* m_elastic = nullptr;
     std::unique_ptr<DistributedDamping> m_damping;

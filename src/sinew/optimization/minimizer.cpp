@@ -174,7 +174,7 @@ bool Minimizer::newton_direction(Objective& objective, const VecX& x, const VecX
 MinimizeReport Minimizer::minimize(Objective& objective, VecX& x)
 {
     MinimizeReport report = iterate(objective, x);
-    objective.complete(x);
+    objective.end_minimization(x);
     return report;
 }
 

@@ -33,7 +33,7 @@ public:
     void set_settings(OptimizerSettings settings);
 
 private:
-    /// minimize() but for completing the last iterate (Objective::complete).
+    /// minimize() but for handing the last iterate to Objective::end_minimization.
     MinimizeReport iterate(Objective& objective, VecX& x);
     /// Newton direction d from H d = −g, by the configured solver; convexifies or regularizes
     /// H when it is not positive definite. Returns false when no usable direction came out

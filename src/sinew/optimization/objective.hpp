@@ -60,9 +60,9 @@ public:
     virtual double dot(const VecX& a, const VecX& b) { return a.dot(b); }
     /// Whether every entry of an n-vector is finite (for such an objective, on every process).
     virtual bool all_finite(const VecX& a) { return a.allFinite(); }
-    /// Called with the minimizer's last iterate, whatever its status: such an objective makes
-    /// the entries its process did not keep current the processes' own.
-    virtual void complete(VecX& /*x*/) {}
+    /// Called with the minimizer's last iterate, whatever its status: such an objective marks
+    /// the entries its process does not hold, which no iterate made current there.
+    virtual void end_minimization(VecX& /*x*/) {}
 };
 
 }  // namespace sinew::optimization

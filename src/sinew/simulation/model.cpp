@@ -535,7 +535,7 @@ void Model::make_feasible_start(VecX& q)
         const contact::Pose to = m_obstacle_motion[o].pose(m_step_end);
         // Where the model keeps some elements, the surface vertices of those (each process
         // moves its own and its ghosts alike, a vertex's ride a function of its position
-        // alone): the solve reads no other, and its result is made whole from the owners.
+        // alone): the solve reads no other, and the process holds no other.
         for (int v : m_feasible_start_vertices) {
             const Vec3 p = q.segment<3>(3 * v);
             contact::Proximity at_start, at_end;

@@ -288,18 +288,26 @@ FailureDiagnostic Simulation::diagnose(const VecX& q) const
     }
     const std::vector<double> all_rest_centroids = m_exchange.gather_elements(rest_centroids, 3);
     const std::vector<double> all_centroids = m_exchange.gather_elements(centroids, 3);
+    const VecX whole_q = whole_vector(q);  // its vertices counted from their owners
     // Only the writing process has them all; the others' diagnosis is empty (they write no
     // summary).
     if (J.empty() && model.num_tets() > 0) return {};
     const std::vector<int> all_material(material.begin(), material.end());
-    return diagnose_elements(model, q, J, all_psi, all_material, all_rest_centroids, all_centroids);
+    return diagnose_elements(model, whole_q, J, all_psi, all_material, all_rest_centroids, all_centroids);
 }
 
 void Simulation::write_frame(const std::filesystem::path& directory, int index, bool everything)
 {
     const Model& model = *m_model;
-    const Points x = as_points(m_state.q);
     const bool pieces = m_scene.output.distributed_frames == "pieces";
+    // A process that holds its elements' vertices alone (gather_vertices) has the state whole
+    // only once gathered, on the writing process: for the outputs of the whole body. A piece
+    // needs the piece's vertices alone, which it holds.
+    const bool whole_outputs = (m_scene.output.vtu && !pieces) || m_scene.output.obj || m_scene.output.msh ||
+                               m_scene.output.medit || m_scene.output.pc2 || m_display != nullptr;
+    time_integration::State gathered;
+    if (m_exchange.gather_vertices && whole_outputs) gathered = whole_state();
+    const time_integration::State& whole = m_exchange.gather_vertices ? gathered : m_state;  // the writer's
     // A model that keeps some elements only (a rank of a distributed run) computes their
     // fields, and every process takes part in making the frame whole.
     const bool kept = !model.elastic_is_whole();
@@ -310,7 +318,6 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         fail("Simulation: frame piece {} has other elements than the model keeps", m_piece.index);
     if (m_scene.output.vtu && (everything || pieces || kept)) {
         const std::string name = fmt::format("frame_{:05d}.vtu", index);
-        const VecX u = m_state.q - model.rest_positions();
         // The model's elements' fields, in its elastic energy's order.
         const energies::ElasticEnergy& elastic = model.elastic();
         const VecX psi = elastic.energy_densities(m_state.q);
@@ -322,9 +329,15 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         add_stress_fields(F, elastic.stresses(m_state.q), cell_fields);
         add_parameter_fields(model, cell_fields);
         cell_fields.push_back({"material", 1, as_doubles(model.material_of_element())});  // an int field, below
-        // A piece of the kept elements needs the forces on their vertices alone.
-        const VecX elastic_gradient = kept && pieces ? model.elastic_gradient_on_kept_vertices(m_state.q)
-                                                     : model.whole_elastic_gradient(m_state.q);
+        // A piece of the kept elements needs the forces on their vertices alone; a whole frame
+        // takes each vertex's from its owner, where the processes hold some vertices each.
+        VecX elastic_gradient;
+        if (kept && (pieces || m_exchange.gather_vertices)) {
+            elastic_gradient = model.elastic_gradient_on_kept_vertices(m_state.q);
+            if (!pieces) elastic_gradient = whole_vector(elastic_gradient);  // on the writer
+        } else {
+            elastic_gradient = model.whole_elastic_gradient(m_state.q);
+        }
         // In the frame's order: every element's (gathered from the processes when kept), or
         // the piece's, which are those the model keeps when it keeps some.
         if (kept && !pieces)
@@ -335,9 +348,11 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         const std::vector<double> material = std::move(cell_fields.back().values);
         cell_fields.pop_back();
         const mesh::TetMesh& mesh = model.mesh();
+        const time_integration::State& shown = pieces ? m_state : whole;
+        const VecX u = shown.q - model.rest_positions();
         std::vector<output::Field> point_fields = {
             {"displacement", 3, std::vector<double>(u.data(), u.data() + u.size())},
-            {"velocity", 3, std::vector<double>(m_state.v.data(), m_state.v.data() + m_state.v.size())},
+            {"velocity", 3, std::vector<double>(shown.v.data(), shown.v.data() + shown.v.size())},
             elastic_force_field(elastic_gradient)};
         if (!pieces && !model.mesh_is_whole())
             fail("Simulation: a whole frame needs the whole mesh's elements, which this process no longer keeps");
@@ -352,7 +367,7 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         std::vector<output::IntField> int_fields = {{"region", std::move(region)},
                                                     {"material", std::vector<int>(material.begin(), material.end())}};
         if (!pieces) {
-            output::write_vtu(directory / name, x, mesh.T, point_fields, cell_fields, int_fields);
+            output::write_vtu(directory / name, as_points(whole.q), mesh.T, point_fields, cell_fields, int_fields);
             m_frames.emplace_back(m_state.t, name);
             output::write_pvd(directory / "frames.pvd", m_frames);
         } else {
@@ -364,7 +379,7 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
             const PieceMesh piece = piece_mesh(mesh.T, mesh.num_vertices(), rows);
             Points x_piece(static_cast<Eigen::Index>(piece.vertices.size()), 3);
             for (std::size_t i = 0; i < piece.vertices.size(); ++i)
-                x_piece.row(static_cast<Eigen::Index>(i)) = x.row(piece.vertices[i]);
+                x_piece.row(static_cast<Eigen::Index>(i)) = m_state.q.segment<3>(3 * piece.vertices[i]).transpose();
             for (output::Field& f : point_fields) f.values = rows_of(f.values, f.components, piece.vertices);
             // The whole mesh's vertex numbers, so the pieces join into the serial frame
             // (mesh::read_pvtu), as element_id does for the cells.
@@ -385,6 +400,7 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         }
     }
     if (!everything) return;
+    const Points x = as_points(whole.q);
     if ((m_scene.output.msh || m_scene.output.medit) && !model.mesh_is_whole())
         fail("Simulation: a .msh or .mesh frame needs the whole mesh's elements, which this process no longer keeps");
     if (m_scene.output.obj) output::write_obj(directory / fmt::format("surface_{:05d}.obj", index), x, model.boundary());
@@ -395,7 +411,7 @@ void Simulation::write_frame(const std::filesystem::path& directory, int index, 
         mesh::write_medit(directory / fmt::format("frame_{:05d}.mesh", index), deformed);
     }
     if (m_display) {
-        const Points y = m_display->positions(m_state.q);
+        const Points y = m_display->positions(whole.q);
         output::write_obj(directory / fmt::format("display_{:05d}.obj", index), y, m_display->triangles());
         if (m_scene.output.pc2) {
             m_display_cache.truncate(index);
@@ -450,6 +466,9 @@ RunSummary Simulation::run(const RunOptions& options)
         m_frames_written = ++frame_index;
         frame_done();
     }
+    // Where the processes hold some vertices each, every one takes part in a checkpoint
+    // (save_checkpoint gathers), the writing one writes it.
+    const bool checkpoints = options.write_outputs || static_cast<bool>(m_exchange.gather_vertices);
     auto checkpoint = [&] {
         summary.checkpoint = summary.output_directory / "checkpoint.bin";
         save_checkpoint(summary.checkpoint);
@@ -473,7 +492,7 @@ RunSummary Simulation::run(const RunOptions& options)
             // positions, the last good state is diagnosed.
             summary.failure =
                 diagnose(report.failed_positions.size() == m_state.q.size() ? report.failed_positions : m_state.q);
-            if (options.write_outputs) checkpoint();
+            if (checkpoints) checkpoint();
             break;
         }
         iterations += report.solve.iterations;
@@ -510,19 +529,19 @@ RunSummary Simulation::run(const RunOptions& options)
             write_stats();
             frame_done();
             const int every = m_scene.output.checkpoint_every;
-            if (options.write_outputs && every > 0 && frame_index % every == 0) checkpoint();
+            if (checkpoints && every > 0 && frame_index % every == 0) checkpoint();
         }
         const auto agreed = [&](bool local) { return options.any_process ? options.any_process(local) : local; };
         const double budget = m_scene.time.max_wall_seconds;
         if (budget > 0 && m_steps_taken < last_step &&
             agreed(std::chrono::duration<double>(Clock::now() - start).count() > budget)) {
-            if (options.write_outputs) checkpoint();
+            if (checkpoints) checkpoint();
             summary.out_of_time = true;
             break;
         }
         if (options.should_stop && agreed(options.should_stop())) {
             write_stats();
-            if (options.write_outputs) checkpoint();
+            if (checkpoints) checkpoint();
             summary.interrupted = true;
             break;
         }
@@ -574,13 +593,34 @@ RunSummary Simulation::run(const RunOptions& options)
     return summary;
 }
 
+VecX Simulation::whole_vector(const VecX& x) const
+{
+    if (!m_exchange.gather_vertices) return x;
+    if (x.size() != 3 * static_cast<Eigen::Index>(m_model->mesh().num_vertices()))
+        fail("Simulation: a vector of {} entries to gather, for {} vertices", x.size(), m_model->mesh().num_vertices());
+    const std::vector<double> whole =
+        m_exchange.gather_vertices(std::span<const double>(x.data(), static_cast<std::size_t>(x.size())), 3);
+    return Eigen::Map<const VecX>(whole.data(), static_cast<Eigen::Index>(whole.size()));
+}
+
+time_integration::State Simulation::whole_state() const
+{
+    if (!m_exchange.gather_vertices) return m_state;
+    return {whole_vector(m_state.q), whole_vector(m_state.v), m_state.t};
+}
+
 void Simulation::save_checkpoint(const std::filesystem::path& path) const
 {
+    // Where the processes hold some vertices each, all gather; the writing process writes.
+    const time_integration::State whole = whole_state();
+    const std::string history =
+        m_integrator->save_history([this](const VecX& x) { return whole_vector(x); });
+    if (whole.q.size() != m_state.q.size()) return;  // another process writes it
     Checkpoint c;
     c.integrator = std::string(m_integrator->name());
     c.num_vertices = m_model->mesh().num_vertices();
-    c.q = m_state.q;
-    c.v = m_state.v;
+    c.q = whole.q;
+    c.v = whole.v;
     c.t = m_state.t;
     c.steps_taken = m_steps_taken;
     c.frames_written = m_frames_written;
@@ -588,7 +628,7 @@ void Simulation::save_checkpoint(const std::filesystem::path& path) const
     c.stats_columns = m_stats.columns();
     c.stats_rows = m_stats.rows();
     c.handles = m_model->handles().handles();
-    c.integrator_history = m_integrator->save_history();
+    c.integrator_history = history;
     c.contact = m_model->contact_state();
     write_checkpoint(path, c);
 }

@@ -49,12 +49,17 @@ struct FramePiece {
 
 /// How the processes of a distributed run gather what each computes on its own elements when
 /// the model keeps only those (Model's ChooseElements): a whole frame's cell fields, a
-/// failed step's diagnosis. Every process calls it, so it may communicate.
+/// failed step's diagnosis, and the state, which each process holds on its elements'
+/// vertices alone. Every process calls them, so they may communicate.
 struct ElementExchange {
     /// `local` holds `components` values per element of this process's Model::elastic_elements(),
     /// in that order. Returns, on the process that writes the whole frame, every element's
     /// values in mesh order; elsewhere, nothing.
     std::function<std::vector<double>(std::span<const double> local, int components)> gather_elements;
+    /// `values` holds `components` values per vertex of the mesh, current on the vertices this
+    /// process holds. Returns, on the process that writes the whole frame, every vertex's values
+    /// from the process that owns it; elsewhere, nothing. Null: every process holds every vertex.
+    std::function<std::vector<double>(std::span<const double> values, int components)> gather_vertices;
 };
 
 struct RunOptions {
@@ -113,8 +118,15 @@ public:
     const scene::Scene& scene() const { return m_scene; }
     Model& model() { return *m_model; }
     const Model& model() const { return *m_model; }
+    /// The state. A process that holds some vertices alone (a rank of a distributed run,
+    /// MechanicalSystem::held_free_dofs) has it current on those, NaN on the free DOFs of the
+    /// others: whole_state() gathers it.
     const time_integration::State& state() const { return m_state; }
     time_integration::State& state() { return m_state; }
+    /// The state with every vertex's entries: state() where this process holds them all;
+    /// otherwise (ElementExchange::gather_vertices) gathered from their owners on the process
+    /// that writes the whole frame, and empty elsewhere. Collective then.
+    time_integration::State whole_state() const;
     time_integration::TimeIntegrator& integrator() { return *m_integrator; }
     /// Steps the scene's duration asks for.
     int num_steps() const { return m_num_steps; }
@@ -142,14 +154,16 @@ public:
     void set_frame_piece(FramePiece piece);
     const FramePiece& frame_piece() const { return m_piece; }
     /// Needed, before run(), by a model that keeps some elements only: how its frames' element
-    /// fields and failure diagnoses are made whole. Its process's piece, if the scene writes
-    /// pieces, must be those elements.
+    /// fields, failure diagnoses and state are made whole. Its process's piece, if the scene
+    /// writes pieces, must be those elements.
     void set_element_exchange(ElementExchange exchange) { m_exchange = std::move(exchange); }
 
     /// The stats collected so far, one row per step.
     const output::StatsTable& stats() const { return m_stats; }
 
     /// Writes everything needed to continue this run (simulation/checkpoint.hpp) to `path`.
+    /// Where the processes hold some vertices each, every one calls it (it gathers the state
+    /// and the integrator's history), and the one that writes the whole frame writes it.
     void save_checkpoint(const std::filesystem::path& path) const;
     /// Continues from a checkpoint of the same scene: state, step and frame counters, .pvd
     /// entries, stats rows, spring handles and the integrator's history are restored, so that
@@ -173,6 +187,9 @@ private:
     /// everything false: only this process's frame piece (pieces scenes), or its part in
     /// gathering the whole frame's element fields (a model that keeps some elements only).
     void write_frame(const std::filesystem::path& directory, int index, bool everything);
+    /// x (3#V) with every vertex's entries from its owner, on the writing process (empty on the
+    /// others) where the processes hold some vertices each (collective then); x elsewhere.
+    VecX whole_vector(const VecX& x) const;
     /// The diagnosis of the elements at q, on the process writing the summary (collective
     /// when the model keeps some elements only).
     FailureDiagnostic diagnose(const VecX& q) const;

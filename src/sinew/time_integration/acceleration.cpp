@@ -11,7 +11,14 @@ VecX AccelerationSolver::acceleration(const MechanicalSystem& system, const VecX
 {
     const fem::DofMap& dofs = system.dofs();
     VecX force = VecX::Zero(q.size());
-    system.potential->add_gradient(q, -1.0, force);
+    if (system.potential->part_sums() != nullptr) {
+        // A process's part: summed on the entries it holds (add_part_sums), all that it reads.
+        VecX part = VecX::Zero(q.size());
+        system.potential->add_part_gradient(q, -1.0, part);
+        add_part_sums(system, part, force);
+    } else {
+        system.potential->add_gradient(q, -1.0, force);
+    }
     VecX a = VecX::Zero(q.size());
     if (system.mass->lumping() == fem::MassLumping::LUMPED) {
         const VecX& m = system.mass->vertex_masses();
@@ -43,7 +50,7 @@ VecX AccelerationSolver::acceleration(const MechanicalSystem& system, const VecX
     if (m_mass_solver->solve_broke_down())
         fail("the accelerations of the consistent mass: the {} solver gave no solution (see its warning above)",
              m_mass_solver->name());
-    if (shared && system.complete_free) system.complete_free(a_free);
+    if (shared) forget_unheld(system, a_free);
     dofs.scatter_free(a_free, a);
     return a;
 }

@@ -9,8 +9,7 @@ StepReport Bdf2::step(const MechanicalSystem& system, State& state, double h)
 {
     const auto start = std::chrono::steady_clock::now();
     StepReport report;
-    const bool continuing = m_history > 0 && h == m_h && state.t == m_last.t && state.q == m_last.q &&
-                            state.v == m_last.v;
+    const bool continuing = m_history > 0 && h == m_h && same_bits(state, m_last);
     if (!continuing) m_history = 0;
 
     VecX q_target = state.q;
@@ -27,7 +26,7 @@ StepReport Bdf2::step(const MechanicalSystem& system, State& state, double h)
     if (!accept_if_sane(system, next, report)) return report;
     if (m_history >= 2) {
         const VecX extrapolated = 3 * state.q - 3 * m_previous.q + m_before_previous;
-        const double rms = std::sqrt((next.q - extrapolated).squaredNorm() / double(next.q.size()));
+        const double rms = full_rms(system, next.q - extrapolated);
         report.error_estimate = (2.0 / 9.0) * rms / system.length_scale;
     }
     if (m_history >= 1) m_before_previous = m_previous.q;

@@ -23,9 +23,9 @@ public:
     bool is_implicit() const override { return true; }
     int order() const override { return 2; }
     StepReport step(const MechanicalSystem& system, State& state, double h) override;
-    std::string save_history() const override
+    std::string save_history(const WholeVector& whole) const override
     {
-    return HistoryWriter().state(m_last).state(m_previous).vector(m_before_previous).number(m_h).integer(m_history).bytes();
+    return HistoryWriter(whole).state(m_last).state(m_previous).vector(m_before_previous).number(m_h).integer(m_history).bytes();
     }
     void load_history(std::string_view history) override
     {

@@ -4,6 +4,7 @@
 #include <sinew/time_integration/time_integrator.hpp>
 
 #include <cmath>
+#include <limits>
 
 namespace sinew::time_integration {
 
@@ -50,7 +51,7 @@ void ImplicitSolver::solve(const MechanicalSystem& system, const VecX& q0, const
     }
     result.v = objective.full_velocity(v);
     result.x = objective.positions(v);
-    if (!result.x.allFinite() || !result.v.allFinite()) {
+    if (!state_within(system, result.x, result.v, std::numeric_limits<double>::infinity())) {
         report.status = StepStatus::DIVERGED;
         report.message = "the state became non-finite";
         report.failed_positions = result.x;

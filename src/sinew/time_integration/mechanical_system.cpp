@@ -1,6 +1,7 @@
 #include <sinew/time_integration/mechanical_system.hpp>
 
 #include <cmath>
+#include <limits>
 
 #include <sinew/common/error.hpp>
 
@@ -52,8 +53,10 @@ double free_dot(const MechanicalSystem& system, const VecX& a, const VecX& b)
 bool free_all_finite(const MechanicalSystem& system, const VecX& a)
 {
     const energies::PartSums* sums = part_sums(system);
-    double not_finite = a.allFinite() ? 0.0 : 1.0;
-    if (sums != nullptr) sums->sum(std::span(&not_finite, 1));
+    if (sums == nullptr) return a.allFinite();
+    double not_finite = 0;
+    for (int k : *system.counted_free_dofs) not_finite += std::isfinite(a[k]) ? 0.0 : 1.0;
+    sums->sum(std::span(&not_finite, 1));
     return not_finite == 0;
 }
 
@@ -61,10 +64,56 @@ void add_part_sums(const MechanicalSystem& system, const VecX& part, VecX& total
 {
     const energies::PartSums* sums = part_sums(system);
     if (sums == nullptr) fail("add_part_sums: the potential is the whole body's");
-    if (system.complete_free)
+    if (system.held_free_dofs != nullptr)
         sums->add_to_own_vertices(part, total);
     else
         sums->add(part, total);
+}
+
+void forget_unheld(const MechanicalSystem& system, VecX& free)
+{
+    const std::vector<int>* held = system.held_free_dofs;
+    if (held == nullptr) return;
+    // The held entries, ascending, and NaN in the gaps between them.
+    const double unknown = std::numeric_limits<double>::quiet_NaN();
+    Eigen::Index next = 0;
+    for (int k : *held) {
+        for (; next < k; ++next) free[next] = unknown;
+        next = k + 1;
+    }
+    for (; next < free.size(); ++next) free[next] = unknown;
+}
+
+bool state_within(const MechanicalSystem& system, const VecX& q, const VecX& v, double limit)
+{
+    const VecX* rest = system.rest_positions;
+    const energies::PartSums* sums = system.potential->part_sums();
+    if (sums == nullptr || system.counted_vertices == nullptr) {
+        if (!q.allFinite() || !v.allFinite()) return false;
+        return rest == nullptr || (q - *rest).cwiseAbs().maxCoeff() <= limit;
+    }
+    double bad = 0;
+    for (int vertex : *system.counted_vertices)
+        for (int c = 0; c < 3; ++c) {
+            const auto i = static_cast<Eigen::Index>(3 * vertex + c);
+            // Written so that NaN fails.
+            const bool good = std::isfinite(q[i]) && std::isfinite(v[i]) &&
+                              (rest == nullptr || std::abs(q[i] - (*rest)[i]) <= limit);
+            bad += good ? 0.0 : 1.0;
+        }
+    sums->sum(std::span(&bad, 1));
+    return bad == 0;
+}
+
+double full_rms(const MechanicalSystem& system, const VecX& a)
+{
+    const energies::PartSums* sums = system.potential->part_sums();
+    if (sums == nullptr || system.counted_vertices == nullptr)
+        return std::sqrt(a.squaredNorm() / static_cast<double>(a.size()));
+    double sum = 0;
+    for (int vertex : *system.counted_vertices) sum += a.segment<3>(3 * vertex).squaredNorm();
+    sums->sum(std::span(&sum, 1));
+    return std::sqrt(sum / static_cast<double>(a.size()));
 }
 
 }  // namespace sinew::time_integration

@@ -68,14 +68,17 @@ struct MechanicalSystem {
     /// a direction) that this process counts in the step objectives' dot products and
     /// stopping measures. Set with counted_vertices.
     const std::vector<int>* counted_free_dofs = nullptr;
-    /// Where set: the step objectives keep their gradients and directions current only on the
-    /// DOFs of this process's elements (the sums over the processes reach no others), and this
-    /// makes a free vector whole, every entry its owner's (collective), once a solve is done.
-    std::function<void(VecX& free)> complete_free;
+    /// Where set (a body spread over processes): the free DOFs this process holds, ascending,
+    /// those of its elements' vertices. Its step objectives' gradients and directions are
+    /// current there alone, the same on every process that holds them (the sums over the
+    /// processes reach no others), and so is every solve's result: nothing in a step reads
+    /// the other entries, which forget_unheld() then marks NaN instead of receiving them.
+    /// Outputs that need the whole state gather each vertex from its owner.
+    const std::vector<int>* held_free_dofs = nullptr;
     /// Where the pattern is a process's share (a body spread over processes): makes a solver
     /// of the matrix the processes' shares sum to, for a consistent mass's accelerations
     /// (AccelerationSolver factorizes M_ff's share in the pattern's layout with it, once; its
-    /// solutions, current on the process's element DOFs, are made whole by complete_free).
+    /// solutions are current on the process's held DOFs, held_free_dofs).
     /// Null: the whole M_ff, factorized by CHOLMOD.
     std::function<std::unique_ptr<optimization::LinearSolver>()> make_mass_solver;
     /// Damping, a dissipation term of the implicit step objectives (null: none). Whoever steps
@@ -98,11 +101,22 @@ double residual_measure(const MechanicalSystem& system, const VecX& g, double fa
 /// aᵀb of two free vectors; where the potential is a process's part, summed over the
 /// processes' counted DOFs (MechanicalSystem::counted_free_dofs), the same on every process.
 double free_dot(const MechanicalSystem& system, const VecX& a, const VecX& b);
-/// Whether a free vector is finite; where the potential is a process's part, on every process.
+/// Whether a free vector is finite; where the potential is a process's part, on the DOFs the
+/// processes count (held entries are their owners'), the same answer on every process.
 bool free_all_finite(const MechanicalSystem& system, const VecX& a);
 /// total += the processes' sum of each one's `part` (3#V) of a step objective's gradient, where
-/// the potential is a process's part: on the process's own vertices alone where the solve
-/// completes its result (complete_free), everywhere otherwise.
+/// the potential is a process's part: on the entries the process holds where it holds some
+/// alone (held_free_dofs), everywhere otherwise.
 void add_part_sums(const MechanicalSystem& system, const VecX& part, VecX& total);
+/// Marks the entries of a free vector that the process does not hold NaN (held_free_dofs; a
+/// no-op where it holds them all): a solve's result, whose other entries are not current.
+void forget_unheld(const MechanicalSystem& system, VecX& free);
+/// Whether a state (3#V positions and velocities) is finite and within `limit` of the rest
+/// positions (no limit where rest_positions is null); where the potential is a process's part,
+/// on the vertices the processes count, the same answer on every process.
+bool state_within(const MechanicalSystem& system, const VecX& q, const VecX& v, double limit);
+/// The RMS of a 3#V vector's entries; where the potential is a process's part, over the
+/// vertices the processes count, summed over them (the same on every process).
+double full_rms(const MechanicalSystem& system, const VecX& a);
 
 }  // namespace sinew::time_integration

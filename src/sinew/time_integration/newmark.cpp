@@ -18,7 +18,7 @@ StepReport Newmark::step(const MechanicalSystem& system, State& state, double h)
 {
     const auto start = std::chrono::steady_clock::now();
     StepReport report;
-    if (!m_have_history || state.t != m_last.t || state.q != m_last.q || state.v != m_last.v) {
+    if (!m_have_history || !same_bits(state, m_last)) {
         // aₙ = M⁻¹f(qₙ) with the obstacles where they are at tₙ. At their end-of-step poses
         // one that reaches the body by then would be felt now: touching it, the barrier's
         // force was 10¹¹ N, aₙ 10¹⁴ m/s², and the step needed 100 regularized iterations
@@ -42,7 +42,7 @@ StepReport Newmark::step(const MechanicalSystem& system, State& state, double h)
     State next{std::move(result.x), std::move(result.v), state.t + h};
     if (!accept_if_sane(system, next, report)) return report;
     VecX a_next = (next.v - v_hat) / (gamma * h);
-    const double rms = std::sqrt((a_next - m_a).squaredNorm() / double(a_next.size()));
+    const double rms = full_rms(system, a_next - m_a);
     report.error_estimate = std::abs(beta - 1.0 / 6.0) * h * h * rms / system.length_scale;
     m_a = std::move(a_next);
     state = std::move(next);

@@ -27,9 +27,9 @@ public:
     bool is_implicit() const override { return true; }
     int order() const override { return m_gamma == 0.5 ? 2 : 1; }
     StepReport step(const MechanicalSystem& system, State& state, double h) override;
-    std::string save_history() const override
+    std::string save_history(const WholeVector& whole) const override
     {
-    return HistoryWriter().state(m_last).vector(m_a).integer(m_have_history ? 1 : 0).bytes();
+    return HistoryWriter(whole).state(m_last).vector(m_a).integer(m_have_history ? 1 : 0).bytes();
     }
     void load_history(std::string_view history) override
     {

@@ -20,7 +20,7 @@ public:
     /// Velocities become (qᵗ⁺¹ − qᵗ)/h.
     StepReport step(const MechanicalSystem& system, State& state, double h) override;
     /// Whether the load ramp of the first step is still to come.
-    std::string save_history() const override { return HistoryWriter().integer(m_first_step ? 1 : 0).bytes(); }
+    std::string save_history(const WholeVector& /*whole*/) const override { return HistoryWriter().integer(m_first_step ? 1 : 0).bytes(); }
     void load_history(std::string_view history) override
     {
         if (history.empty()) return;

@@ -64,6 +64,16 @@ double RayleighDamping::value(const VecX& v, double s) const
     return 0.5 * s * quadratic;
 }
 
+double RayleighDamping::stiffness_value_on(const VecX& v, double s, const std::vector<int>& vertices) const
+{
+    if (m_beta == 0) return 0;
+    // (K v)ᵢ of a vertex in the list reads v on its elements' vertices, all in the list.
+    const VecX Kv = stiffness_times(v);
+    double quadratic = 0;
+    for (int vertex : vertices) quadratic += v.segment<3>(3 * vertex).dot(Kv.segment<3>(3 * vertex));
+    return 0.5 * s * m_beta * quadratic;
+}
+
 void RayleighDamping::add_gradient(const VecX& v, double s, VecX& g) const
 {
     if (m_alpha != 0) g += (s * m_alpha) * m_mass.multiply(v);

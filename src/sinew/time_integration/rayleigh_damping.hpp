@@ -52,6 +52,10 @@ public:
     double value(const VecX& v, double s) const override;
     void add_gradient(const VecX& v, double s, VecX& g) const override;
     void add_hessian(double s, std::span<double> values) const override;
+    /// The stiffness part of value(), ½·s·β·vᵀKv, reading v on `vertices` alone (ascending):
+    /// for a process whose v is current on its elements' vertices only (its other entries
+    /// NaN), whose K is its elements' and so has no entry coupling them to any other.
+    double stiffness_value_on(const VecX& v, double s, const std::vector<int>& vertices) const;
 
 private:
     /// K v (3#V); throws before the first begin_step().

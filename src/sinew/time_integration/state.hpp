@@ -2,6 +2,7 @@
 /// @file
 /// The state a time integrator advances, and what one step reports.
 
+#include <cstring>
 #include <string>
 
 #include <sinew/optimization/report.hpp>
@@ -15,6 +16,18 @@ struct State {
     VecX v;
     double t = 0;
 };
+
+/// Whether two states are the same, bit for bit: a scheme's test that the state it is given is
+/// the one it produced. (A process of a body spread over processes holds NaN in the entries it
+/// does not hold, which == never finds equal.)
+inline bool same_bits(const State& a, const State& b)
+{
+    const auto same = [](const VecX& x, const VecX& y) {
+        return x.size() == y.size() &&
+               (x.size() == 0 || std::memcmp(x.data(), y.data(), static_cast<std::size_t>(x.size()) * sizeof(double)) == 0);
+    };
+    return a.t == b.t && same(a.q, b.q) && same(a.v, b.v);
+}
 
 enum class StepStatus {
     OK,             ///< the step's solve converged (or the scheme is explicit)

@@ -22,15 +22,11 @@ public:
     double stopping_measure(const VecX& x_free, const VecX& g) override;
     double value_scale(const VecX& x_free, double value) override;
     /// Where the potential is a process's part: over the DOFs it counts, summed over the
-    /// processes (MechanicalSystem::counted_free_dofs); complete() makes the solution whole
-    /// (MechanicalSystem::complete_free) where the gradients are kept on the process's own
-    /// vertices alone.
+    /// processes (MechanicalSystem::counted_free_dofs); end_minimization() marks the
+    /// entries the process does not hold (forget_unheld).
     double dot(const VecX& a, const VecX& b) override { return free_dot(m_system, a, b); }
     bool all_finite(const VecX& a) override { return free_all_finite(m_system, a); }
-    void complete(VecX& x) override
-    {
-        if (m_system.complete_free) m_system.complete_free(x);
-    }
+    void end_minimization(VecX& x) override { forget_unheld(m_system, x); }
 
     /// 3#V positions with the free entries from x_free.
     const VecX& positions(const VecX& x_free);

@@ -46,10 +46,7 @@ std::unique_ptr<TimeIntegrator> make_integrator(std::string_view name, const Int
 
 bool state_is_sane(const MechanicalSystem& system, const State& state)
 {
-    if (!state.q.allFinite() || !state.v.allFinite()) return false;
-    if (!system.rest_positions) return true;
-    const double limit = 1e3 * system.length_scale;
-    return ((state.q - *system.rest_positions).cwiseAbs().maxCoeff() <= limit);
+    return state_within(system, state.q, state.v, 1e3 * system.length_scale);
 }
 
 bool accept_if_sane(const MechanicalSystem& system, const State& next, StepReport& report)

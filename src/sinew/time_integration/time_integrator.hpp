@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -16,6 +17,9 @@
 #include <sinew/time_integration/state.hpp>
 
 namespace sinew::time_integration {
+
+/// A 3#V vector made whole: every vertex's entries, where a process holds some alone.
+using WholeVector = std::function<VecX(const VecX&)>;
 
 class TimeIntegrator {
 public:
@@ -31,7 +35,12 @@ public:
     /// What the scheme remembers of earlier steps (BDF2's previous states, Newmark's
     /// acceleration), as bytes, so that a checkpointed run resumes bit-identically; empty for
     /// schemes that start every step afresh.
-    virtual std::string save_history() const { return {}; }
+    std::string save_history() const { return save_history(WholeVector()); }
+    /// The same with each 3#V vector made whole by `whole` first (null: as it is): a process
+    /// that holds some vertices alone writes the whole body's history (Simulation's
+    /// checkpoints; `whole` may be collective, and is called for the same vectors in the same
+    /// order on every process).
+    virtual std::string save_history(const WholeVector& /*whole*/) const { return {}; }
     /// Restores what save_history() returned, from a scheme of the same name on the same model.
     /// Throws Error when the bytes do not fit (another scheme, another mesh, a damaged file).
     virtual void load_history(std::string_view history)
@@ -44,22 +53,30 @@ public:
 /// resumed on the machine kind that wrote it).
 class HistoryWriter {
 public:
+    /// @param whole  applied to every non-empty vector before it is written (null: none)
+    explicit HistoryWriter(const WholeVector& whole = {}) : m_whole(whole) {}
     HistoryWriter& number(double v) { return raw(&v, sizeof v); }
     HistoryWriter& integer(std::int64_t v) { return raw(&v, sizeof v); }
     HistoryWriter& vector(const VecX& v)
     {
-        integer(v.size());
-        return raw(v.data(), sizeof(double) * static_cast<std::size_t>(v.size()));
+        if (m_whole && v.size() > 0) return written(m_whole(v));
+        return written(v);
     }
     HistoryWriter& state(const State& s) { return vector(s.q).vector(s.v).number(s.t); }
     const std::string& bytes() const { return m_bytes; }
 
 private:
+    HistoryWriter& written(const VecX& v)
+    {
+        integer(v.size());
+        return raw(v.data(), sizeof(double) * static_cast<std::size_t>(v.size()));
+    }
     HistoryWriter& raw(const void* p, std::size_t n)
     {
         m_bytes.append(static_cast<const char*>(p), n);
         return *this;
     }
+    WholeVector m_whole;
     std::string m_bytes;
 };
 
@@ -127,7 +144,8 @@ struct IntegratorOptions {
 std::unique_ptr<TimeIntegrator> make_integrator(std::string_view name, const IntegratorOptions& options);
 
 /// True when the state is finite and no vertex has moved more than 10³·L from rest: the test
-/// explicit schemes use to call a run diverged.
+/// explicit schemes use to call a run diverged (on a body spread over processes, on every
+/// process alike: state_within).
 bool state_is_sane(const MechanicalSystem& system, const State& state);
 
 /// state_is_sane(system, next), or false with `report` marked DIVERGED ("the state became

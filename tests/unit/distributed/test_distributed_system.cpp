@@ -137,7 +137,7 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     EXPECT_THAT(body.rank_report(), ::testing::Not(HasSubstr("(0 solves")));
     EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("peak memory [1-9][0-9.]* MB once set up, [1-9][0-9.]* MB so far"));
     EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("vector exchanges: [1-9][0-9]* gradient sums"));
-    EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("[1-9][0-9]* solutions made whole"));
+    EXPECT_THAT(body.rank_report(), ::testing::ContainsRegex("[0-9]+ state gathers for outputs"));
     // A PETSc failure assembling the Newton matrix (here an entry outside the preallocated
     // structure) is an error, not a failed factorization, which the minimizer would answer with
     // a diagonal shift of this rank's share alone.
@@ -343,14 +343,30 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
         }
     }
     EXPECT_TRUE(active) << c.active_column << " is zero at the last step: the scene does not test its term";
+    {
+        // Each rank holds its elements' vertices alone (the others NaN): no solve's result is
+        // made whole, and the state reaches rank 0 for the whole frames alone: positions,
+        // velocities and elastic forces of each of the 6.
+        const std::string report = mpi.err + mpi.out;
+        const std::regex gathers(R"((\d+) state gathers for outputs)");
+        int ranks = 0;
+        for (auto it = std::sregex_iterator(report.begin(), report.end(), gathers); it != std::sregex_iterator();
+             ++it, ++ranks)
+            EXPECT_EQ(std::stoi((*it)[1]), 18);
+        EXPECT_EQ(ranks, 2) << report;
+    }
 
-    if (std::string(c.scene) == "explicit.json") {
-        // Each step's acceleration solved M_ff over the ranks; no rank factorized the whole.
+    if (std::string(c.scene) == "explicit.json" || std::string(c.scene) == "damping.json") {
+        // Each explicit step's acceleration solved M_ff over the ranks; no rank factorized the
+        // whole. Newmark (damping.json) solves it at its first step alone: every later step
+        // starts from the state it produced, which it recognises bit for bit though the
+        // entries a rank does not hold are NaN.
+        const int expected = std::string(c.scene) == "explicit.json" ? 5 : 1;
         const std::string report = mpi.err + mpi.out;
         const std::regex solves(R"(consistent mass: (\d+) acceleration solves)");
         int ranks = 0;
         for (auto it = std::sregex_iterator(report.begin(), report.end(), solves); it != std::sregex_iterator(); ++it) {
-            EXPECT_EQ(std::stoi((*it)[1]), 5) << "one per step";
+            EXPECT_EQ(std::stoi((*it)[1]), expected);
             ++ranks;
         }
         EXPECT_EQ(ranks, 2) << report;

@@ -255,8 +255,8 @@ TEST(KeptElements, AContactTermKeepingSomeVerticesCombinesItsStepMeasuresOverThe
 
 // An obstacle that moves into the body during a step clears its path first (the feasible
 // start): a model that keeps some elements moves the surface vertices of those alone, each
-// as the whole model does (its solve reads no other; the result is made whole from the
-// vertices' owners, which hold them).
+// as the whole model does (its solve reads no other, and a process of a distributed run
+// holds no other).
 TEST(KeptElements, TheFeasibleStartMovesTheKeptElementsSurfaceVerticesAsTheWholeModelDoes)
 {
     const scene::Scene scene = scene_from_text(R"~({
