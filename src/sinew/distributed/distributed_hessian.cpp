@@ -52,7 +52,7 @@ PetscErrorCode add_both_triangles(Mat A, const optimization::SparseMatrix& share
 DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
                                        const DofOwnership& ownership, const VecX* rest_positions,
                                        bool reuse_preconditioner, MatrixRole role)
-    : m_session(session), m_ownership(ownership), m_reuse(reuse_preconditioner), m_role(role)
+    : m_session(session), m_ownership(ownership), m_dofs(pattern.dofs()), m_reuse(reuse_preconditioner), m_role(role)
 {
     const int rank = session.rank();
     m_begin = ownership.ranges[static_cast<std::size_t>(rank)];
@@ -143,6 +143,8 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
 DistributedHessian::~DistributedHessian()
 {
     KSPDestroy(&m_ksp);
+    for (Vec& t : m_translations) VecDestroy(&t);
+    VecDestroy(&m_work);
     VecScatterDestroy(&m_to_local);
     VecDestroy(&m_x_local);
     VecDestroy(&m_x);
@@ -171,7 +173,65 @@ void DistributedHessian::prepare(const optimization::SparseMatrix& share)
                  static_cast<double>(m_last_iterations) <= REUSE_GROWTH * static_cast<double>(m_fresh_iterations);
         check(KSPSetReusePreconditioner(m_ksp, m_kept ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
     }
+    if (m_work != nullptr) find_free_translations();
     m_statistics.setup_seconds += seconds_since(setup_start);
+}
+
+void DistributedHessian::remove_free_translations()
+{
+    if (m_work != nullptr) return;
+    const fem::DofMap& dofs = m_dofs;
+    check(VecDuplicate(m_x, &m_work), "VecDuplicate");
+    for (int axis = 0; axis < 3; ++axis) {
+        Vec& t = m_translations[static_cast<std::size_t>(axis)];
+        check(VecDuplicate(m_x, &t), "VecDuplicate");
+        PetscScalar* entries = nullptr;
+        check(VecGetArray(t, &entries), "VecGetArray");
+        for (PetscInt g = m_begin; g < m_end; ++g)
+            entries[g - m_begin] =
+                dofs.full_index(m_ownership.free_of_global[static_cast<std::size_t>(g)]) % 3 == axis ? 1.0 : 0.0;
+        check(VecRestoreArray(t, &entries), "VecRestoreArray");
+        PetscReal norm = 0;
+        check(VecNormalize(t, &norm), "VecNormalize");
+        if (norm == 0) VecDestroy(&t);  // no free DOF along this axis
+    }
+}
+
+void DistributedHessian::find_free_translations()
+{
+    // Relative to the matrix's scale: an axis that anything holds (a fixed vertex, contact,
+    // a spring) gives tᵀHt of the order of that stiffness over #DOFs, far above round-off.
+    constexpr double RELATIVE_TOLERANCE = 1e-10;
+    const double scale = mean_abs_diagonal();
+    m_free_translations.clear();
+    for (int axis = 0; axis < 3; ++axis) {
+        const Vec t = m_translations[static_cast<std::size_t>(axis)];
+        if (t == nullptr) continue;
+        check(MatMult(m_H, t, m_work), "MatMult of the Newton matrix");
+        PetscScalar curvature = 0;
+        check(VecDot(t, m_work, &curvature), "VecDot");
+        if (std::abs(curvature) <= RELATIVE_TOLERANCE * scale) m_free_translations.push_back(axis);
+    }
+}
+
+void DistributedHessian::take_free_translations_out_of_x()
+{
+    if (m_free_translations.empty()) return;
+    constexpr double RELATIVE_TOLERANCE = 1e-8;  // of b's part along t, against ‖b‖
+    PetscReal b_norm = 0;
+    check(VecNorm(m_b, NORM_2, &b_norm), "VecNorm");
+    bool removed = false;
+    for (int axis : m_free_translations) {
+        const Vec t = m_translations[static_cast<std::size_t>(axis)];
+        PetscScalar along_b = 0, along_x = 0;
+        check(VecDot(t, m_b, &along_b), "VecDot");
+        // A load along a free axis has no equilibrium: its direction is the serial run's too.
+        if (std::abs(along_b) > RELATIVE_TOLERANCE * b_norm) continue;
+        check(VecDot(t, m_x, &along_x), "VecDot");
+        check(VecAXPY(m_x, -along_x, t), "VecAXPY");
+        removed = true;
+    }
+    m_statistics.translations_removed += removed;
 }
 
 void DistributedHessian::shift_diagonal(double delta)
@@ -259,6 +319,8 @@ VecX DistributedHessian::solve(const VecX& b)
     ++m_statistics.solves;
     m_found_indefinite = reason == KSP_DIVERGED_INDEFINITE_MAT || reason == KSP_DIVERGED_INDEFINITE_PC;
     m_broke_down = reason < 0 && reason != KSP_DIVERGED_ITS;
+
+    if (reason > 0 || reason == KSP_DIVERGED_ITS) take_free_translations_out_of_x();
 
     const auto scatter_start = Clock::now();
     check(VecScatterBegin(m_to_local, m_x, m_x_local, INSERT_VALUES, SCATTER_FORWARD), "VecScatterBegin");

@@ -11,7 +11,9 @@
 /// patterns (PETSc's MATPREALLOCATOR gathers each owned row's columns from every rank that
 /// touches it), so no rank needs the whole body's pattern and no assembly allocates.
 
+#include <array>
 #include <span>
+#include <vector>
 
 #include <petscksp.h>
 
@@ -40,6 +42,7 @@ struct SolveStatistics {
     long ksp_iterations = 0;  ///< every KSP iteration, a solve redone after a kept preconditioner's included
     int preconditioner_setups = 0;  ///< solves with a preconditioner of their own matrix
     int reuse_failures = 0;  ///< solves with a kept preconditioner that had to be redone
+    int translations_removed = 0;  ///< solves whose result had a free rigid translation taken out
     double setup_seconds = 0;  ///< zeroing the matrix, KSPSetOperators
     double solve_seconds = 0;  ///< KSPSolve (including the preconditioner's setup) and the scatter below
     double scatter_seconds = 0;  ///< each solution scattered to the rank's element DOFs
@@ -56,7 +59,8 @@ enum class MatrixRole {
 class DistributedHessian {
 public:
     /// @param session  the run's PETSc session (outlives this)
-    /// @param pattern  the rank's share pattern (hessian_share(); its DofMap is the whole body's)
+    /// @param pattern  the rank's share pattern (hessian_share(); its DofMap is the whole body's,
+    ///        and outlives this)
     /// @param ownership  the free DOFs' owners and distributed numbering
     /// @param rest_positions  3#V rest positions, for GAMG's rigid-body modes (null: none)
     /// @param reuse_preconditioner  keep an earlier matrix's preconditioner while it serves
@@ -83,6 +87,13 @@ public:
     void shift_diagonal(double delta);
     /// The mean |H_jj| over every free DOF, the same on every rank. Collective.
     double mean_abs_diagonal() const;
+    /// From now on each matrix prepare() sums is searched for the rigid translations it leaves
+    /// free (H t = 0: a quasi-static body nothing holds along an axis), and solve() takes them
+    /// out of its result where the right-hand side has none (H d = b is then solved by every
+    /// d + c·t). CG preconditioned by GAMG otherwise leaves an arbitrary part of them in d,
+    /// where the serial run's shifted factorization, (H + δI)⁻¹b, has none, and the ranks'
+    /// equilibrium drifts from the serial one along the free axis. Collective.
+    void remove_free_translations();
     /// d with H d = b (serial numbering; b read on the DOFs the rank owns), on the free DOFs
     /// of the rank's elements alone (its owned DOFs and its ghosts, the same there on every
     /// rank that holds them; zero elsewhere): all that a step objective reads (its gradient
@@ -105,9 +116,14 @@ private:
     KSPConvergedReason solve_once(PetscInt max_iterations, bool from_x, PetscInt& iterations);
     /// m_b's entries (the rank's owned DOFs) from a free vector in serial numbering.
     void set_owned_entries_of_b(const VecX& free);
+    /// m_free_translations from the assembled H (remove_free_translations()).
+    void find_free_translations();
+    /// m_x less its parts along the free translations that m_b has none of.
+    void take_free_translations_out_of_x();
 
     const Session& m_session;
     const DofOwnership& m_ownership;
+    const fem::DofMap& m_dofs;  // the pattern's (the free DOFs' components)
     PetscInt m_begin = 0;  // owned rows [m_begin, m_end) in the distributed numbering
     PetscInt m_end = 0;
     Mat m_H = nullptr;  // Σ of the ranks' shares
@@ -118,6 +134,9 @@ private:
     int m_local_ghosts = 0;         // those another rank owns
     Vec m_x_local = nullptr;        // their entries of m_x (solve())
     VecScatter m_to_local = nullptr;
+    std::array<Vec, 3> m_translations{};  // unit rigid translations along x, y, z (remove_free_translations())
+    std::vector<int> m_free_translations;  // the axes the last prepared H leaves free
+    Vec m_work = nullptr;                  // H t
     bool m_warned = false;
     bool m_found_indefinite = false;
     bool m_broke_down = false;

@@ -77,6 +77,7 @@ DistributedSettings prepare_scene(scene::Scene& scene, int num_ranks)
         return settings;
     }
 
+    settings.remove_free_translations = integrator == "quasi_static";
     optimization::OptimizerSettings& o = scene.integrator_options.optimizer;
     if (o.method != optimization::DescentMethod::NEWTON)
         throw SceneError("/solver/method", where + "runs Newton's method only");
@@ -114,9 +115,11 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), model.dofs(),
                                                       hessian_share(partition, ownership, session.rank()));
     m_system.pattern = m_pattern.get();
-    if (settings.newton_solves)
+    if (settings.newton_solves) {
         m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions(),
                                                          settings.reuse_preconditioner);
+        if (settings.remove_free_translations) m_hessian->remove_free_translations();
+    }
     // Contact and friction are evaluated by each rank on the surface vertices it owns.
     std::vector<int> own_surface;
     if (contact::ContactPotential* contact = model.contact()) {
@@ -298,7 +301,8 @@ std::string DistributedSystem::rank_report() const
                              s.scatter_doubles_received * sizeof(double) / 1e6,
                              m_mass != nullptr ? static_cast<double>(m_mass->statistics().solves) : 0.0,
                              m_mass != nullptr ? static_cast<double>(m_mass->statistics().ksp_iterations) : 0.0,
-                             m_mass != nullptr ? m_mass->statistics().solve_seconds : 0.0};
+                             m_mass != nullptr ? m_mass->statistics().solve_seconds : 0.0,
+                             static_cast<double>(s.translations_removed)};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
@@ -313,6 +317,7 @@ std::string DistributedSystem::rank_report() const
             report += fmt::format("; preconditioner set up for {:.0f} of the solves ({:.0f} redone after a kept one "
                                   "served too slowly)",
                                   v[16], v[17]);
+        if (v[28] > 0) report += fmt::format("; a free rigid translation taken out of {:.0f} solves", v[28]);
         if (m_damping != nullptr) report += fmt::format("; damping K {:.3f} s", v[9]);
         if (v[25] > 0)
             report += fmt::format("; consistent mass: {:.0f} acceleration solves {:.3f} s ({:.1f} iterations each)",

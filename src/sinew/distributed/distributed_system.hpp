@@ -54,6 +54,10 @@ struct DistributedSettings {
     /// solve none, so no rank preallocates the Newton matrix (about 0.55 kB per own tet);
     /// their consistent mass has a matrix of its own.
     bool newton_solves = true;
+    /// Whether the Newton matrices may leave a rigid translation free (quasi_static: no inertia
+    /// makes them definite), which each solve's result then loses
+    /// (DistributedHessian::remove_free_translations).
+    bool remove_free_translations = false;
 };
 
 /// Checks that `scene` uses only what the distributed path supports (every integrator: the

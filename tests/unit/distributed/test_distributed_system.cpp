@@ -33,6 +33,7 @@
 #include <sinew/scene/load_scene.hpp>
 #include <sinew/simulation/simulation.hpp>
 #include <sinew/time_integration/incremental_potential.hpp>
+#include <sinew/time_integration/static_potential.hpp>
 
 #include "support/paths.hpp"
 #include "support/run_process.hpp"
@@ -202,6 +203,62 @@ TEST(DistributedSystem, AKeptPreconditionerThatServesTooSlowlyIsReplacedAndTheSo
     for (Eigen::Index i = 0; i < H.rows() / 2; ++i) stiffened.coeffRef(i, i) += 1e6 * diagonal;
     EXPECT_LT(solves_its_matrix(stiffened), 1e-9);
     EXPECT_EQ(setups(), (std::array<int, 3>{3, 2, 1})) << "kept, served too slowly, replaced and redone";
+}
+
+TEST(DistributedSystem, AFreeTranslationIsTakenOutOfASolveWhoseRightHandSideHasNone)
+{
+    // One rank in this process: a quasi-static beam whose end faces may slide along it alone,
+    // at a stretched state. Its Newton matrix leaves the translation along the beam free. A
+    // solve of a right-hand side in its range returns a solution with no part along it; one
+    // with a load along it keeps what CG gives.
+    setenv("OMPI_MCA_btl", "self,vader", 0);
+    const fs::path tmp = testing::temp_dir("distributed_free_translation");
+    std::ofstream(tmp / "scene.json") << R"({
+        "mesh": {"box": {"min": [0, 0, 0], "max": [1, 0.1, 0.1], "cells": [12, 2, 2]}},
+        "materials": [{"model": "neo_hookean", "youngs_modulus": 1e6, "poisson_ratio": 0.45, "density": 1100}],
+        "fixed": [{"select": {"side": "x_min"}, "axes": "yz"}, {"select": {"side": "x_max"}, "axes": "yz"}],
+        "time": {"integrator": "quasi_static", "dt": 0.02, "duration": 0.02},
+        "solver": {"project_on_demand": false}
+    })";
+    scene::Scene scene = scene::load_scene(tmp / "scene.json");
+    scene.threads = 1;
+    const Session session("", "");
+    const DistributedSettings settings = prepare_scene(scene, session.size());
+    ASSERT_TRUE(settings.remove_free_translations);
+    BodySplit split(session, "rcb");
+    simulation::Simulation simulation(scene, split.across_ranks());
+    const DistributedSystem body(session, simulation.model(), split, settings);
+    const time_integration::MechanicalSystem& system = body.system();
+    const fem::DofMap& dofs = system.dofs();
+
+    VecX q = simulation.model().rest_positions();
+    for (Eigen::Index i = 0; i < q.size(); i += 3) q[i] *= 1.01;
+    time_integration::StaticPotential objective(system, q);
+    VecX g;
+    optimization::SparseMatrix H;
+    objective.gradient_hessian(dofs.restrict_to_free(q), g, H);
+    const Eigen::SparseMatrix<double> full = H.selfadjointView<Eigen::Upper>();
+    const auto n = full.rows();
+    VecX along_x = VecX::Zero(n);
+    for (int k = 0; k < dofs.num_free(); ++k) along_x[k] = dofs.full_index(k) % 3 == 0 ? 1.0 : 0.0;
+    along_x.normalize();
+    ASSERT_LT((full * along_x).norm(), 1e-9 * full.diagonal().norm()) << "the translation is free";
+
+    // In the range: b = H z, for a z with the translation in it.
+    const VecX z = VecX::LinSpaced(n, -1.0, 1.0).cwiseProduct(VecX::LinSpaced(n, 0.5, 2.0)) + 3 * along_x;
+    const VecX b = full * z;
+    const std::unique_ptr<optimization::LinearSolver> petsc = optimization::make_linear_solver("petsc");
+    ASSERT_TRUE(petsc->factorize(H));
+    const VecX d = petsc->solve(b);
+    ASSERT_GT(d.norm(), 0) << "CG gave no solution";
+    EXPECT_LT((full * d - b).norm(), 1e-8 * b.norm());
+    EXPECT_LT(std::abs(d.dot(along_x)), 1e-10 * d.norm());
+    EXPECT_THAT(body.rank_report(), HasSubstr("a free rigid translation taken out of 1 solves"));
+
+    // A load along the translation: H d = b has no solution, and nothing is taken out.
+    const VecX pushed = b + 1e-3 * b.norm() * along_x;
+    (void)petsc->solve(pushed);
+    EXPECT_THAT(body.rank_report(), HasSubstr("a free rigid translation taken out of 1 solves"));
 }
 
 TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
@@ -679,6 +736,11 @@ TEST(DistributedSystem, ASingularNewtonMatrixIsShiftedOnTwoRanksAsInTheSerialRun
     EXPECT_GT(misfit_after_rigid_motion(x_serial, x_rest), 1e-5) << "the block did not deform";
     EXPECT_LT((x_mpi.col(1) - x_serial.col(1)).cwiseAbs().maxCoeff(), testing::TWO_RANK_POSITION_TOLERANCE)
         << "the ground holds the block's height";
+    // Nothing holds it along the ground, where the serial run's shifted factorizations add no
+    // motion: each rank's solve takes the free translations out of its direction, so the
+    // block stands where the serial one does (1.5 mm away before they were taken out).
+    EXPECT_LT(max_difference(x_serial, x_mpi), testing::TWO_RANK_POSITION_TOLERANCE);
+    EXPECT_THAT(mpi.err, ::testing::ContainsRegex("a free rigid translation taken out of [1-9][0-9]* solves"));
 }
 
 TEST(DistributedSystem, InterruptedAndOutOfTimeRunsResumeOnTwoRanksToTheSerialResult)
