@@ -26,6 +26,7 @@
 #include <sinew/distributed/session.hpp>
 #include <sinew/mesh/boundary_faces.hpp>
 #include <sinew/mesh/box_mesh.hpp>
+#include <sinew/mesh/read_surface.hpp>
 #include <sinew/mesh/read_vtk.hpp>
 #include <sinew/optimization/linear_solver.hpp>
 #include <sinew/output/obj_writer.hpp>
@@ -842,7 +843,7 @@ TEST(DistributedSystem, TheScenesFilesReachEveryRankFromTheFirst)
         "contact": {"obstacles": [{"mesh": {"file": "floor.obj"}}]},
         "time": {"integrator": "backward_euler", "dt": 0.02, "duration": 0.1},
         "solver": {"project_on_demand": false, "tolerance": 1e-9},
-        "output": {"obj": false, "display": "display.obj"}
+        "output": {"obj": true, "pc2": true, "display": "display.obj"}
     })~";
     const testing::ProcessResult serial =
         testing::run_sinew({"run", scene.string(), "-o", (tmp / "serial").string(), "--threads", "1"});
@@ -865,7 +866,15 @@ TEST(DistributedSystem, TheScenesFilesReachEveryRankFromTheFirst)
         if (tissue.values[static_cast<std::size_t>(e)] == 1) last_of_the_first_material = e;
     EXPECT_EQ(density.maxCoeff(), 1000 + 3 * last_of_the_first_material) << "the parameter file";
     EXPECT_EQ(density.minCoeff(), 900) << "the stvk region";
-    EXPECT_TRUE(fs::exists(tmp / "mpi" / "display_00005.obj"));
+    // The outputs of the whole surface, from the state rank 0 gathers from the vertices' owners.
+    for (const char* name : {"display_00005.obj", "surface_00005.obj"}) {
+        const Points serial_points = mesh::read_surface(tmp / "serial" / name).V;
+        const Points mpi_points = mesh::read_surface(tmp / "mpi" / name).V;
+        ASSERT_EQ(mpi_points.rows(), serial_points.rows()) << name;
+        EXPECT_LT(max_difference(serial_points, mpi_points), testing::TWO_RANK_POSITION_TOLERANCE) << name;
+    }
+    for (const char* name : {"display.pc2", "surface.pc2"})
+        EXPECT_EQ(fs::file_size(tmp / "mpi" / name), fs::file_size(tmp / "serial" / name)) << name;
 }
 
 // A malformed mesh file is read on rank 0 alone; rank 1 learns of the error from it and both
