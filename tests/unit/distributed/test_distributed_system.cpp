@@ -151,22 +151,45 @@ TEST(DistributedSystem, OneRankInThisProcessMatchesTheSerialRun)
     EXPECT_THROW(petsc->factorize(outside), Error);
 }
 
+// A scene's body on the distributed path with one rank in this process (singleton MPI, no
+// launcher: loopback only), as `sinew run` builds it on every rank.
+struct OneRankBody {
+    explicit OneRankBody(scene::Scene scene_to_run)
+        : scene(std::move(scene_to_run)),
+          session(loopback_session()),
+          settings(prepare_scene(scene, session.size())),
+          split(session, "rcb"),
+          simulation(scene, split.across_ranks()),
+          body(session, simulation.model(), split, settings)
+    {
+    }
+    static Session loopback_session()
+    {
+        setenv("OMPI_MCA_btl", "self,vader", 0);
+        return Session("", "");
+    }
+
+    scene::Scene scene;
+    Session session;
+    DistributedSettings settings;
+    BodySplit split;
+    simulation::Simulation simulation;
+    DistributedSystem body;
+};
+
 TEST(DistributedSystem, AKeptPreconditionerThatServesTooSlowlyIsReplacedAndTheSolveRedone)
 {
     // One rank in this process: the cantilever's Newton matrix, then the same matrix slightly
     // changed (its preconditioner is kept) and then much stiffer on half its DOFs, as a barrier
     // stiffens (the kept preconditioner needs too many iterations, so the matrix gets its own
     // and the solve is redone). Every direction solves its own matrix to KSP's tolerance.
-    setenv("OMPI_MCA_btl", "self,vader", 0);
     scene::Scene scene = scene::load_scene(cantilever());
     scene.threads = 1;
     scene.integrator_options.optimizer.reuse_factorization = true;
-    const Session session("", "");
-    const DistributedSettings settings = prepare_scene(scene, session.size());
-    ASSERT_TRUE(settings.reuse_preconditioner);
-    BodySplit split(session, "rcb");
-    simulation::Simulation simulation(scene, split.across_ranks());
-    const DistributedSystem body(session, simulation.model(), split, settings);
+    const OneRankBody one(scene);
+    ASSERT_TRUE(one.settings.reuse_preconditioner);
+    const DistributedSystem& body = one.body;
+    const simulation::Simulation& simulation = one.simulation;
     const time_integration::MechanicalSystem& system = body.system();
 
     const VecX& q = simulation.state().q;
@@ -212,7 +235,6 @@ TEST(DistributedSystem, AFreeTranslationIsTakenOutOfASolveWhoseRightHandSideHasN
     // at a stretched state. Its Newton matrix leaves the translation along the beam free. A
     // solve of a right-hand side in its range returns a solution with no part along it; one
     // with a load along it keeps what CG gives.
-    setenv("OMPI_MCA_btl", "self,vader", 0);
     const fs::path tmp = testing::temp_dir("distributed_free_translation");
     std::ofstream(tmp / "scene.json") << R"({
         "mesh": {"box": {"min": [0, 0, 0], "max": [1, 0.1, 0.1], "cells": [12, 2, 2]}},
@@ -223,16 +245,13 @@ TEST(DistributedSystem, AFreeTranslationIsTakenOutOfASolveWhoseRightHandSideHasN
     })";
     scene::Scene scene = scene::load_scene(tmp / "scene.json");
     scene.threads = 1;
-    const Session session("", "");
-    const DistributedSettings settings = prepare_scene(scene, session.size());
-    ASSERT_TRUE(settings.remove_free_translations);
-    BodySplit split(session, "rcb");
-    simulation::Simulation simulation(scene, split.across_ranks());
-    const DistributedSystem body(session, simulation.model(), split, settings);
+    const OneRankBody one(scene);
+    ASSERT_TRUE(one.settings.remove_free_translations);
+    const DistributedSystem& body = one.body;
     const time_integration::MechanicalSystem& system = body.system();
     const fem::DofMap& dofs = system.dofs();
 
-    VecX q = simulation.model().rest_positions();
+    VecX q = one.simulation.model().rest_positions();
     for (Eigen::Index i = 0; i < q.size(); i += 3) q[i] *= 1.01;
     time_integration::StaticPotential objective(system, q);
     VecX g;
