@@ -417,6 +417,13 @@ TEST_P(DistributedTerms, TwoRanksUnderMpirunMatchTheSerialRun)
                 const double b = std::stod(rows_mpi[k][column]);
                 EXPECT_NEAR(a, b, 1e-7 * std::abs(a) + 1e-12) << name << ", step " << k;
             }
+            if (name == "error_estimate") {
+                // BDF2's and Newmark's, over the vertices each rank owns, summed: a difference
+                // of nearly equal positions, so to a looser tolerance than they agree to.
+                const double a = std::stod(rows_serial[k][column]);
+                const double b = std::stod(rows_mpi[k][column]);
+                EXPECT_NEAR(a, b, 1e-4 * std::abs(a) + 1e-12) << name << ", step " << k;
+            }
         }
     }
     EXPECT_TRUE(active) << c.active_column << " is zero at the last step: the scene does not test its term";
