@@ -17,8 +17,8 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-/// Adds the upper-triangular CSC matrix `share` (serial free numbering) and its mirror below
-/// the diagonal into A (distributed numbering), a column and its mirrored row at a time.
+/// Adds the upper-triangular CSC matrix `share` (the pattern's free numbering) and its mirror
+/// below the diagonal into A (distributed numbering G), a column and its mirrored row at a time.
 PetscErrorCode add_both_triangles(Mat A, const optimization::SparseMatrix& share, const std::vector<int>& G)
 {
     std::vector<PetscInt> rows;
@@ -52,7 +52,7 @@ PetscErrorCode add_both_triangles(Mat A, const optimization::SparseMatrix& share
 DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
                                        const DofOwnership& ownership, const VecX* rest_positions,
                                        bool reuse_preconditioner, MatrixRole role)
-    : m_session(session), m_ownership(ownership), m_dofs(pattern.dofs()), m_reuse(reuse_preconditioner), m_role(role)
+    : m_session(session), m_reuse(reuse_preconditioner), m_role(role)
 {
     const int rank = session.rank();
     m_begin = ownership.ranges[static_cast<std::size_t>(rank)];
@@ -64,12 +64,35 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
     // (the distributed numbering keeps a vertex's DOFs together), so the matrix gets block
     // size 3 and GAMG the rigid-body modes as its near null space, which it needs to coarsen
     // elasticity well.
-    const fem::DofMap& dofs = pattern.dofs();
+    // Judged on the distributed numbering, the whole body's, so that every rank sets the same
+    // block size (a rank's own DOF map leaves the vertices it does not hold fixed).
+    const std::vector<int>& global_of_dof = ownership.global_of_dof;
     bool whole_vertices = true;
-    for (int i = 0; i < dofs.num_full() && whole_vertices; i += 3) {
-        const int free_count = (dofs.free_index(i) >= 0) + (dofs.free_index(i + 1) >= 0) + (dofs.free_index(i + 2) >= 0);
+    for (std::size_t i = 0; i + 2 < global_of_dof.size() && whole_vertices; i += 3) {
+        const int free_count = (global_of_dof[i] >= 0) + (global_of_dof[i + 1] >= 0) + (global_of_dof[i + 2] >= 0);
         whole_vertices = free_count == 0 || free_count == 3;
     }
+    // The pattern's free DOFs in the distributed numbering, and the other way for the rows the
+    // rank owns (all of them among the pattern's free DOFs: they are its elements' or its
+    // vertex blocks').
+    const fem::DofMap& dofs = pattern.dofs();
+    if (dofs.num_full() != static_cast<int>(global_of_dof.size()))
+        fail("DistributedHessian: the pattern has {} DOFs, the distributed numbering {}", dofs.num_full(),
+             global_of_dof.size());
+    m_global_of_free.resize(static_cast<std::size_t>(dofs.num_free()));
+    m_free_of_owned.assign(static_cast<std::size_t>(n_local), -1);
+    for (int k = 0; k < dofs.num_free(); ++k) {
+        const int g = global_of_dof[static_cast<std::size_t>(dofs.full_index(k))];
+        if (g < 0) fail("DistributedHessian: free DOF {} of the pattern is fixed in the distributed numbering", dofs.full_index(k));
+        m_global_of_free[static_cast<std::size_t>(k)] = g;
+        if (g >= m_begin && g < m_end) m_free_of_owned[static_cast<std::size_t>(g - m_begin)] = k;
+    }
+    if (std::find(m_free_of_owned.begin(), m_free_of_owned.end(), -1) != m_free_of_owned.end())
+        fail("DistributedHessian: a DOF this rank owns is not free in its pattern");
+    m_component_of_owned.resize(static_cast<std::size_t>(n_local));
+    for (PetscInt g = m_begin; g < m_end; ++g)
+        m_component_of_owned[static_cast<std::size_t>(g - m_begin)] =
+            static_cast<char>(ownership.dof_of_global[static_cast<std::size_t>(g)] % 3);
     // Preallocation from the shares: each rank lays its share's structure into a
     // MATPREALLOCATOR, whose assembly sends the rows owned elsewhere to their owners; the owner
     // then knows every column of its rows (the union over the ranks touching them), and H gets
@@ -80,7 +103,7 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
     check(MatSetType(preallocator, MATPREALLOCATOR), "MatSetType");
     if (whole_vertices) check(MatSetBlockSize(preallocator, 3), "MatSetBlockSize");
     check(MatSetUp(preallocator), "MatSetUp");
-    check(add_both_triangles(preallocator, pattern.make_matrix(), ownership.global_index), "MatSetValues");
+    check(add_both_triangles(preallocator, pattern.make_matrix(), m_global_of_free), "MatSetValues");
     check(MatAssemblyBegin(preallocator, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
     check(MatAssemblyEnd(preallocator, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
     check(MatCreate(PETSC_COMM_WORLD, &m_H), "MatCreate");
@@ -98,7 +121,7 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
         PetscScalar* c = nullptr;
         check(VecGetArray(coordinates, &c), "VecGetArray");
         for (PetscInt g = m_begin; g < m_end; ++g)
-            c[g - m_begin] = (*rest_positions)[dofs.full_index(ownership.free_of_global[static_cast<std::size_t>(g)])];
+            c[g - m_begin] = (*rest_positions)[ownership.dof_of_global[static_cast<std::size_t>(g)]];
         check(VecRestoreArray(coordinates, &c), "VecRestoreArray");
         MatNullSpace rigid = nullptr;
         check(MatNullSpaceCreateRigidBody(coordinates, &rigid), "MatNullSpaceCreateRigidBody");
@@ -112,7 +135,7 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
         for (int c = 0; c < 3; ++c)
             if (const int k = dofs.free_index(3 * v + c); k >= 0) {
                 m_local_free.push_back(k);
-                local_global.push_back(ownership.global_index[static_cast<std::size_t>(k)]);
+                local_global.push_back(m_global_of_free[static_cast<std::size_t>(k)]);
                 m_local_ghosts += local_global.back() < m_begin || local_global.back() >= m_end;
             }
     check(VecCreateSeq(PETSC_COMM_SELF, static_cast<PetscInt>(local_global.size()), &m_x_local), "VecCreateSeq");
@@ -159,7 +182,7 @@ void DistributedHessian::prepare(const optimization::SparseMatrix& share)
     m_statistics.setup_seconds += seconds_since(start);
     // Every rank's share, the entries of rows owned elsewhere travelling at assembly.
     const auto assembly_start = Clock::now();
-    check(add_both_triangles(m_H, share, m_ownership.global_index), "MatSetValues of the rank's share");
+    check(add_both_triangles(m_H, share, m_global_of_free), "MatSetValues of the rank's share");
     check(MatAssemblyBegin(m_H, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin of the Newton matrix");
     check(MatAssemblyEnd(m_H, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd of the Newton matrix");
     m_statistics.element_assembly_seconds += seconds_since(assembly_start);
@@ -180,7 +203,6 @@ void DistributedHessian::prepare(const optimization::SparseMatrix& share)
 void DistributedHessian::remove_free_translations()
 {
     if (m_work != nullptr) return;
-    const fem::DofMap& dofs = m_dofs;
     check(VecDuplicate(m_x, &m_work), "VecDuplicate");
     for (int axis = 0; axis < 3; ++axis) {
         Vec& t = m_translations[static_cast<std::size_t>(axis)];
@@ -188,8 +210,7 @@ void DistributedHessian::remove_free_translations()
         PetscScalar* entries = nullptr;
         check(VecGetArray(t, &entries), "VecGetArray");
         for (PetscInt g = m_begin; g < m_end; ++g)
-            entries[g - m_begin] =
-                dofs.full_index(m_ownership.free_of_global[static_cast<std::size_t>(g)]) % 3 == axis ? 1.0 : 0.0;
+            entries[g - m_begin] = m_component_of_owned[static_cast<std::size_t>(g - m_begin)] == axis ? 1.0 : 0.0;
         check(VecRestoreArray(t, &entries), "VecRestoreArray");
         PetscReal norm = 0;
         check(VecNormalize(t, &norm), "VecNormalize");
@@ -282,10 +303,9 @@ KSPConvergedReason DistributedHessian::solve_once(PetscInt max_iterations, bool 
 
 void DistributedHessian::set_owned_entries_of_b(const VecX& free)
 {
-    const std::vector<int>& free_of_global = m_ownership.free_of_global;
     PetscScalar* owned = nullptr;
     check(VecGetArray(m_b, &owned), "VecGetArray");
-    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = free[free_of_global[static_cast<std::size_t>(g)]];
+    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = free[m_free_of_owned[static_cast<std::size_t>(g - m_begin)]];
     check(VecRestoreArray(m_b, &owned), "VecRestoreArray");
 }
 

@@ -59,9 +59,11 @@ enum class MatrixRole {
 class DistributedHessian {
 public:
     /// @param session  the run's PETSc session (outlives this)
-    /// @param pattern  the rank's share pattern (hessian_share(); its DofMap is the whole body's,
-    ///        and outlives this)
-    /// @param ownership  the free DOFs' owners and distributed numbering
+    /// @param pattern  the rank's share pattern (hessian_share()), on a DOF map whose free DOFs
+    ///        include those of the rank's elements and its owned vertices (the whole body's, or
+    ///        the rank's own: its held DOFs alone), all free in `ownership` too
+    /// @param ownership  the free DOFs' owners and distributed numbering (read while this is
+    ///        built)
     /// @param rest_positions  3#V rest positions, for GAMG's rigid-body modes (null: none)
     /// @param reuse_preconditioner  keep an earlier matrix's preconditioner while it serves
     /// (REUSE_GROWTH, REUSE_CAP); otherwise each matrix gets its own
@@ -73,8 +75,8 @@ public:
     DistributedHessian(const DistributedHessian&) = delete;
     DistributedHessian& operator=(const DistributedHessian&) = delete;
 
-    /// H ← Σ over ranks of each rank's `share` (upper triangle, CSC over all free DOFs in serial
-    /// numbering, laid out by the rank's share pattern or a superset of it within the
+    /// H ← Σ over ranks of each rank's `share` (upper triangle, CSC over the pattern's free DOFs,
+    /// laid out by the rank's share pattern or a superset of it within the
     /// preallocated structure), ready to solve. Collective. Throws Error naming PETSc's call
     /// when it fails (an entry outside the preallocated structure, on this rank alone perhaps):
     /// a failure is not the indefinite matrix a serial factorization reports (CG finds that in
@@ -94,7 +96,7 @@ public:
     /// where the serial run's shifted factorization, (H + δI)⁻¹b, has none, and the ranks'
     /// equilibrium drifts from the serial one along the free axis. Collective.
     void remove_free_translations();
-    /// d with H d = b (serial numbering; b read on the DOFs the rank owns), on the free DOFs
+    /// d with H d = b (the pattern's free numbering; b read on the DOFs the rank owns), on the free DOFs
     /// of the rank's elements alone (its owned DOFs and its ghosts, the same there on every
     /// rank that holds them; zero elsewhere): all that a step objective reads (its gradient
     /// sums reach no others either), so no rank receives the whole direction. A KSP that
@@ -114,7 +116,7 @@ private:
     /// KSPSolve of m_b into m_x, at most `max_iterations` (≤ 0: KSP's own limit) from zero or,
     /// with `from_x`, from m_x. Returns the reason; `iterations` is set.
     KSPConvergedReason solve_once(PetscInt max_iterations, bool from_x, PetscInt& iterations);
-    /// m_b's entries (the rank's owned DOFs) from a free vector in serial numbering.
+    /// m_b's entries (the rank's owned DOFs) from a free vector in the pattern's numbering.
     void set_owned_entries_of_b(const VecX& free);
     /// m_free_translations from the assembled H (remove_free_translations()).
     void find_free_translations();
@@ -122,8 +124,9 @@ private:
     void take_free_translations_out_of_x();
 
     const Session& m_session;
-    const DofOwnership& m_ownership;
-    const fem::DofMap& m_dofs;  // the pattern's (the free DOFs' components)
+    std::vector<int> m_global_of_free;  // the pattern's free DOFs in the distributed numbering
+    std::vector<int> m_free_of_owned;   // the pattern's free DOF of each owned row
+    std::vector<char> m_component_of_owned;  // x, y or z (0–2) of each owned row (the translations)
     PetscInt m_begin = 0;  // owned rows [m_begin, m_end) in the distributed numbering
     PetscInt m_end = 0;
     Mat m_H = nullptr;  // Σ of the ranks' shares

@@ -1,6 +1,9 @@
 #include <sinew/distributed/distributed_system.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <limits>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -10,6 +13,7 @@
 #include <sinew/distributed/distributed_elastic.hpp>
 #include <sinew/distributed/distributed_hessian.hpp>
 #include <sinew/distributed/graph_partition.hpp>
+#include <sinew/distributed/petsc_support.hpp>
 #include <sinew/distributed/surface_share.hpp>
 #include <sinew/energies/term_view.hpp>
 #include <sinew/energies/vertex_term.hpp>
@@ -110,11 +114,31 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     const DofOwnership& ownership = split.ownership();
     for (const std::vector<int>& elements : partition.elements)
         m_elements_per_rank.push_back(static_cast<int>(elements.size()));
-    // The step objectives assemble the rank's share of the Hessian (its elements, the vertex
-    // blocks it owns) on this pattern; the distributed matrix sums the shares.
-    m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), model.dofs(),
-                                                      hessian_share(partition, ownership, session.rank()));
+    // The rank's variables are the free DOFs it holds, its elements' vertices': the others are
+    // fixed in its DOF map, so every free vector of a step (the minimizer's iterate, gradient,
+    // direction, trial points; the Newton matrix's columns) has the length of what the rank
+    // holds, not the whole body's. The step objectives assemble the rank's share of the
+    // Hessian (its elements, the vertex blocks it owns) on this pattern; the distributed
+    // matrix sums the shares.
+    const fem::DofMap& whole_dofs = model.dofs();
+    const std::vector<int>& held_vertices = ownership.vertices.at(static_cast<std::size_t>(session.rank()));
+    {
+        std::vector<bool> fixed(static_cast<std::size_t>(whole_dofs.num_full()), true);
+        for (int v : held_vertices)
+            for (int c = 0; c < 3; ++c) fixed[static_cast<std::size_t>(3 * v + c)] = whole_dofs.is_fixed(3 * v + c);
+        m_pattern = std::make_unique<fem::HessianPattern>(mesh.T, mesh.num_vertices(), fem::DofMap(fixed),
+                                                          hessian_share(partition, ownership, session.rank()));
+    }
+    const fem::DofMap& rank_dofs = m_pattern->dofs();
     m_system.pattern = m_pattern.get();
+    // Targets at a step's end: the scene's prescribed positions, and nothing known where the
+    // rank holds nothing (NaN, so that a reader of them shows in the two-rank tests).
+    m_system.prescribe = [prescribe = model.system().prescribe, &whole_dofs, &rank_dofs](double t, VecX& q) {
+        if (prescribe) prescribe(t, q);
+        const double unknown = std::numeric_limits<double>::quiet_NaN();
+        for (int i = 0; i < rank_dofs.num_full(); ++i)
+            if (rank_dofs.is_fixed(i) && !whole_dofs.is_fixed(i)) q[i] = unknown;
+    };
     if (settings.newton_solves) {
         m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions(),
                                                          settings.reuse_preconditioner);
@@ -156,15 +180,15 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     m_system.counted_vertices = &m_own_vertices;
     for (int v : m_own_vertices)
         for (int c = 0; c < 3; ++c)
-            if (const int k = model.dofs().free_index(3 * v + c); k >= 0) m_own_free_dofs.push_back(k);
+            if (const int k = rank_dofs.free_index(3 * v + c); k >= 0) m_own_free_dofs.push_back(k);
     m_system.counted_free_dofs = &m_own_free_dofs;
     // The step objectives' gradients and directions reach the rank's element vertices alone
     // (add_to_own_vertices, DistributedHessian::solve), and so does every solve's result: the
     // rank holds those entries, current and the same as on every rank that holds them, and no
-    // others. The outputs that need the whole state gather it (element_exchange()).
-    for (int v : ownership.vertices.at(static_cast<std::size_t>(session.rank())))
-        for (int c = 0; c < 3; ++c)
-            if (const int k = model.dofs().free_index(3 * v + c); k >= 0) m_held_free_dofs.push_back(k);
+    // others; its free DOFs are those. The outputs that need the whole state gather it
+    // (element_exchange()).
+    m_held_free_dofs.resize(static_cast<std::size_t>(rank_dofs.num_free()));
+    std::iota(m_held_free_dofs.begin(), m_held_free_dofs.end(), 0);
     m_system.held_free_dofs = &m_held_free_dofs;
     m_owned_vertices_per_rank.assign(static_cast<std::size_t>(session.size()), 0);
     for (int owner : ownership.owner_of_vertex) ++m_owned_vertices_per_rank[static_cast<std::size_t>(owner)];
@@ -188,6 +212,7 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
         optimization::register_linear_solver(
             "petsc", [hessian = m_hessian.get()] { return std::make_unique<PetscLinearSolver>(*hessian); });
     m_set_up_peak_bytes = peak_resident_bytes();
+    m_set_up_end = std::chrono::steady_clock::now();
 }
 
 DistributedSystem::~DistributedSystem()
@@ -302,17 +327,20 @@ std::string DistributedSystem::rank_report() const
                              m_mass != nullptr ? static_cast<double>(m_mass->statistics().solves) : 0.0,
                              m_mass != nullptr ? static_cast<double>(m_mass->statistics().ksp_iterations) : 0.0,
                              m_mass != nullptr ? m_mass->statistics().solve_seconds : 0.0,
-                             static_cast<double>(s.translations_removed)};
+                             static_cast<double>(s.translations_removed),
+                             detail::seconds_since(m_set_up_end),
+                             static_cast<double>(m_system.dofs().num_free())};
     constexpr int fields = static_cast<int>(std::size(values));
     const std::vector<int> counts(static_cast<std::size_t>(m_session.size()), fields);
     const std::vector<double> all = m_session.gather_all(values, counts);
     std::string report;
     for (int r = 0; r < m_session.size(); ++r) {
         const double* v = all.data() + static_cast<std::ptrdiff_t>(r) * fields;
-        report += fmt::format("rank {}: {:.0f} elements, {:.0f} owned DOFs, {:.0f} ghost DOFs; element loops {:.3f} s, "
-                              "matrix assembly {:.3f} s, operator setup {:.3f} s, KSP {:.3f} s ({:.0f} solves, "
-                              "{:.1f} iterations each)",
-                              r, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[7] > 0 ? v[8] / v[7] : 0.0);
+        report += fmt::format("rank {}: {:.0f} elements, {:.0f} owned DOFs, {:.0f} ghost DOFs (free vectors of {:.0f} "
+                              "entries, of the body's {}); element loops {:.3f} s, matrix assembly {:.3f} s, "
+                              "operator setup {:.3f} s, KSP {:.3f} s ({:.0f} solves, {:.1f} iterations each)",
+                              r, v[0], v[1], v[2], v[30], ownership.ranges.back(), v[3], v[4], v[5], v[6], v[7],
+                              v[7] > 0 ? v[8] / v[7] : 0.0);
         if (m_hessian != nullptr && m_hessian->reuses_preconditioner())
             report += fmt::format("; preconditioner set up for {:.0f} of the solves ({:.0f} redone after a kept one "
                                   "served too slowly)",
@@ -330,6 +358,13 @@ std::string DistributedSystem::rank_report() const
                               "direction scatters {:.3f} s ({:.3f} MB received), {:.0f} state gathers for outputs "
                               "{:.3f} s ({:.3f} MB sent to rank 0)",
                               v[12], v[13], v[14], v[15], v[24], v[21], v[22], v[23]);
+        // What the parts above leave of the time since set-up: the serial code's vector work on
+        // the whole-length state (the line search's trial points, the step's temporaries), the
+        // stopping tests' reductions and, on rank 0, the outputs. It does not fall with the
+        // rank count while the vectors have the whole mesh's length (docs/distributed.md).
+        const double parts = v[3] + v[4] + v[5] + v[6] + v[9] + v[13] + v[19] + v[20] + v[22] + v[27];
+        report += fmt::format("; {:.3f} s since set-up, {:.3f} s of it outside the parts above", v[29],
+                              std::max(0.0, v[29] - parts));
         report += fmt::format("; peak memory {:.1f} MB once set up, {:.1f} MB so far", v[10], v[11]);
         report += '\n';
     }

@@ -15,7 +15,11 @@
 /// stopping test unchanged: every value and gradient they see is the whole body's, the same on
 /// every rank; the Hessian they assemble, on the system's pattern, is the rank's share (its
 /// elements, the vertex blocks it owns: hessian_share()), which PETSc sums over the ranks and
-/// solves with ("petsc" linear solver). No rank builds the whole body's Hessian pattern.
+/// solves with ("petsc" linear solver). No rank builds the whole body's Hessian pattern. The
+/// system's DOF map fixes every DOF the rank does not hold (not its elements' vertices'), and
+/// its prescribe() leaves those NaN: the free vectors the serial code steps with (the
+/// minimizer's iterate, gradient, direction and trial points) have the length of what the rank
+/// holds, not the whole body's.
 ///
 /// Example (on every rank, docs/distributed.md):
 ///     distributed::Session session(scene.petsc_options, "");
@@ -28,6 +32,7 @@
 ///     sim.set_element_exchange(body.element_exchange());
 ///     sim.run({.write_outputs = session.rank() == 0});
 
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -94,7 +99,8 @@ public:
     simulation::ElementExchange element_exchange() const;
 
     /// One line per rank (elements, owned and ghost DOFs, seconds in element loops, matrix
-    /// assembly and KSP, peak resident memory once set up and so far), gathered on every rank;
+    /// assembly and KSP, the vector exchanges, the seconds since set-up and what of them the
+    /// parts leave, peak resident memory once set up and so far), gathered on every rank;
     /// for logs, the scaling study and sizing a cluster run.
     std::string rank_report() const;
 
@@ -112,7 +118,7 @@ private:
     std::unique_ptr<RankParts> m_part_sums;  // the sums of m_potential's parts
     std::vector<int> m_own_vertices;         // what the vertex terms and the inertia count
     std::vector<int> m_own_free_dofs;        // their free DOFs: what the step objectives' dot products count
-    std::vector<int> m_held_free_dofs;       // the free DOFs of the rank's elements' vertices (held_free_dofs)
+    std::vector<int> m_held_free_dofs;       // all the system's free DOFs: those of the rank's elements' vertices
     std::vector<int> m_owned_vertices_per_rank;  // how many vertices each rank owns (the state's gathers)
     mutable int m_state_gathers = 0;             // the whole state gathered on rank 0 for outputs
     mutable double m_state_gather_seconds = 0;
@@ -124,6 +130,7 @@ private:
     long m_surface_vertices = 0;                       // the whole contact surface's
     time_integration::MechanicalSystem m_system;
     double m_set_up_peak_bytes = 0;  // the process's peak resident memory once this was built
+    std::chrono::steady_clock::time_point m_set_up_end;  // for the time the report's parts leave
 };
 
 }  // namespace sinew::distributed

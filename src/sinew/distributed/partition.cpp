@@ -101,8 +101,8 @@ DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartiti
 
     // Rank by rank, the owned vertices in increasing index: contiguous ranges.
     const int nf = dofs.num_free();
-    own.global_index.assign(static_cast<std::size_t>(nf), -1);
-    own.free_of_global.assign(static_cast<std::size_t>(nf), -1);
+    own.global_of_dof.assign(static_cast<std::size_t>(dofs.num_full()), -1);
+    own.dof_of_global.assign(static_cast<std::size_t>(nf), -1);
     own.ranges.assign(static_cast<std::size_t>(P + 1), 0);
     int next = 0;
     for (int r = 0; r < P; ++r) {
@@ -110,10 +110,10 @@ DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartiti
         for (int v = 0; v < num_vertices; ++v) {
             if (own.owner_of_vertex[static_cast<std::size_t>(v)] != r) continue;
             for (int c = 0; c < 3; ++c) {
-                const int k = dofs.free_index(3 * v + c);
-                if (k < 0) continue;
-                own.global_index[static_cast<std::size_t>(k)] = next;
-                own.free_of_global[static_cast<std::size_t>(next)] = k;
+                const int i = 3 * v + c;
+                if (dofs.is_fixed(i)) continue;
+                own.global_of_dof[static_cast<std::size_t>(i)] = next;
+                own.dof_of_global[static_cast<std::size_t>(next)] = i;
                 ++next;
             }
         }
@@ -126,8 +126,8 @@ DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartiti
         for (int v : own.vertices[static_cast<std::size_t>(r)]) {
             if (own.owner_of_vertex[static_cast<std::size_t>(v)] == r) continue;
             for (int c = 0; c < 3; ++c) {
-                const int k = dofs.free_index(3 * v + c);
-                if (k >= 0) ghosts.push_back(own.global_index[static_cast<std::size_t>(k)]);
+                const int g = own.global_of_dof[static_cast<std::size_t>(3 * v + c)];
+                if (g >= 0) ghosts.push_back(g);
             }
         }
         std::sort(ghosts.begin(), ghosts.end());

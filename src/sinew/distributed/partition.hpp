@@ -31,11 +31,12 @@ ElementPartition partition_elements(const Points& X, const Tets& T, int num_rank
 /// Ownership of vertices and free DOFs, and the rank-contiguous free-DOF numbering.
 struct DofOwnership {
     std::vector<int> owner_of_vertex;  ///< #V: the lowest rank among its elements (0 for a vertex in none)
-    /// num_free: position of free DOF k in the distributed numbering, where rank r owns
-    /// [ranges[r], ranges[r+1]) (its vertices in increasing index, each vertex's free DOFs in
-    /// order).
-    std::vector<int> global_index;
-    std::vector<int> free_of_global;  ///< inverse of global_index
+    /// 3#V: position of DOF i in the distributed numbering (−1 for a fixed DOF), where rank r
+    /// owns [ranges[r], ranges[r+1]) (its vertices in increasing index, each vertex's free DOFs
+    /// in order). Indexed by DOF, not by a free numbering, so that a rank's own free numbering
+    /// (its held DOFs alone: DistributedSystem) maps to it as the whole body's does.
+    std::vector<int> global_of_dof;
+    std::vector<int> dof_of_global;  ///< num_free: the DOF at each position (inverse of global_of_dof)
     std::vector<int> ranges;          ///< num_ranks + 1 offsets
     /// Per rank, the vertices of its elements, in increasing index (the entries of a gradient
     /// it contributes to).

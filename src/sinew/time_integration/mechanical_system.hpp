@@ -47,6 +47,8 @@ struct MechanicalSystem {
         return project_on_demand && projection != materials::PsdProjection::NONE;
     }
     /// Writes the positions prescribed at time t into the fixed DOFs of q (others untouched).
+    /// A process of a body spread over processes whose DOF map fixes what it does not hold
+    /// writes NaN there: no position of those is known to it.
     std::function<void(double t, VecX& q)> prescribe;
     /// Scales the external loads (gravity, nodal forces) for quasi-static load increments.
     std::function<void(double scale)> set_load_scale;
@@ -73,6 +75,8 @@ struct MechanicalSystem {
     /// current there alone, the same on every process that holds them (the sums over the
     /// processes reach no others), and so is every solve's result: nothing in a step reads
     /// the other entries, which forget_unheld() then marks NaN instead of receiving them.
+    /// Where the DOF map itself fixes the DOFs the process does not hold (DistributedSystem:
+    /// its free vectors have the length of what it holds), these are all its free DOFs.
     /// Outputs that need the whole state gather each vertex from its owner.
     const std::vector<int>* held_free_dofs = nullptr;
     /// Where the pattern is a process's share (a body spread over processes): makes a solver

@@ -310,6 +310,25 @@ TEST(DistributedSystem, TwoRanksUnderMpirunMatchTheSerialRun)
     // Same iterations per step and the same energies to the printed precision's tolerance.
     expect_same_stats(tmp / "serial", tmp / "mpi", 5, {"iterations", "status"},
                       {"elastic_energy", "gravity_energy", "kinetic_energy"}, 1e-7);
+
+    // Each rank stepped with free vectors of what it holds (its owned and ghost DOFs), not the
+    // whole body's: the DOFs it does not hold are fixed in its DOF map.
+    const std::string log = mpi.err + mpi.out;
+    const std::regex lengths(R"(rank (\d+): \d+ elements, (\d+) owned DOFs, (\d+) ghost DOFs \(free vectors of (\d+) )"
+                             R"(entries, of the body's (\d+)\))");
+    int ranks = 0;
+    long owned_total = 0;
+    for (auto it = std::sregex_iterator(log.begin(), log.end(), lengths); it != std::sregex_iterator(); ++it) {
+        const std::smatch& m = *it;
+        const long owned = std::stol(m[2]), ghosts = std::stol(m[3]), length = std::stol(m[4]), body = std::stol(m[5]);
+        EXPECT_EQ(length, owned + ghosts) << m.str();
+        EXPECT_LT(length, body) << m.str();
+        owned_total += owned;
+        ++ranks;
+    }
+    EXPECT_EQ(ranks, 2) << log;
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(tmp / "serial" / "summary.json"));
+    EXPECT_EQ(owned_total, summary.value("free_dofs", -1L)) << "the ranks own every free DOF once";
 }
 
 // The gradient's sum over the ranks where more than two meet: each vertex's contributions are

@@ -179,12 +179,18 @@ TEST(PetscPartition, OwnershipRulesAndGhostsAsForCoordinateBisection)
     EXPECT_EQ(own.ranges.front(), 0);
     EXPECT_EQ(own.ranges.back(), nf);
     EXPECT_TRUE(std::is_sorted(own.ranges.begin(), own.ranges.end()));
-    std::vector<int> sorted = own.global_index;
+    std::vector<int> sorted;
+    for (int k = 0; k < nf; ++k) sorted.push_back(own.global_of_dof[static_cast<std::size_t>(c.dofs.full_index(k))]);
     std::sort(sorted.begin(), sorted.end());
     for (int k = 0; k < nf; ++k) {
         ASSERT_EQ(sorted[static_cast<std::size_t>(k)], k) << "owned once";
-        EXPECT_EQ(own.free_of_global[static_cast<std::size_t>(own.global_index[static_cast<std::size_t>(k)])], k);
+        const int i = c.dofs.full_index(k);
+        EXPECT_EQ(own.dof_of_global[static_cast<std::size_t>(own.global_of_dof[static_cast<std::size_t>(i)])], i);
     }
+    for (int i = 0; i < c.dofs.num_full(); ++i)
+        if (c.dofs.is_fixed(i)) {
+            EXPECT_EQ(own.global_of_dof[static_cast<std::size_t>(i)], -1);
+        }
     for (int r = 0; r < parts; ++r) {
         // Brute force from the definition: the owner is the lowest rank with an element on a
         // vertex; a rank's ghosts are the free DOFs of its elements owned elsewhere.
@@ -202,7 +208,7 @@ TEST(PetscPartition, OwnershipRulesAndGhostsAsForCoordinateBisection)
                 for (int d = 0; d < 3; ++d) {
                     const int k = c.dofs.free_index(3 * v + d);
                     if (k < 0) continue;
-                    const int g = own.global_index[static_cast<std::size_t>(k)];
+                    const int g = own.global_of_dof[static_cast<std::size_t>(c.dofs.full_index(k))];
                     EXPECT_TRUE(g >= g_begin && g < g_end) << "a DOF in its owner's range";
                     if (lowest != r) expected.insert(g);
                 }

@@ -54,18 +54,25 @@ TEST(Partition, EveryFreeDofOwnedOnceInContiguousRanges)
         EXPECT_EQ(own.ranges.front(), 0);
         EXPECT_EQ(own.ranges.back(), nf);
         EXPECT_TRUE(std::is_sorted(own.ranges.begin(), own.ranges.end()));
-        // global_index is a permutation of 0..nf−1 and free_of_global its inverse.
-        std::vector<int> sorted = own.global_index;
+        // global_of_dof numbers the free DOFs 0..nf−1 (the fixed −1), and dof_of_global is its
+        // inverse.
+        std::vector<int> sorted;
+        for (int k = 0; k < nf; ++k) sorted.push_back(own.global_of_dof[static_cast<std::size_t>(c.dofs.full_index(k))]);
         std::sort(sorted.begin(), sorted.end());
         for (int k = 0; k < nf; ++k) {
             ASSERT_EQ(sorted[static_cast<std::size_t>(k)], k);
-            EXPECT_EQ(own.free_of_global[static_cast<std::size_t>(own.global_index[static_cast<std::size_t>(k)])], k);
+            const int i = c.dofs.full_index(k);
+            EXPECT_EQ(own.dof_of_global[static_cast<std::size_t>(own.global_of_dof[static_cast<std::size_t>(i)])], i);
         }
+        for (int i = 0; i < c.dofs.num_full(); ++i)
+            if (c.dofs.is_fixed(i)) {
+                EXPECT_EQ(own.global_of_dof[static_cast<std::size_t>(i)], -1);
+            }
         for (int k = 0; k < nf; ++k) {
             // The range holding a DOF is its vertex owner's, and that owner has an element on it.
             const int v = c.dofs.full_index(k) / 3;
             const int owner = own.owner_of_vertex[static_cast<std::size_t>(v)];
-            const int g = own.global_index[static_cast<std::size_t>(k)];
+            const int g = own.global_of_dof[static_cast<std::size_t>(c.dofs.full_index(k))];
             EXPECT_GE(g, own.ranges[static_cast<std::size_t>(owner)]);
             EXPECT_LT(g, own.ranges[static_cast<std::size_t>(owner + 1)]);
             const std::vector<int>& verts = own.vertices[static_cast<std::size_t>(owner)];
@@ -98,7 +105,7 @@ TEST(Partition, GhostsAreTheDofsOfOwnElementsOwnedElsewhere)
                 if (lowest == r) continue;
                 for (int d = 0; d < 3; ++d) {
                     const int k = c.dofs.free_index(3 * v + d);
-                    if (k >= 0) expected.insert(own.global_index[static_cast<std::size_t>(k)]);
+                    if (k >= 0) expected.insert(own.global_of_dof[static_cast<std::size_t>(c.dofs.full_index(k))]);
                 }
             }
         const std::vector<int>& ghosts = own.ghosts[static_cast<std::size_t>(r)];
@@ -173,7 +180,7 @@ TEST(Partition, AVertexOfNoElementIsTheFirstRanksToSum)
         for (int& g : shifted) g += g >= without.ranges[1] ? 3 : 0;
         EXPECT_EQ(with.ghosts[static_cast<std::size_t>(r)], shifted);
     }
-    for (int d = 0; d < 3; ++d) EXPECT_LT(with.global_index[static_cast<std::size_t>(dofs.free_index(3 * nv + d))], with.ranges[1]);
+    for (int d = 0; d < 3; ++d) EXPECT_LT(with.global_of_dof[static_cast<std::size_t>(3 * nv + d)], with.ranges[1]);
 }
 
 TEST(Partition, RejectsBadArguments)
