@@ -89,6 +89,16 @@ void BodySplit::keep_partition_in_use()
 {
     require_made();
     std::vector<int>().swap(m_partition.rank_of_element);
+    // The distributed numbering lives on in each matrix's RankNumbering, the length of what
+    // the rank holds; the other ranks' vertex and ghost lists were needed to set up the sums.
+    DofOwnership& ownership = *m_ownership;
+    std::vector<int>().swap(ownership.global_of_dof);
+    std::vector<int>().swap(ownership.dof_of_global);
+    for (std::size_t r = 0; r < ownership.vertices.size(); ++r)
+        if (static_cast<int>(r) != m_session.rank()) {
+            std::vector<int>().swap(ownership.vertices[r]);
+            std::vector<int>().swap(ownership.ghosts[r]);
+        }
     if (m_session.rank() == 0) return;
     for (std::size_t r = 0; r < m_partition.elements.size(); ++r)
         if (static_cast<int>(r) != m_session.rank()) std::vector<int>().swap(m_partition.elements[r]);

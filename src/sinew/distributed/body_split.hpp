@@ -52,7 +52,9 @@ public:
     /// Once the DistributedSystem is built: the partition keeps what is read from then on, this
     /// rank's element list, and on rank 0 every rank's (it puts gathered element values in
     /// mesh order). The element → rank map goes from every rank; the other ranks no longer hold
-    /// anything per element of the whole mesh here.
+    /// anything per element of the whole mesh here. So do the ownership's DOF numbering
+    /// (global_of_dof, dof_of_global: the matrices keep their rank's part, RankNumbering) and
+    /// the other ranks' vertex and ghost lists.
     void keep_partition_in_use();
 
 private:

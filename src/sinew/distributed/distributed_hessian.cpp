@@ -50,49 +50,32 @@ PetscErrorCode add_both_triangles(Mat A, const optimization::SparseMatrix& share
 }  // namespace
 
 DistributedHessian::DistributedHessian(const Session& session, const fem::HessianPattern& pattern,
-                                       const DofOwnership& ownership, const VecX* rest_positions,
+                                       const RankNumbering& numbering, const VecX* rest_positions,
                                        bool reuse_preconditioner, MatrixRole role)
-    : m_session(session), m_reuse(reuse_preconditioner), m_role(role)
+    : m_session(session), m_numbering(numbering), m_reuse(reuse_preconditioner), m_role(role)
 {
-    const int rank = session.rank();
-    m_begin = ownership.ranges[static_cast<std::size_t>(rank)];
-    m_end = ownership.ranges[static_cast<std::size_t>(rank + 1)];
+    m_begin = numbering.begin;
+    m_end = numbering.end;
     const PetscInt n_local = m_end - m_begin;
-    const PetscInt n = ownership.ranges.back();
+    const PetscInt n = numbering.size;
+    const fem::DofMap& dofs = pattern.dofs();
+    if (static_cast<int>(numbering.global_of_free.size()) != dofs.num_free() ||
+        static_cast<PetscInt>(numbering.free_of_owned.size()) != n_local)
+        fail("DistributedHessian: the rank's numbering has {} free DOFs, its pattern {}",
+             numbering.global_of_free.size(), dofs.num_free());
 
     // Vertices entirely free or entirely fixed: the free DOFs come in whole vertex triplets
     // (the distributed numbering keeps a vertex's DOFs together), so the matrix gets block
     // size 3 and GAMG the rigid-body modes as its near null space, which it needs to coarsen
     // elasticity well.
-    // Judged on the distributed numbering, the whole body's, so that every rank sets the same
-    // block size (a rank's own DOF map leaves the vertices it does not hold fixed).
-    const std::vector<int>& global_of_dof = ownership.global_of_dof;
-    bool whole_vertices = true;
-    for (std::size_t i = 0; i + 2 < global_of_dof.size() && whole_vertices; i += 3) {
-        const int free_count = (global_of_dof[i] >= 0) + (global_of_dof[i + 1] >= 0) + (global_of_dof[i + 2] >= 0);
-        whole_vertices = free_count == 0 || free_count == 3;
-    }
-    // The pattern's free DOFs in the distributed numbering, and the other way for the rows the
-    // rank owns (all of them among the pattern's free DOFs: they are its elements' or its
-    // vertex blocks').
-    const fem::DofMap& dofs = pattern.dofs();
-    if (dofs.num_full() != static_cast<int>(global_of_dof.size()))
-        fail("DistributedHessian: the pattern has {} DOFs, the distributed numbering {}", dofs.num_full(),
-             global_of_dof.size());
-    m_global_of_free.resize(static_cast<std::size_t>(dofs.num_free()));
-    m_free_of_owned.assign(static_cast<std::size_t>(n_local), -1);
-    for (int k = 0; k < dofs.num_free(); ++k) {
-        const int g = global_of_dof[static_cast<std::size_t>(dofs.full_index(k))];
-        if (g < 0) fail("DistributedHessian: free DOF {} of the pattern is fixed in the distributed numbering", dofs.full_index(k));
-        m_global_of_free[static_cast<std::size_t>(k)] = g;
-        if (g >= m_begin && g < m_end) m_free_of_owned[static_cast<std::size_t>(g - m_begin)] = k;
-    }
-    if (std::find(m_free_of_owned.begin(), m_free_of_owned.end(), -1) != m_free_of_owned.end())
-        fail("DistributedHessian: a DOF this rank owns is not free in its pattern");
-    m_component_of_owned.resize(static_cast<std::size_t>(n_local));
-    for (PetscInt g = m_begin; g < m_end; ++g)
-        m_component_of_owned[static_cast<std::size_t>(g - m_begin)] =
-            static_cast<char>(ownership.dof_of_global[static_cast<std::size_t>(g)] % 3);
+    const bool whole_vertices = numbering.whole_vertices;
+    // The full DOF of each owned row: its axis (the translations) and its rest position.
+    std::vector<int> dof_of_owned(static_cast<std::size_t>(n_local));
+    for (std::size_t row = 0; row < dof_of_owned.size(); ++row)
+        dof_of_owned[row] = dofs.full_index(numbering.free_of_owned[row]);
+    m_component_of_owned.resize(dof_of_owned.size());
+    for (std::size_t row = 0; row < dof_of_owned.size(); ++row)
+        m_component_of_owned[row] = static_cast<char>(dof_of_owned[row] % 3);
     // Preallocation from the shares: each rank lays its share's structure into a
     // MATPREALLOCATOR, whose assembly sends the rows owned elsewhere to their owners; the owner
     // then knows every column of its rows (the union over the ranks touching them), and H gets
@@ -103,7 +86,7 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
     check(MatSetType(preallocator, MATPREALLOCATOR), "MatSetType");
     if (whole_vertices) check(MatSetBlockSize(preallocator, 3), "MatSetBlockSize");
     check(MatSetUp(preallocator), "MatSetUp");
-    check(add_both_triangles(preallocator, pattern.make_matrix(), m_global_of_free), "MatSetValues");
+    check(add_both_triangles(preallocator, pattern.make_matrix(), numbering.global_of_free), "MatSetValues");
     check(MatAssemblyBegin(preallocator, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
     check(MatAssemblyEnd(preallocator, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
     check(MatCreate(PETSC_COMM_WORLD, &m_H), "MatCreate");
@@ -121,7 +104,7 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
         PetscScalar* c = nullptr;
         check(VecGetArray(coordinates, &c), "VecGetArray");
         for (PetscInt g = m_begin; g < m_end; ++g)
-            c[g - m_begin] = (*rest_positions)[ownership.dof_of_global[static_cast<std::size_t>(g)]];
+            c[g - m_begin] = (*rest_positions)[dof_of_owned[static_cast<std::size_t>(g - m_begin)]];
         check(VecRestoreArray(coordinates, &c), "VecRestoreArray");
         MatNullSpace rigid = nullptr;
         check(MatNullSpaceCreateRigidBody(coordinates, &rigid), "MatNullSpaceCreateRigidBody");
@@ -129,15 +112,9 @@ DistributedHessian::DistributedHessian(const Session& session, const fem::Hessia
         MatNullSpaceDestroy(&rigid);
         VecDestroy(&coordinates);
     }
-    // A direction reaches the free DOFs of the rank's element vertices alone.
-    std::vector<PetscInt> local_global;
-    for (int v : ownership.vertices.at(static_cast<std::size_t>(rank)))
-        for (int c = 0; c < 3; ++c)
-            if (const int k = dofs.free_index(3 * v + c); k >= 0) {
-                m_local_free.push_back(k);
-                local_global.push_back(m_global_of_free[static_cast<std::size_t>(k)]);
-                m_local_ghosts += local_global.back() < m_begin || local_global.back() >= m_end;
-            }
+    // A direction reaches the rank's free DOFs alone: its element vertices'.
+    const std::vector<PetscInt> local_global(numbering.global_of_free.begin(), numbering.global_of_free.end());
+    for (PetscInt g : local_global) m_local_ghosts += g < m_begin || g >= m_end;
     check(VecCreateSeq(PETSC_COMM_SELF, static_cast<PetscInt>(local_global.size()), &m_x_local), "VecCreateSeq");
     IS local_indices = nullptr;
     check(ISCreateGeneral(PETSC_COMM_SELF, static_cast<PetscInt>(local_global.size()), local_global.data(),
@@ -182,7 +159,7 @@ void DistributedHessian::prepare(const optimization::SparseMatrix& share)
     m_statistics.setup_seconds += seconds_since(start);
     // Every rank's share, the entries of rows owned elsewhere travelling at assembly.
     const auto assembly_start = Clock::now();
-    check(add_both_triangles(m_H, share, m_global_of_free), "MatSetValues of the rank's share");
+    check(add_both_triangles(m_H, share, m_numbering.global_of_free), "MatSetValues of the rank's share");
     check(MatAssemblyBegin(m_H, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin of the Newton matrix");
     check(MatAssemblyEnd(m_H, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd of the Newton matrix");
     m_statistics.element_assembly_seconds += seconds_since(assembly_start);
@@ -305,7 +282,8 @@ void DistributedHessian::set_owned_entries_of_b(const VecX& free)
 {
     PetscScalar* owned = nullptr;
     check(VecGetArray(m_b, &owned), "VecGetArray");
-    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = free[m_free_of_owned[static_cast<std::size_t>(g - m_begin)]];
+    const std::vector<int>& free_of_owned = m_numbering.free_of_owned;
+    for (PetscInt g = m_begin; g < m_end; ++g) owned[g - m_begin] = free[free_of_owned[static_cast<std::size_t>(g - m_begin)]];
     check(VecRestoreArray(m_b, &owned), "VecRestoreArray");
 }
 
@@ -351,7 +329,7 @@ VecX DistributedHessian::solve(const VecX& b)
     if (reason > 0 || reason == KSP_DIVERGED_ITS) {
         const PetscScalar* local = nullptr;
         check(VecGetArrayRead(m_x_local, &local), "VecGetArrayRead");
-        for (std::size_t i = 0; i < m_local_free.size(); ++i) d[m_local_free[i]] = local[i];
+        for (Eigen::Index k = 0; k < d.size(); ++k) d[k] = local[k];
         check(VecRestoreArrayRead(m_x_local, &local), "VecRestoreArrayRead");
     }
     if (reason < 0 && !m_warned && m_session.rank() == 0) {

@@ -59,16 +59,14 @@ enum class MatrixRole {
 class DistributedHessian {
 public:
     /// @param session  the run's PETSc session (outlives this)
-    /// @param pattern  the rank's share pattern (hessian_share()), on a DOF map whose free DOFs
-    ///        include those of the rank's elements and its owned vertices (the whole body's, or
-    ///        the rank's own: its held DOFs alone), all free in `ownership` too
-    /// @param ownership  the free DOFs' owners and distributed numbering (read while this is
-    ///        built)
+    /// @param pattern  the rank's share pattern (hessian_share()) on the rank's DOF map, whose
+    ///        free DOFs are those of the rank's elements' vertices (outlives this)
+    /// @param numbering  rank_numbering() of that DOF map (outlives this)
     /// @param rest_positions  3#V rest positions, for GAMG's rigid-body modes (null: none)
     /// @param reuse_preconditioner  keep an earlier matrix's preconditioner while it serves
     /// (REUSE_GROWTH, REUSE_CAP); otherwise each matrix gets its own
     /// @param role  what the matrix is (its warnings)
-    DistributedHessian(const Session& session, const fem::HessianPattern& pattern, const DofOwnership& ownership,
+    DistributedHessian(const Session& session, const fem::HessianPattern& pattern, const RankNumbering& numbering,
                        const VecX* rest_positions = nullptr, bool reuse_preconditioner = false,
                        MatrixRole role = MatrixRole::NEWTON);
     ~DistributedHessian();
@@ -96,10 +94,10 @@ public:
     /// where the serial run's shifted factorization, (H + δI)⁻¹b, has none, and the ranks'
     /// equilibrium drifts from the serial one along the free axis. Collective.
     void remove_free_translations();
-    /// d with H d = b (the pattern's free numbering; b read on the DOFs the rank owns), on the free DOFs
-    /// of the rank's elements alone (its owned DOFs and its ghosts, the same there on every
-    /// rank that holds them; zero elsewhere): all that a step objective reads (its gradient
-    /// sums reach no others either), so no rank receives the whole direction. A KSP that
+    /// d with H d = b, both in the pattern's free numbering: the free DOFs of the rank's
+    /// elements (its owned DOFs and its ghosts; b read on those it owns), d the same there on
+    /// every rank that holds them. That is all a step objective reads (its gradient sums reach
+    /// no others either), so no rank receives the whole direction. A KSP that
     /// stops at its iteration cap returns its last iterate (a descent direction of an SPD
     /// system); one that breaks down returns zero, which the minimizer replaces by −g (after
     /// shifts of H's diagonal, where CG found it indefinite: found_indefinite()). Collective.
@@ -124,8 +122,7 @@ private:
     void take_free_translations_out_of_x();
 
     const Session& m_session;
-    std::vector<int> m_global_of_free;  // the pattern's free DOFs in the distributed numbering
-    std::vector<int> m_free_of_owned;   // the pattern's free DOF of each owned row
+    const RankNumbering& m_numbering;  // the pattern's free DOFs in the distributed numbering
     std::vector<char> m_component_of_owned;  // x, y or z (0–2) of each owned row (the translations)
     PetscInt m_begin = 0;  // owned rows [m_begin, m_end) in the distributed numbering
     PetscInt m_end = 0;
@@ -133,9 +130,8 @@ private:
     KSP m_ksp = nullptr;
     Vec m_b = nullptr;
     Vec m_x = nullptr;
-    std::vector<int> m_local_free;  // the free DOFs of the rank's elements' vertices, ascending
-    int m_local_ghosts = 0;         // those another rank owns
-    Vec m_x_local = nullptr;        // their entries of m_x (solve())
+    int m_local_ghosts = 0;         // the pattern's free DOFs that another rank owns
+    Vec m_x_local = nullptr;        // m_x's entries at the pattern's free DOFs (solve())
     VecScatter m_to_local = nullptr;
     std::array<Vec, 3> m_translations{};  // unit rigid translations along x, y, z (remove_free_translations())
     std::vector<int> m_free_translations;  // the axes the last prepared H leaves free

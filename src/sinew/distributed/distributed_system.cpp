@@ -131,6 +131,7 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
     }
     const fem::DofMap& rank_dofs = m_pattern->dofs();
     m_system.pattern = m_pattern.get();
+    m_numbering = rank_numbering(ownership, rank_dofs, session.rank());
     // Targets at a step's end: the scene's prescribed positions, and nothing known where the
     // rank holds nothing (NaN, so that a reader of them shows in the two-rank tests).
     m_system.prescribe = [prescribe = model.system().prescribe, &whole_dofs, &rank_dofs](double t, VecX& q) {
@@ -140,7 +141,7 @@ DistributedSystem::DistributedSystem(const Session& session, simulation::Model& 
             if (rank_dofs.is_fixed(i) && !whole_dofs.is_fixed(i)) q[i] = unknown;
     };
     if (settings.newton_solves) {
-        m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, ownership, &model.rest_positions(),
+        m_hessian = std::make_unique<DistributedHessian>(session, *m_pattern, m_numbering, &model.rest_positions(),
                                                          settings.reuse_preconditioner);
         if (settings.remove_free_translations) m_hessian->remove_free_translations();
     }
@@ -224,7 +225,7 @@ DistributedHessian& DistributedSystem::mass_matrix()
 {
     if (m_rest_positions == nullptr) fail("DistributedSystem: the model's mass is lumped; it has no matrix to solve");
     if (m_mass == nullptr)
-        m_mass = std::make_unique<DistributedHessian>(m_session, *m_pattern, m_split.ownership(), m_rest_positions,
+        m_mass = std::make_unique<DistributedHessian>(m_session, *m_pattern, m_numbering, m_rest_positions,
                                                       false, MatrixRole::MASS);
     return *m_mass;
 }
@@ -339,7 +340,7 @@ std::string DistributedSystem::rank_report() const
         report += fmt::format("rank {}: {:.0f} elements, {:.0f} owned DOFs, {:.0f} ghost DOFs (free vectors of {:.0f} "
                               "entries, of the body's {}); element loops {:.3f} s, matrix assembly {:.3f} s, "
                               "operator setup {:.3f} s, KSP {:.3f} s ({:.0f} solves, {:.1f} iterations each)",
-                              r, v[0], v[1], v[2], v[30], ownership.ranges.back(), v[3], v[4], v[5], v[6], v[7],
+                              r, v[0], v[1], v[2], v[30], m_numbering.size, v[3], v[4], v[5], v[6], v[7],
                               v[7] > 0 ? v[8] / v[7] : 0.0);
         if (m_hessian != nullptr && m_hessian->reuses_preconditioner())
             report += fmt::format("; preconditioner set up for {:.0f} of the solves ({:.0f} redone after a kept one "

@@ -109,6 +109,7 @@ private:
     const BodySplit& m_split;
     std::vector<int> m_elements_per_rank;  // the partition's, which need not keep every rank's list
     std::unique_ptr<fem::HessianPattern> m_pattern;  // the rank's share (the system's pattern)
+    RankNumbering m_numbering;  // its free DOFs in the distributed numbering (the matrices')
     std::unique_ptr<DistributedHessian> m_hessian;  // the Newton matrix (null for the explicit integrators)
     std::unique_ptr<DistributedHessian> m_mass;  // a consistent mass's M_ff, made at its first acceleration
     const VecX* m_rest_positions = nullptr;      // the model's, for m_mass (set for a consistent mass)

@@ -135,6 +135,36 @@ DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartiti
     return own;
 }
 
+RankNumbering rank_numbering(const DofOwnership& ownership, const fem::DofMap& dofs, int rank)
+{
+    const std::vector<int>& global_of_dof = ownership.global_of_dof;
+    if (dofs.num_full() != static_cast<int>(global_of_dof.size()))
+        fail("rank_numbering: the DOF map has {} DOFs, the distributed numbering {}", dofs.num_full(),
+             global_of_dof.size());
+    RankNumbering numbering;
+    numbering.begin = ownership.ranges.at(static_cast<std::size_t>(rank));
+    numbering.end = ownership.ranges.at(static_cast<std::size_t>(rank + 1));
+    numbering.size = ownership.ranges.back();
+    for (std::size_t i = 0; i + 2 < global_of_dof.size() && numbering.whole_vertices; i += 3) {
+        const int free_count = (global_of_dof[i] >= 0) + (global_of_dof[i + 1] >= 0) + (global_of_dof[i + 2] >= 0);
+        numbering.whole_vertices = free_count == 0 || free_count == 3;
+    }
+    numbering.global_of_free.resize(static_cast<std::size_t>(dofs.num_free()));
+    numbering.free_of_owned.assign(static_cast<std::size_t>(numbering.end - numbering.begin), -1);
+    for (int k = 0; k < dofs.num_free(); ++k) {
+        const int g = global_of_dof[static_cast<std::size_t>(dofs.full_index(k))];
+        if (g < 0) fail("rank_numbering: free DOF {} of the rank's DOF map is fixed in the body's", dofs.full_index(k));
+        numbering.global_of_free[static_cast<std::size_t>(k)] = g;
+        if (g >= numbering.begin && g < numbering.end)
+            numbering.free_of_owned[static_cast<std::size_t>(g - numbering.begin)] = k;
+    }
+    for (std::size_t row = 0; row < numbering.free_of_owned.size(); ++row)
+        if (numbering.free_of_owned[row] < 0)
+            fail("rank_numbering: DOF {} that rank {} owns is not free in its DOF map",
+                 ownership.dof_of_global[static_cast<std::size_t>(numbering.begin) + row], rank);
+    return numbering;
+}
+
 fem::HessianShare hessian_share(const ElementPartition& partition, const DofOwnership& ownership, int rank)
 {
     fem::HessianShare share;

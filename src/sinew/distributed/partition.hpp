@@ -51,6 +51,25 @@ struct DofOwnership {
 DofOwnership dof_ownership(const Tets& T, int num_vertices, const ElementPartition& partition,
                            const fem::DofMap& dofs);
 
+/// What a rank's distributed matrices (DistributedHessian) need of the distributed numbering,
+/// for the rank's DOF map, whose free DOFs are the ones the rank holds (its elements'
+/// vertices'; DistributedSystem): the length of what it holds, so that the rank need not keep
+/// the whole body's numbering (DofOwnership::global_of_dof) once it is built.
+struct RankNumbering {
+    int begin = 0;  ///< the rows the rank owns: [begin, end)
+    int end = 0;
+    int size = 0;  ///< every rank's rows: the body's free DOFs
+    /// Whether the body's free DOFs come in whole vertex triplets (judged on the whole body, so
+    /// that every rank gives its matrices the same block size).
+    bool whole_vertices = true;
+    std::vector<int> global_of_free;  ///< the DOF map's free DOFs in the distributed numbering
+    std::vector<int> free_of_owned;   ///< end − begin: the free DOF of each row the rank owns
+};
+
+/// Throws Error where a free DOF of `dofs` is fixed in `ownership`, or a DOF the rank owns is
+/// not free in `dofs`.
+RankNumbering rank_numbering(const DofOwnership& ownership, const fem::DofMap& dofs, int rank);
+
 /// Rank `rank`'s share of the Hessian: its elements, and the diagonal blocks of the vertices it
 /// owns (the blocks every rank computes alike, from springs, contact, friction or a lumped
 /// mass, so each counts once). The ranks' shares sum to the whole body's Hessian.

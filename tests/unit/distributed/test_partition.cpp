@@ -183,6 +183,55 @@ TEST(Partition, AVertexOfNoElementIsTheFirstRanksToSum)
     for (int d = 0; d < 3; ++d) EXPECT_LT(with.global_of_dof[static_cast<std::size_t>(3 * nv + d)], with.ranges[1]);
 }
 
+// A rank's DOF map frees its elements' vertices alone; its numbering maps those to the body's
+// distributed numbering, and each row it owns back, with the length of what it holds.
+TEST(Partition, ARanksNumberingMapsTheDofsItHoldsToTheBodysNumbering)
+{
+    const Case c = box_case();
+    const int ranks = 3;
+    const ElementPartition p = partition_elements(c.mesh.X, c.mesh.T, ranks);
+    const DofOwnership own = dof_ownership(c.mesh.T, c.mesh.num_vertices(), p, c.dofs);
+    const auto held_dofs = [&](int r) {
+        std::vector<bool> fixed(static_cast<std::size_t>(c.dofs.num_full()), true);
+        for (int v : own.vertices[static_cast<std::size_t>(r)])
+            for (int d = 0; d < 3; ++d) fixed[static_cast<std::size_t>(3 * v + d)] = c.dofs.is_fixed(3 * v + d);
+        return fem::DofMap(fixed);
+    };
+    bool whole_vertices = true;
+    for (int v = 0; v < c.mesh.num_vertices(); ++v) {
+        const int free = !c.dofs.is_fixed(3 * v) + !c.dofs.is_fixed(3 * v + 1) + !c.dofs.is_fixed(3 * v + 2);
+        whole_vertices = whole_vertices && (free == 0 || free == 3);
+    }
+    for (int r = 0; r < ranks; ++r) {
+        const fem::DofMap dofs = held_dofs(r);
+        const RankNumbering n = rank_numbering(own, dofs, r);
+        EXPECT_EQ(n.begin, own.ranges[static_cast<std::size_t>(r)]);
+        EXPECT_EQ(n.end, own.ranges[static_cast<std::size_t>(r + 1)]);
+        EXPECT_EQ(n.size, c.dofs.num_free());
+        EXPECT_EQ(n.whole_vertices, whole_vertices) << "judged on the body, not on what the rank holds";
+        // Owned and ghost DOFs, fewer than the body's.
+        ASSERT_EQ(static_cast<std::size_t>(dofs.num_free()),
+                  static_cast<std::size_t>(n.end - n.begin) + own.ghosts[static_cast<std::size_t>(r)].size());
+        EXPECT_LT(dofs.num_free(), c.dofs.num_free());
+        ASSERT_EQ(n.global_of_free.size(), static_cast<std::size_t>(dofs.num_free()));
+        for (int k = 0; k < dofs.num_free(); ++k)
+            EXPECT_EQ(n.global_of_free[static_cast<std::size_t>(k)],
+                      own.global_of_dof[static_cast<std::size_t>(dofs.full_index(k))]);
+        ASSERT_EQ(n.free_of_owned.size(), static_cast<std::size_t>(n.end - n.begin));
+        for (int g = n.begin; g < n.end; ++g)
+            EXPECT_EQ(dofs.full_index(n.free_of_owned[static_cast<std::size_t>(g - n.begin)]),
+                      own.dof_of_global[static_cast<std::size_t>(g)]);
+    }
+    // Another rank's DOF map leaves some of rank 1's rows out; the whole body's frees DOFs that
+    // are fixed nowhere else but has them all, so it is a valid (whole-length) numbering.
+    EXPECT_THROW(rank_numbering(own, held_dofs(0), 1), Error);
+    EXPECT_EQ(rank_numbering(own, c.dofs, 1).global_of_free.size(), static_cast<std::size_t>(c.dofs.num_free()));
+    // A DOF map that frees a DOF the body fixes.
+    const fem::DofMap all_free(std::vector<bool>(static_cast<std::size_t>(c.dofs.num_full()), false));
+    ASSERT_LT(c.dofs.num_free(), all_free.num_free()) << "the case fixes some DOFs";
+    EXPECT_THROW(rank_numbering(own, all_free, 0), Error);
+}
+
 TEST(Partition, RejectsBadArguments)
 {
     const Case c = box_case();
