@@ -35,7 +35,7 @@ int checked_vertex(const NodalForcesView& view, int vertex)
 void set_force(energies::NodalForces& nodal, int v, const Vec3& f)
 {
     for (int attempt = 0; attempt < 4; ++attempt) {
-        const Vec3 current = nodal.forces().segment<3>(3 * v);
+        const Vec3 current = nodal.force(v);
         if (current == f) return;
         nodal.add_force(v, f - current);
     }

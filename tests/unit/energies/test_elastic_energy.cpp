@@ -232,6 +232,45 @@ TEST(ExternalPotentials, GradientsAndHessiansMatchFiniteDifferences)
 // Gravity, nodal forces and springs on two processes: each counts the vertices it owns, and the
 // two parts sum to the whole term with nothing counted twice or left out. The part touches
 // only its vertices' gradient entries and Hessian blocks.
+// Only the loaded vertices are stored: the force of one never loaded is zero, repeated loads
+// add up, and the whole 3#V vector is made on request.
+TEST(NodalForces, HoldsTheLoadedVerticesAloneAndRefusesOneOutOfRange)
+{
+    const int nv = 10;
+    NodalForces forces(nv);
+    const Vec3 a(1, 2, 3), b(-4, 0.5, 2), c(0.25, -1, 0);
+    forces.add_force(7, a);
+    forces.add_force(2, b);
+    forces.add_force(7, c);
+    EXPECT_EQ(forces.force(7), a + c);
+    EXPECT_EQ(forces.force(2), b);
+    EXPECT_EQ(forces.force(0), Vec3::Zero());
+    VecX expected = VecX::Zero(3 * nv);
+    expected.segment<3>(6) = b;
+    expected.segment<3>(21) = a + c;
+    EXPECT_EQ(forces.forces(), expected);
+
+    const VecX x = VecX::LinSpaced(3 * nv, -1, 2);
+    EXPECT_DOUBLE_EQ(forces.value(x), -expected.dot(x));
+    VecX g = VecX::Ones(3 * nv);
+    forces.add_gradient(x, 2.0, g);
+    EXPECT_EQ(g, (VecX::Ones(3 * nv) - 2.0 * expected).eval());
+    forces.set_scale(0.5);
+    EXPECT_DOUBLE_EQ(forces.value(x), -0.5 * expected.dot(x));
+
+    // A process counting vertex 2 alone.
+    forces.count_only({0, 1, 2, 3});
+    EXPECT_DOUBLE_EQ(forces.value(x), -0.5 * b.dot(x.segment<3>(6)));
+    g = VecX::Zero(3 * nv);
+    forces.add_gradient(x, 1.0, g);
+    VecX counted = VecX::Zero(3 * nv);
+    counted.segment<3>(6) = -0.5 * b;
+    EXPECT_EQ(g, counted);
+
+    EXPECT_THROW(forces.add_force(nv, a), Error);
+    EXPECT_THROW(forces.add_force(-1, a), Error);
+}
+
 TEST(VertexTerms, PartsOnDisjointVerticesSumToTheWholeTerm)
 {
     const auto mesh = testing::jittered_block(1, 1, 1, 0.1, 2);
